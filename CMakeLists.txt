@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+project(prism VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(PRISM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PRISM_BUILD_TESTS "Build the tests" ON)
+option(PRISM_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+# Warnings and sanitizers are attached to targets through this interface library.
+add_library(prism_options INTERFACE)
+target_compile_options(prism_options INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
+if(PRISM_SANITIZE)
+  target_compile_options(prism_options INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(prism_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+find_package(fmt REQUIRED)
+find_package(OpenEXR 3 REQUIRED CONFIG)
+find_package(PNG REQUIRED)
+find_package(CLI11 REQUIRED CONFIG)
+
+add_subdirectory(src)
+if(PRISM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PRISM_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,30 @@
+# prism_core: the one library the command line, the tests and the benchmarks link.
+add_library(prism_core STATIC
+  util/error.cpp
+  spectrum/data/cie_tables.cpp
+  spectrum/data/optical_constants.cpp
+  spectrum/data/lamp_tables.cpp
+  spectrum/wavelength_range.cpp
+  spectrum/spectrum.cpp
+  spectrum/cie.cpp
+  spectrum/color_space.cpp
+  spectrum/rgb_to_spectrum.cpp
+  spectrum/named_spectra.cpp
+  spectrum/spectrum_io.cpp
+  spectrum/wavelength_sampling.cpp
+  film/image.cpp
+  film/image_io.cpp
+)
+target_include_directories(prism_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(prism_core
+  PUBLIC prism_options fmt::fmt
+  PRIVATE OpenEXR::OpenEXR PNG::PNG)
+
+add_executable(prism
+  cli/main.cpp
+  cli/color_command.cpp
+  cli/demo_command.cpp
+)
+target_link_libraries(prism PRIVATE prism_core CLI11::CLI11)
+# The binary lands at build/prism, where scripts/demo and the CLI tests look for it.
+set_target_properties(prism PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,36 @@
+#pragma once
+// An image of linear RGB pixels (row 0 at the top), and optionally spectral channels beside it.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "spectrum/color_space.h"
+
+namespace prism {
+
+class Image {
+ public:
+  Image() = default;
+  Image(int width, int height);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  Rgb pixel(int x, int y) const { return pixels_[index(x, y)]; }
+  void set_pixel(int x, int y, const Rgb& rgb) { pixels_[index(x, y)] = rgb; }
+  const std::vector<Rgb>& pixels() const { return pixels_; }
+
+ private:
+  std::size_t index(int x, int y) const { return std::size_t(y) * std::size_t(width_) + std::size_t(x); }
+  int width_ = 0, height_ = 0;
+  std::vector<Rgb> pixels_;
+};
+
+// Per-wavelength radiance images, one channel per band centre (Fichet et al. 2021 layout when
+// written to EXR).
+struct SpectralImage {
+  int width = 0, height = 0;
+  std::vector<float> lambda_nm;             // band centres, increasing
+  std::vector<std::vector<float>> channels;  // one width·height plane per wavelength
+};
+
+}  // namespace prism

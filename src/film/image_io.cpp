@@ -1,0 +1,185 @@
+#include "film/image_io.h"
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <ImfOutputFile.h>
+#include <ImfStringAttribute.h>
+#include <half.h>
+#include <png.h>
+
+#include <cstdio>
+#include <fmt/format.h>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "util/error.h"
+
+namespace prism {
+namespace {
+
+// Writes through `write(temporary_path)`, then renames the temporary over `path`. The temporary
+// sits in the target's folder so that the rename is atomic on POSIX file systems.
+template <typename Write>
+void write_atomically(const std::filesystem::path& path, Write&& write) {
+  const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : ".";
+  std::error_code ec;
+  if (!std::filesystem::is_directory(folder, ec))
+    throw InputError(fmt::format("{}: cannot write: folder {} does not exist", path.string(), folder.string()));
+  std::random_device entropy;
+  const std::filesystem::path temporary =
+      folder / fmt::format(".{}.{:08x}.tmp", path.filename().string(), entropy());
+  try {
+    write(temporary);
+    std::filesystem::rename(temporary, path);
+  } catch (const std::exception& e) {
+    std::filesystem::remove(temporary, ec);
+    if (dynamic_cast<const InputError*>(&e)) throw;
+    throw InputError(fmt::format("{}: cannot write image: {}", path.string(), e.what()));
+  }
+}
+
+// Planar copies of an image's channels, in the pixel type the file will hold (OpenEXR's
+// OutputFile does not convert between frame-buffer and file types).
+struct Planes {
+  Imf::PixelType type;
+  std::vector<float> r, g, b;
+  std::vector<half> hr, hg, hb;
+  Planes(const Image& image, Imf::PixelType pixel_type) : type(pixel_type) {
+    for (const Rgb& p : image.pixels()) {
+      if (type == Imf::HALF) {
+        hr.push_back(half(p.r)), hg.push_back(half(p.g)), hb.push_back(half(p.b));
+      } else {
+        r.push_back(p.r), g.push_back(p.g), b.push_back(p.b);
+      }
+    }
+  }
+};
+
+template <typename T>
+void insert_slice(Imf::FrameBuffer& fb, const char* name, Imf::PixelType type, const T* base, int width) {
+  fb.insert(name, Imf::Slice(type, (char*)base, sizeof(T), sizeof(T) * std::size_t(width)));
+}
+
+void add_rgb(Imf::Header& header, Imf::FrameBuffer& fb, const Planes& planes, int width) {
+  for (const char* name : {"R", "G", "B"}) header.channels().insert(name, Imf::Channel(planes.type));
+  if (planes.type == Imf::HALF) {
+    insert_slice(fb, "R", Imf::HALF, planes.hr.data(), width);
+    insert_slice(fb, "G", Imf::HALF, planes.hg.data(), width);
+    insert_slice(fb, "B", Imf::HALF, planes.hb.data(), width);
+  } else {
+    insert_slice(fb, "R", Imf::FLOAT, planes.r.data(), width);
+    insert_slice(fb, "G", Imf::FLOAT, planes.g.data(), width);
+    insert_slice(fb, "B", Imf::FLOAT, planes.b.data(), width);
+  }
+}
+
+// Fichet et al. 2021, Sec. 3: "S0." + wavelength with ',' as the decimal separator + unit.
+std::string spectral_channel_name(float lambda_nm) {
+  std::string number = fmt::format("{:.6f}", lambda_nm);
+  for (char& c : number)
+    if (c == '.') c = ',';
+  return "S0." + number + "nm";
+}
+
+}  // namespace
+
+void write_exr(const std::filesystem::path& path, const Image& image, ExrPixelType type) {
+  const Planes planes(image, type == ExrPixelType::half ? Imf::HALF : Imf::FLOAT);
+  write_atomically(path, [&](const std::filesystem::path& temporary) {
+    Imf::Header header(image.width(), image.height());
+    Imf::FrameBuffer fb;
+    add_rgb(header, fb, planes, image.width());
+    Imf::OutputFile file(temporary.c_str(), header);
+    file.setFrameBuffer(fb);
+    file.writePixels(image.height());
+  });
+}
+
+void write_spectral_exr(const std::filesystem::path& path, const SpectralImage& spectral, const Image* rgb) {
+  const std::size_t pixels = std::size_t(spectral.width) * std::size_t(spectral.height);
+  if (spectral.channels.size() != spectral.lambda_nm.size() || spectral.width <= 0 || spectral.height <= 0)
+    throw InputError(fmt::format("{}: spectral image has inconsistent channels", path.string()));
+  for (const auto& c : spectral.channels)
+    if (c.size() != pixels) throw InputError(fmt::format("{}: spectral channel of the wrong size", path.string()));
+  if (rgb && (rgb->width() != spectral.width || rgb->height() != spectral.height))
+    throw InputError(fmt::format("{}: RGB and spectral images differ in size", path.string()));
+  std::unique_ptr<Planes> planes = rgb ? std::make_unique<Planes>(*rgb, Imf::HALF) : nullptr;
+  write_atomically(path, [&](const std::filesystem::path& temporary) {
+    Imf::Header header(spectral.width, spectral.height);
+    header.insert("spectralLayoutVersion", Imf::StringAttribute("1.0"));
+    header.insert("emissiveUnits", Imf::StringAttribute("W.m^-2.sr^-1"));
+    Imf::FrameBuffer fb;
+    if (planes) add_rgb(header, fb, *planes, spectral.width);
+    std::vector<std::string> names;
+    for (float l : spectral.lambda_nm) names.push_back(spectral_channel_name(l));
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      header.channels().insert(names[i], Imf::Channel(Imf::FLOAT));
+      insert_slice(fb, names[i].c_str(), Imf::FLOAT, spectral.channels[i].data(), spectral.width);
+    }
+    Imf::OutputFile file(temporary.c_str(), header);
+    file.setFrameBuffer(fb);
+    file.writePixels(spectral.height);
+  });
+}
+
+void write_png(const std::filesystem::path& path, const Image& image) {
+  std::vector<unsigned char> rows(std::size_t(image.width()) * std::size_t(image.height()) * 3);
+  for (std::size_t i = 0; i < image.pixels().size(); ++i) {
+    const Rgb& p = image.pixels()[i];
+    rows[3 * i + 0] = (unsigned char)srgb_to_8bit(p.r);
+    rows[3 * i + 1] = (unsigned char)srgb_to_8bit(p.g);
+    rows[3 * i + 2] = (unsigned char)srgb_to_8bit(p.b);
+  }
+  write_atomically(path, [&](const std::filesystem::path& temporary) {
+    png_image png{};
+    png.version = PNG_IMAGE_VERSION;
+    png.width = png_uint_32(image.width());
+    png.height = png_uint_32(image.height());
+    png.format = PNG_FORMAT_RGB;
+    if (!png_image_write_to_file(&png, temporary.c_str(), 0, rows.data(), 0, nullptr))
+      throw InputError(fmt::format("{}: cannot write PNG: {}", path.string(), png.message));
+  });
+}
+
+void write_image(const std::filesystem::path& path, const Image& image) {
+  const std::string ext = path.extension().string();
+  if (ext == ".exr") return write_exr(path, image);
+  if (ext == ".png") return write_png(path, image);
+  throw InputError(fmt::format("{}: unknown image format \"{}\": expected .exr or .png", path.string(), ext));
+}
+
+Image read_exr(const std::filesystem::path& path) {
+  try {
+    Imf::InputFile file(path.c_str());
+    const Imath::Box2i dw = file.header().dataWindow();
+    const int width = dw.max.x - dw.min.x + 1, height = dw.max.y - dw.min.y + 1;
+    std::vector<float> r(std::size_t(width) * std::size_t(height)), g(r.size()), b(r.size());
+    Imf::FrameBuffer fb;
+    const std::size_t offset = std::size_t(dw.min.x) + std::size_t(dw.min.y) * std::size_t(width);
+    auto slice = [&](std::vector<float>& plane) {
+      return Imf::Slice(Imf::FLOAT, (char*)(plane.data() - offset), sizeof(float), sizeof(float) * std::size_t(width));
+    };
+    fb.insert("R", slice(r));
+    fb.insert("G", slice(g));
+    fb.insert("B", slice(b));
+    file.setFrameBuffer(fb);
+    file.readPixels(dw.min.y, dw.max.y);
+    Image image(width, height);
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x) {
+        const std::size_t i = std::size_t(y) * std::size_t(width) + std::size_t(x);
+        image.set_pixel(x, y, {r[i], g[i], b[i]});
+      }
+    return image;
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(fmt::format("{}: cannot read OpenEXR: {}", path.string(), e.what()));
+  }
+}
+
+}  // namespace prism

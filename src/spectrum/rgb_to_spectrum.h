@@ -1,0 +1,28 @@
+#pragma once
+// RGB → spectrum upsampling (Jakob & Hanika 2019, "A Low-Dimensional Function Space for
+// Efficient Spectral Upsampling"): a reflectance is the sigmoid of a quadratic in λ, whose three
+// coefficients are solved so that its colour under the colour space's white is the given RGB.
+//
+// prism solves each RGB value exactly when a scene is loaded (Gauss–Newton from grey with
+// continuation; well under a millisecond) instead of interpolating a precomputed coefficient
+// table: scenes hold constant colours, and the direct solve has no table interpolation error.
+#include "spectrum/color_space.h"
+#include "spectrum/spectrum.h"
+
+namespace prism {
+
+// Coefficients whose spectrum reflects `rgb` (each component in [0, 1]) under cs's white.
+// Greys and colours on the cube's faces need ever larger coefficients; the solve stops at
+// a residual of 1e-7 or after its iteration budget.
+spectra::SigmoidPolynomial fit_sigmoid_polynomial(const Rgb& rgb, const RgbColorSpace& cs);
+
+// A reflectance spectrum in [0, 1] whose colour under cs's white is `rgb` (clamped to [0, 1]).
+// Greys become constant spectra.
+Spectrum rgb_reflectance_spectrum(const Rgb& rgb, const RgbColorSpace& cs = RgbColorSpace::srgb());
+
+// An emission spectrum (unbounded, ≥ 0) whose XYZ is that of `rgb`: scale · S(λ) · white(λ),
+// with scale = 2·max(r, g, b) and the white normalised to Y = 1 (so rgb (1, 1, 1) is the white
+// itself at Y = 1). Negative components are clamped to 0.
+Spectrum rgb_illuminant_spectrum(const Rgb& rgb, const RgbColorSpace& cs = RgbColorSpace::srgb());
+
+}  // namespace prism

@@ -1,0 +1,101 @@
+#pragma once
+// The hot-path spectral types: values at N sampled wavelengths (SampledSpectrum) and the
+// wavelengths with their sampling pdfs (SampledWavelengths), kept as separate types that travel
+// side by side. Fixed size, no allocation, element-wise loops the compiler vectorises.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+
+namespace prism {
+
+template <int N>
+class SampledSpectrum {
+  static_assert(N >= 1 && N <= 64, "SampledSpectrum: N out of range");
+
+ public:
+  static constexpr int size = N;
+
+  constexpr SampledSpectrum() { values_.fill(0.0f); }
+  constexpr explicit SampledSpectrum(float c) { values_.fill(c); }
+  constexpr explicit SampledSpectrum(const std::array<float, N>& v) : values_(v) {}
+
+  constexpr float& operator[](int i) { return values_[i]; }
+  constexpr float operator[](int i) const { return values_[i]; }
+
+#define PRISM_SPECTRUM_ELEMENTWISE(op)                                        \
+  constexpr SampledSpectrum& operator op##=(const SampledSpectrum& s) {       \
+    for (int i = 0; i < N; ++i) values_[i] op## = s.values_[i];               \
+    return *this;                                                             \
+  }                                                                           \
+  constexpr SampledSpectrum& operator op##=(float c) {                        \
+    for (int i = 0; i < N; ++i) values_[i] op## = c;                          \
+    return *this;                                                             \
+  }                                                                           \
+  friend constexpr SampledSpectrum operator op(SampledSpectrum a, const SampledSpectrum& b) { \
+    return a op## = b;                                                        \
+  }                                                                           \
+  friend constexpr SampledSpectrum operator op(SampledSpectrum a, float c) { return a op## = c; }
+  PRISM_SPECTRUM_ELEMENTWISE(+)
+  PRISM_SPECTRUM_ELEMENTWISE(-)
+  PRISM_SPECTRUM_ELEMENTWISE(*)
+#undef PRISM_SPECTRUM_ELEMENTWISE
+
+  friend constexpr SampledSpectrum operator*(float c, SampledSpectrum s) { return s *= c; }
+  // Division where a zero denominator yields zero: the convention for value/pdf ratios.
+  friend constexpr SampledSpectrum safe_div(const SampledSpectrum& a, const SampledSpectrum& b) {
+    SampledSpectrum r;
+    for (int i = 0; i < N; ++i) r.values_[i] = b.values_[i] != 0.0f ? a.values_[i] / b.values_[i] : 0.0f;
+    return r;
+  }
+  constexpr SampledSpectrum& operator/=(float c) { return *this *= (1.0f / c); }
+  friend constexpr SampledSpectrum operator/(SampledSpectrum a, float c) { return a /= c; }
+
+  constexpr float max_value() const { return *std::max_element(values_.begin(), values_.end()); }
+  constexpr float min_value() const { return *std::min_element(values_.begin(), values_.end()); }
+  constexpr float average() const {
+    float sum = 0.0f;
+    for (float v : values_) sum += v;
+    return sum / float(N);
+  }
+  constexpr bool is_black() const {
+    for (float v : values_)
+      if (v != 0.0f) return false;
+    return true;
+  }
+  bool has_nan() const {
+    for (float v : values_)
+      if (std::isnan(v)) return true;
+    return false;
+  }
+
+  const std::array<float, N>& values() const { return values_; }
+
+ private:
+  std::array<float, N> values_;
+};
+
+// N wavelengths (nm) and the pdf (or, for a wavelength taken from a spectral line, the
+// probability mass) with which each was sampled.
+template <int N>
+struct SampledWavelengths {
+  std::array<float, N> lambda{};
+  std::array<float, N> pdf{};
+
+  // Keeps wavelength 0 alone (a dispersive event separates the wavelengths): the others get
+  // pdf 0, so their estimates vanish, and the survivor's pdf is divided by N because it now
+  // stands for all N estimators of the hero-wavelength scheme (Wilkie et al. 2014, Sec. 4.2).
+  void keep_only_first() {
+    if (secondaries_terminated()) return;
+    for (int i = 1; i < N; ++i) pdf[i] = 0.0f;
+    pdf[0] /= float(N);
+  }
+  bool secondaries_terminated() const {
+    for (int i = 1; i < N; ++i)
+      if (pdf[i] != 0.0f) return false;
+    return true;
+  }
+  SampledSpectrum<N> pdf_spectrum() const { return SampledSpectrum<N>(pdf); }
+};
+
+}  // namespace prism

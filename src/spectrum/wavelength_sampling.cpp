@@ -1,0 +1,119 @@
+#include "spectrum/wavelength_sampling.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "util/error.h"
+
+namespace prism {
+
+WavelengthSample sample_uniform_wavelength(float u, const WavelengthRange& range) {
+  const float lambda = std::min(range.min_nm + u * range.width(), range.max_nm);
+  return {lambda, 1.0f / range.width(), false};
+}
+
+float uniform_wavelength_pdf(float lambda_nm, const WavelengthRange& range) {
+  return range.contains(lambda_nm) ? 1.0f / range.width() : 0.0f;
+}
+
+namespace {
+constexpr double kVisibleA = 0.0072, kVisibleCentre = 538.0;
+}
+
+WavelengthSample sample_visible_wavelength(float u, const WavelengthRange& range) {
+  // CDF ∝ tanh(a (λ − c)); invert between the range's ends.
+  const double t0 = std::tanh(kVisibleA * (range.min_nm - kVisibleCentre));
+  const double t1 = std::tanh(kVisibleA * (range.max_nm - kVisibleCentre));
+  const double lambda = kVisibleCentre + std::atanh(t0 + double(u) * (t1 - t0)) / kVisibleA;
+  const float l = std::clamp(float(lambda), range.min_nm, range.max_nm);
+  return {l, visible_wavelength_pdf(l, range), false};
+}
+
+float visible_wavelength_pdf(float lambda_nm, const WavelengthRange& range) {
+  if (!range.contains(lambda_nm)) return 0.0f;
+  const double t0 = std::tanh(kVisibleA * (range.min_nm - kVisibleCentre));
+  const double t1 = std::tanh(kVisibleA * (range.max_nm - kVisibleCentre));
+  const double sech = 1.0 / std::cosh(kVisibleA * (lambda_nm - kVisibleCentre));
+  return float(kVisibleA * sech * sech / (t1 - t0));
+}
+
+SpectrumWavelengthSampler::SpectrumWavelengthSampler(const Spectrum& spectrum, const WavelengthRange& range) {
+  for (float l = range.min_nm; l < range.max_nm; l += 1.0f) lambda_.push_back(l);
+  lambda_.push_back(range.max_nm);
+  if (const auto* p = std::get_if<spectra::PiecewiseLinear>(&spectrum.continuous()))
+    for (float l : p->lambda)
+      if (range.contains(l)) lambda_.push_back(l);
+  std::sort(lambda_.begin(), lambda_.end());
+  lambda_.erase(std::unique(lambda_.begin(), lambda_.end()), lambda_.end());
+
+  cdf_.assign(lambda_.size(), 0.0);
+  for (std::size_t i = 0; i < lambda_.size(); ++i) {
+    const float v = spectrum(lambda_[i]);
+    if (!(v >= 0.0f)) throw InputError(fmt::format("cannot sample wavelengths ∝ a spectrum that is {} at {} nm",
+                                                   v, lambda_[i]));
+    value_.push_back(v);
+    if (i > 0) cdf_[i] = cdf_[i - 1] + 0.5 * double(value_[i] + value_[i - 1]) * (lambda_[i] - lambda_[i - 1]);
+  }
+  continuous_ = cdf_.back();
+  if (continuous_ > 0.0)
+    for (double& c : cdf_) c /= continuous_;
+
+  double lines = 0.0;
+  for (const SpectralLine& line : spectrum.lines()) {
+    if (!range.contains(line.lambda_nm) || line.power == 0.0f) continue;
+    if (line.power < 0.0f) throw InputError(fmt::format("spectral line at {} nm has negative power", line.lambda_nm));
+    lines_.push_back(line);
+    lines += line.power;
+    line_cdf_.push_back(lines);
+  }
+  for (double& c : line_cdf_) c /= lines;
+  total_ = continuous_ + lines;
+  if (!(total_ > 0.0))
+    throw InputError(fmt::format("cannot sample wavelengths ∝ a spectrum that is zero over {}–{} nm", range.min_nm,
+                                 range.max_nm));
+  line_probability_ = float(lines / total_);
+}
+
+WavelengthSample SpectrumWavelengthSampler::sample(float u) const {
+  if (u < line_probability_) {
+    const double v = double(u) / line_probability_;
+    const std::size_t i = std::min<std::size_t>(
+        std::size_t(std::upper_bound(line_cdf_.begin(), line_cdf_.end(), v) - line_cdf_.begin()), lines_.size() - 1);
+    const double previous = i == 0 ? 0.0 : line_cdf_[i - 1];
+    return {lines_[i].lambda_nm, float((line_cdf_[i] - previous) * line_probability_), true};
+  }
+  // Reuse u within the continuous part; find the segment, then invert the linear density in it.
+  const double v = line_probability_ > 0.0f ? (double(u) - line_probability_) / (1.0 - line_probability_) : double(u);
+  std::size_t i = std::size_t(std::upper_bound(cdf_.begin(), cdf_.end(), v) - cdf_.begin());
+  i = std::clamp<std::size_t>(i, 1, cdf_.size() - 1) - 1;
+  while (i + 1 < cdf_.size() - 1 && cdf_[i + 1] <= cdf_[i]) ++i;  // skip empty segments
+  const double width = lambda_[i + 1] - lambda_[i];
+  const double f0 = value_[i], f1 = value_[i + 1];
+  const double area = (cdf_[i + 1] - cdf_[i]) * continuous_;  // segment integral
+  const double target = std::clamp(v - cdf_[i], 0.0, cdf_[i + 1] - cdf_[i]) * continuous_;
+  // Solve f0·x + (f1 − f0)·x²/(2w) = target for x in [0, w].
+  double x;
+  if (!(target > 0.0)) {
+    x = 0.0;
+  } else if (std::abs(f1 - f0) < 1e-9 * std::max(f0, f1)) {
+    x = f0 > 0.0 ? target / f0 : width * (area > 0.0 ? target / area : 0.0);
+  } else {
+    const double a = (f1 - f0) / (2.0 * width);
+    const double disc = std::max(f0 * f0 + 4.0 * a * target, 0.0);
+    x = 2.0 * target / (f0 + std::sqrt(disc));  // stable root of a x² + f0 x − target = 0
+  }
+  const float lambda = float(lambda_[i] + std::clamp(x, 0.0, width));
+  return {lambda, pdf(lambda), false};
+}
+
+float SpectrumWavelengthSampler::pdf(float lambda_nm) const {
+  if (!(continuous_ > 0.0) || lambda_nm < lambda_.front() || lambda_nm > lambda_.back()) return 0.0f;
+  const std::size_t i = std::min<std::size_t>(
+      std::size_t(std::upper_bound(lambda_.begin(), lambda_.end(), lambda_nm) - lambda_.begin()), lambda_.size() - 1) - 1;
+  const double f = (lambda_nm - lambda_[i]) / (lambda_[i + 1] - lambda_[i]);
+  const double value = value_[i] + f * (value_[i + 1] - value_[i]);
+  return float(value / total_);
+}
+
+}  // namespace prism

@@ -1,0 +1,56 @@
+#pragma once
+// Wavelength sampling. Each sampler returns the wavelength with its pdf (per nm); a wavelength
+// drawn from a spectral line returns the line's probability mass instead and says so. These are
+// what the integrators use to choose photon and camera wavelengths (the paper's Eq. 1:
+// p(λ) = I(λ) / ∫ I(λ) dλ).
+#include <vector>
+
+#include "spectrum/spectrum.h"
+#include "spectrum/wavelength_range.h"
+
+namespace prism {
+
+struct WavelengthSample {
+  float lambda_nm = 0.0f;
+  float pdf = 0.0f;       // density (1/nm), or the probability of the line when from_line
+  bool from_line = false;
+};
+
+// Uniform over [range.min_nm, range.max_nm].
+WavelengthSample sample_uniform_wavelength(float u, const WavelengthRange& range);
+float uniform_wavelength_pdf(float lambda_nm, const WavelengthRange& range);
+
+// Visual importance: p(λ) ∝ sech²(0.0072 (λ − 538 nm)), a smooth fit to the CMFs' sum
+// (Radziszowski's, as used in pbrt-v4, Sec. 5.4.2), restricted to the range and sampled by its
+// closed-form inverse CDF.
+WavelengthSample sample_visible_wavelength(float u, const WavelengthRange& range);
+float visible_wavelength_pdf(float lambda_nm, const WavelengthRange& range);
+
+// Proportional to a spectrum over a range: the continuous part by inverse CDF of its piecewise-
+// linear tabulation (at the spectrum's own nodes and at 1 nm steps), its lines as discrete
+// choices. A pure line spectrum always yields one of its lines.
+class SpectrumWavelengthSampler {
+ public:
+  // Throws InputError when the spectrum is negative somewhere or has nothing in the range.
+  explicit SpectrumWavelengthSampler(const Spectrum& spectrum, const WavelengthRange& range = wavelength_range());
+
+  WavelengthSample sample(float u) const;
+  // Density of the continuous part (lines excluded) at lambda.
+  float pdf(float lambda_nm) const;
+  // Probability that sample() returns a line.
+  float line_probability() const { return line_probability_; }
+  // ∫ of the spectrum over the range, lines included (as tabulated).
+  float integral() const { return float(total_); }
+
+ private:
+  std::vector<float> lambda_;  // tabulation nodes
+  std::vector<float> value_;   // spectrum at the nodes (≥ 0)
+  std::vector<double> cdf_;    // continuous part's integral up to each node, normalised to 1
+  double continuous_ = 0.0;    // ∫ continuous part
+  std::vector<SpectralLine> lines_;
+  std::vector<double> line_cdf_;
+  double total_ = 0.0;
+  float line_probability_ = 0.0f;
+};
+
+}  // namespace prism

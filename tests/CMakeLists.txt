@@ -1,0 +1,25 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Tiers (ctest -L): unit (fast, exact), stat (Monte Carlo with tolerances from standard errors).
+function(prism_test name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE prism_core GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    PRISM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    PRISM_BINARY="$<TARGET_FILE:prism>")
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+prism_test(spectrum_test unit
+  spectrum/sampled_spectrum_test.cpp
+  spectrum/spectrum_test.cpp
+  spectrum/cie_test.cpp
+  spectrum/named_spectra_test.cpp
+  spectrum/spectrum_io_test.cpp
+  spectrum/rgb_to_spectrum_test.cpp)
+prism_test(wavelength_sampling_test stat spectrum/wavelength_sampling_test.cpp)
+prism_test(image_io_test unit film/image_io_test.cpp)
+target_link_libraries(image_io_test PRIVATE OpenEXR::OpenEXR)
+prism_test(cli_test unit cli/cli_test.cpp)
+add_dependencies(cli_test prism)

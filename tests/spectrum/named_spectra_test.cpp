@@ -1,0 +1,86 @@
+#include "spectrum/named_spectra.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "spectrum/cie.h"
+#include "util/error.h"
+
+namespace prism {
+namespace {
+
+TEST(NamedSpectra, EveryNameTheIssueListsExists) {
+  std::vector<std::string> required = {"stdillum-A", "stdillum-D50", "stdillum-D65", "stdillum-E",
+                                       "lamp-sodium-lp", "lamp-sodium-hp", "lamp-led-B1",
+                                       "glass-BK7", "glass-BAF10", "glass-FK51A", "glass-LASF9", "glass-SF5",
+                                       "glass-SF10", "glass-SF11", "glass-fused-silica"};
+  for (int i = 1; i <= 12; ++i) required.push_back("stdillum-F" + std::to_string(i));
+  for (const char* metal : {"Au", "Ag", "Cu", "Al"}) {
+    required.push_back(std::string("metal-") + metal + "-eta");
+    required.push_back(std::string("metal-") + metal + "-k");
+  }
+  for (const std::string& name : required) EXPECT_TRUE(find_named_spectrum(name).has_value()) << name;
+  const auto& names = named_spectrum_names();
+  EXPECT_TRUE(std::is_sorted(names.begin(), names.end()));
+}
+
+TEST(NamedSpectra, UnknownNamesListTheValidOnes) {
+  try {
+    named_spectrum("stdillum-F13");
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("stdillum-F13"), std::string::npos);
+    EXPECT_NE(message.find("stdillum-D65"), std::string::npos);
+  }
+  EXPECT_THROW(named_spectrum("blackbody:hot"), InputError);
+  EXPECT_THROW(named_spectrum("blackbody:-10"), InputError);
+  EXPECT_NO_THROW(named_spectrum("blackbody:2856"));
+}
+
+// Sellmeier against SCHOTT's catalogue indices at the Fraunhofer F, d and C lines.
+TEST(NamedSpectra, Bk7IndexMatchesCatalogue) {
+  const Spectrum bk7 = named_spectrum("glass-BK7");
+  EXPECT_NEAR(bk7(486.1327f), 1.52238, 2e-5);
+  EXPECT_NEAR(bk7(587.5618f), 1.51680, 2e-5);
+  EXPECT_NEAR(bk7(656.2725f), 1.51432, 2e-5);
+  const Spectrum sf11 = named_spectrum("glass-SF11");
+  EXPECT_NEAR(sf11(587.5618f), 1.78472, 2e-5);
+  const Spectrum silica = named_spectrum("glass-fused-silica");
+  EXPECT_NEAR(silica(587.5618f), 1.45846, 2e-5);
+}
+
+TEST(NamedSpectra, MetalsHavePlausibleComplexIndices) {
+  // Johnson & Christy 1972: gold is strongly absorbing and low-index in the red.
+  EXPECT_NEAR(named_spectrum("metal-Au-eta")(600.0f), 0.25f, 0.05f);
+  EXPECT_NEAR(named_spectrum("metal-Au-k")(600.0f), 3.0f, 0.2f);
+  EXPECT_LT(named_spectrum("metal-Ag-eta")(550.0f), 0.2f);
+  EXPECT_GT(named_spectrum("metal-Al-k")(550.0f), 5.0f);
+  // Tables clamp outside their data rather than dropping to zero.
+  EXPECT_GT(named_spectrum("metal-Cu-k")(2500.0f), 0.0f);
+}
+
+TEST(NamedSpectra, LampsLookLikeTheirKind) {
+  // Low-pressure sodium is a line spectrum dominated by the D doublet.
+  const Spectrum lps = named_spectrum("lamp-sodium-lp");
+  double d_lines = 0.0, all = 0.0;
+  for (const SpectralLine& l : lps.lines()) {
+    all += l.power * cie_cmf(l.lambda_nm).y;
+    if (std::abs(l.lambda_nm - 589.3f) < 1.0f) d_lines += l.power * cie_cmf(l.lambda_nm).y;
+  }
+  EXPECT_GT(d_lines / all, 0.95);
+  // High-pressure sodium (CIE HP1) is continuous, self-reversed at 589 nm, and warm.
+  const Spectrum hps = named_spectrum("lamp-sodium-hp");
+  EXPECT_TRUE(hps.lines().empty());
+  EXPECT_LT(hps(590.0f), hps(595.0f));
+  const Chromaticity xy = chromaticity(spectrum_to_xyz(hps));
+  EXPECT_GT(xy.x, 0.5);
+  // A phosphor white LED has a blue pump peak near 450 nm and a broad phosphor hump.
+  const Spectrum led = named_spectrum("lamp-led-B1");
+  EXPECT_GT(led(450.0f), led(480.0f));
+  EXPECT_GT(led(560.0f), led(480.0f));
+}
+
+}  // namespace
+}  // namespace prism
