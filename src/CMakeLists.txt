@@ -12,6 +12,7 @@ add_library(prism_core STATIC
   spectrum/named_spectra.cpp
   spectrum/spectrum_io.cpp
   spectrum/wavelength_sampling.cpp
+  geometry/transform.cpp
   film/image.cpp
   film/image_io.cpp
 )

@@ -48,10 +48,12 @@ Image render_chart(std::vector<std::string>& legend) {
   const int light_rows = int(lights.size() + std::size_t(per_row) - 1) / per_row;
   Image image(kWidth, kLocusHeight + (light_rows + int(viewing.size())) * kSwatch);
 
-  // Spectral locus, 380–700 nm left to right.
+  // Spectral locus, 380–700 nm left to right, fading where the eye is insensitive.
   for (int x = 0; x < kWidth; ++x) {
     const float lambda = 380.0f + 320.0f * (float(x) + 0.5f) / float(kWidth);
-    fill(image, x, 0, 1, kLocusHeight, displayable(srgb.rgb_from_xyz(cie_cmf(lambda)), 1.0f));
+    const Xyz cmf = cie_cmf(lambda);
+    const float peak = std::min(1.0f, (cmf.x + cmf.y + cmf.z) / 0.5f);
+    fill(image, x, 0, 1, kLocusHeight, displayable(srgb.rgb_from_xyz(cmf), peak));
   }
   legend.push_back("row 0: spectral locus, 380-700 nm (desaturated into the sRGB gamut)");
 

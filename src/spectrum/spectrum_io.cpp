@@ -86,6 +86,7 @@ CgatsSpectra read_cgats(const std::filesystem::path& path) {
   std::vector<std::string> fields;
   int format_line = 0, data_begin_line = 0;
   std::vector<const Line*> data_lines;
+  std::map<std::string, int> keyword_lines;
   enum class State { header, format, data, done } state = State::header;
 
   for (std::size_t li = 1; li < lines.size(); ++li) {
@@ -106,6 +107,7 @@ CgatsSpectra read_cgats(const std::filesystem::path& path) {
           throw InputError(FileLocation{file, line.number}, fmt::format("{} without its BEGIN", first));
         } else {
           out.keywords[first] = line.tokens.size() > 1 ? line.tokens[1] : "";
+          keyword_lines[first] = line.number;
         }
         break;
       case State::format:
@@ -132,6 +134,7 @@ CgatsSpectra read_cgats(const std::filesystem::path& path) {
         if (first == "BEGIN_DATA" || first == "BEGIN_DATA_FORMAT")
           throw InputError(FileLocation{file, line.number}, "only one data block per file is supported");
         out.keywords[first] = line.tokens.size() > 1 ? line.tokens[1] : "";
+        keyword_lines[first] = line.number;
         break;
     }
   }
@@ -153,13 +156,15 @@ CgatsSpectra read_cgats(const std::filesystem::path& path) {
     const auto it = out.keywords.find(key);
     if (it == out.keywords.end()) return std::nullopt;
     if (auto v = parse_number(it->second)) return v;
-    throw InputError(fmt::format("{}: keyword {}: expected a number, got \"{}\"", file, key, it->second));
+    throw InputError(FileLocation{file, keyword_lines[key]},
+                     fmt::format("keyword {}: expected a number, got \"{}\"", key, it->second));
   };
   const auto bands = keyword_number("SPECTRAL_BANDS");
   const auto start = keyword_number("SPECTRAL_START_NM");
   const auto end = keyword_number("SPECTRAL_END_NM");
   if (bands && (*bands < 2.0f || *bands != std::floor(*bands)))
-    throw InputError(fmt::format("{}: SPECTRAL_BANDS must be an integer ≥ 2, got {}", file, *bands));
+    throw InputError(FileLocation{file, keyword_lines["SPECTRAL_BANDS"]},
+                     fmt::format("SPECTRAL_BANDS must be an integer ≥ 2, got {}", *bands));
   if (spectral_columns.empty()) {
     // No SPEC_ fields: every field is spectral.
     if (!bands) throw InputError(FileLocation{file, format_line}, "no SPEC_<nm> fields and no SPECTRAL_BANDS keyword");
@@ -176,11 +181,13 @@ CgatsSpectra read_cgats(const std::filesystem::path& path) {
   // bands evenly spaced between them; SPEC_ names only mark the columns (colord writes some as
   // SPEC_300000 for 300 nm).
   if (start || end) {
+    const int line = keyword_lines[start ? "SPECTRAL_START_NM" : "SPECTRAL_END_NM"];
     if (!start || !end)
-      throw InputError(fmt::format("{}: expected both SPECTRAL_START_NM and SPECTRAL_END_NM", file));
+      throw InputError(FileLocation{file, line}, "expected both SPECTRAL_START_NM and SPECTRAL_END_NM");
     if (!(*end > *start))
-      throw InputError(fmt::format("{}: wavelengths must increase: SPECTRAL_END_NM {} is not above SPECTRAL_START_NM {}",
-                                   file, *end, *start));
+      throw InputError(FileLocation{file, keyword_lines["SPECTRAL_END_NM"]},
+                       fmt::format("wavelengths must increase: SPECTRAL_END_NM {} is not above SPECTRAL_START_NM {}",
+                                   *end, *start));
     const std::size_t n = spectral_columns.size();
     out.lambda_nm.resize(n);
     for (std::size_t i = 0; i < n; ++i)
@@ -207,7 +214,7 @@ CgatsSpectra read_cgats(const std::filesystem::path& path) {
     out.sets.push_back(std::move(set));
   }
   if (out.sets.empty()) throw InputError(FileLocation{file, data_begin_line}, "the data block holds no data set");
-  if (const auto sets = keyword_number("NUMBER_OF_SETS"); sets && std::size_t(*sets) != out.sets.size())
+  if (const auto sets = keyword_number("NUMBER_OF_SETS"); sets && *sets != float(out.sets.size()))
     throw InputError(FileLocation{file, data_begin_line},
                      fmt::format("NUMBER_OF_SETS is {} but the data block holds {}", *sets, out.sets.size()));
   return out;

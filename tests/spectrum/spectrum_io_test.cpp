@@ -100,7 +100,7 @@ TEST(Cgats, NonMonotonicWavelengths) {
   TemporaryFile file("bad.sp", replace(unranged, "SPEC_410 SPEC_420", "SPEC_420 SPEC_410"));
   expect_error_at(file.path(), 6, "increase");
   TemporaryFile reversed("bad.sp", replace(kGoodSp, "SPECTRAL_END_NM 420.0", "SPECTRAL_END_NM 380.0"));
-  expect_error_at(reversed.path(), 0, "must increase");
+  expect_error_at(reversed.path(), 4, "must increase");
 }
 
 TEST(Cgats, RangeKeywordsAreAuthoritative) {
@@ -108,6 +108,13 @@ TEST(Cgats, RangeKeywordsAreAuthoritative) {
   TemporaryFile file("scaled.sp", replace(kGoodSp, "SPEC_400 SPEC_410 SPEC_420", "SPEC_400000 SPEC_410000 SPEC_420000"));
   const CgatsSpectra c = read_cgats(file.path());
   EXPECT_FLOAT_EQ(c.lambda_nm[2], 420.0f);
+}
+
+TEST(Cgats, BadKeywordValue) {
+  TemporaryFile file("bad.sp", replace(kGoodSp, "SPECTRAL_BANDS 3", "SPECTRAL_BANDS three"));
+  expect_error_at(file.path(), 5, "\"three\"");
+  TemporaryFile sets("bad.sp", replace(kGoodSp, "NUMBER_OF_SETS 1", "NUMBER_OF_SETS 2"));
+  expect_error_at(sets.path(), 11, "NUMBER_OF_SETS is 2");
 }
 
 TEST(Cgats, UnterminatedString) {

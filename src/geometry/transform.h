@@ -1,0 +1,49 @@
+#pragma once
+// 4×4 affine/projective transforms, as pbrt-v4's scene format composes them (row-major,
+// applied to column vectors; the file format's matrices are transposed on input).
+#include <array>
+#include <optional>
+
+#include "geometry/vector.h"
+
+namespace prism {
+
+struct Matrix4 {
+  std::array<std::array<double, 4>, 4> m{{{1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}};
+  friend Matrix4 operator*(const Matrix4& a, const Matrix4& b);
+  Matrix4 transposed() const;
+  std::optional<Matrix4> inverse() const;  // nullopt when singular
+  bool is_identity() const;
+};
+
+class Transform {
+ public:
+  Transform() = default;
+  // Throws InputError when m is singular.
+  explicit Transform(const Matrix4& m);
+  Transform(const Matrix4& m, const Matrix4& inverse) : m_(m), inverse_(inverse) {}
+
+  static Transform translate(const Vector3& d);
+  static Transform scale(float x, float y, float z);
+  static Transform rotate(float degrees, const Vector3& axis);
+  // Camera-to-world inverse as pbrt's LookAt: world → camera, camera looks down +z.
+  static Transform look_at(const Point3& eye, const Point3& look, const Vector3& up);
+  static Transform perspective(float fov_degrees, float near, float far);
+
+  friend Transform operator*(const Transform& a, const Transform& b) {
+    return Transform(a.m_ * b.m_, b.inverse_ * a.inverse_);
+  }
+  Transform inverse() const { return Transform(inverse_, m_); }
+  const Matrix4& matrix() const { return m_; }
+  const Matrix4& inverse_matrix() const { return inverse_; }
+  bool swaps_handedness() const;
+
+  Point3 operator()(const Point3& p) const;
+  Vector3 operator()(const Vector3& v) const;
+  Normal3 operator()(const Normal3& n) const;  // by the inverse transpose
+
+ private:
+  Matrix4 m_, inverse_;
+};
+
+}  // namespace prism
