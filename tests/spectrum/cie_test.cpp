@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "spectrum/color_space.h"
@@ -20,19 +21,6 @@ using testing::kColordDir;
 #define REQUIRE_COLORD()                                                             \
   if (!std::filesystem::exists(kColordDir)) GTEST_SKIP() << "colord-data is not installed"
 
-// Max |a − b| over the reference's wavelengths after normalising each to its maximum there.
-double max_normalised_difference(const CgatsSpectra& reference, std::size_t set, const Spectrum& ours) {
-  double ref_max = 0.0, our_max = 0.0;
-  for (std::size_t i = 0; i < reference.lambda_nm.size(); ++i) {
-    ref_max = std::max(ref_max, double(reference.sets[set][i]));
-    our_max = std::max(our_max, double(ours(reference.lambda_nm[i])));
-  }
-  double diff = 0.0;
-  for (std::size_t i = 0; i < reference.lambda_nm.size(); ++i)
-    diff = std::max(diff, std::abs(reference.sets[set][i] / ref_max - ours(reference.lambda_nm[i]) / our_max));
-  return diff;
-}
-
 TEST(Cie, ColourMatchingFunctionsMatchColord) {
   REQUIRE_COLORD();
   const CgatsSpectra cmf = read_cgats(kColordDir / "cmf/CIE1931-2deg-XYZ.cmf");
@@ -47,16 +35,61 @@ TEST(Cie, ColourMatchingFunctionsMatchColord) {
   EXPECT_LT(worst, 1e-4);
 }
 
+// colord's F tables carry six transcription errors (shared with pbrt-v4's copy), where CIE
+// 015:2018's own CSV (CIE_illum_FLs.csv), the CIE 15:2004 PDF and ArgyllCMS agree with prism.
+// The comparison skips exactly these points, and checks that they still differ as listed.
+struct ColordErratum {
+  const char* illuminant;
+  float lambda_nm;
+  float cie_value, colord_value;  // on the CIE scale
+};
+constexpr ColordErratum kColordErrata[] = {
+    {"stdillum-F5", 690, 1.48f, 1.43f},  {"stdillum-F6", 625, 8.95f, 8.96f},  {"stdillum-F9", 530, 10.78f, 10.76f},
+    {"stdillum-F10", 385, 0.80f, 0.63f}, {"stdillum-F10", 605, 8.31f, 8.81f}, {"stdillum-F12", 390, 0.40f, 0.45f}};
+
 TEST(Cie, StandardIlluminantsMatchColord) {
   REQUIRE_COLORD();
-  std::vector<std::pair<std::string, std::string>> pairs = {
-      {"stdillum-A", "CIE-A.sp"}, {"stdillum-D65", "CIE-D65.sp"}, {"stdillum-D50", "CIE-D50.sp"}};
+  std::vector<std::pair<std::string, std::string>> pairs = {{"stdillum-A", "CIE-A.sp"}, {"stdillum-D65", "CIE-D65.sp"}};
   for (int i = 1; i <= 12; ++i) pairs.push_back({"stdillum-F" + std::to_string(i), "CIE-F" + std::to_string(i) + ".sp"});
+  double worst = 0.0;
+  int compared = 0;
   for (const auto& [name, file] : pairs) {
     const CgatsSpectra reference = read_cgats(kColordDir / "illuminant" / file);
-    const double diff = max_normalised_difference(reference, 0, named_spectrum(name));
-    EXPECT_LT(diff, 1e-4) << name << " vs " << file;
+    const Spectrum ours = named_spectrum(name);
+    // Normalise both to their maximum over the reference's wavelengths.
+    double ref_max = 0.0, our_max = 0.0;
+    for (std::size_t i = 0; i < reference.lambda_nm.size(); ++i) {
+      ref_max = std::max(ref_max, double(reference.sets[0][i]));
+      our_max = std::max(our_max, double(ours(reference.lambda_nm[i])));
+    }
+    for (std::size_t i = 0; i < reference.lambda_nm.size(); ++i) {
+      const float lambda = reference.lambda_nm[i];
+      const double ref = reference.sets[0][i] / ref_max, our = ours(lambda) / our_max;
+      const auto erratum = std::find_if(std::begin(kColordErrata), std::end(kColordErrata), [&](const ColordErratum& e) {
+        return name == e.illuminant && e.lambda_nm == lambda;
+      });
+      if (erratum != std::end(kColordErrata)) {
+        EXPECT_FLOAT_EQ(ours(lambda), erratum->cie_value) << name << " at " << lambda;
+        EXPECT_NEAR(reference.sets[0][i] * 100.0f, erratum->colord_value, 1e-3) << file << " at " << lambda;
+        continue;
+      }
+      ++compared;
+      worst = std::max(worst, std::abs(ref - our));
+      EXPECT_LT(std::abs(ref - our), 1e-4) << name << " vs " << file << " at " << lambda << " nm";
+    }
   }
+  RecordProperty("max_abs_difference", std::to_string(worst));
+  RecordProperty("points_compared", std::to_string(compared));
+}
+
+TEST(Cie, D50MatchesColordToItsThreeDecimals) {
+  REQUIRE_COLORD();
+  // colord's D50 is CIE 15:2004's table to 3 decimals (values /100); prism's is ISO/CIE
+  // 11664-2:2022's full-precision table, which agrees with the older one within 0.001.
+  const CgatsSpectra reference = read_cgats(kColordDir / "illuminant/CIE-D50.sp");
+  const Spectrum ours = named_spectrum("stdillum-D50");
+  for (std::size_t i = 0; i < reference.lambda_nm.size(); ++i)
+    EXPECT_NEAR(reference.sets[0][i], ours(reference.lambda_nm[i]) / 100.0f, 1.0e-3) << reference.lambda_nm[i];
 }
 
 TEST(Cie, PublishedChromaticities) {
