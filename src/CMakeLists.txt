@@ -13,12 +13,13 @@ add_library(prism_core STATIC
   spectrum/spectrum_io.cpp
   spectrum/wavelength_sampling.cpp
   geometry/transform.cpp
+  geometry/embree_scene.cpp
   film/image.cpp
   film/image_io.cpp
 )
 target_include_directories(prism_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(prism_core
-  PUBLIC prism_options fmt::fmt
+  PUBLIC prism_options fmt::fmt embree TBB::tbb
   PRIVATE OpenEXR::OpenEXR PNG::PNG)
 
 add_executable(prism

@@ -1,0 +1,81 @@
+#pragma once
+// The render scene's ray queries, all through Embree 3: triangle meshes (Embree reads prism's
+// vertex and index buffers in place, no copies) and exact spheres (user geometry intersected in
+// double precision). Built once, then immutable and safe to query from many threads.
+//
+// Self-intersection policy: a hit carries a conservative bound on its position's floating-point
+// error; spawn_ray() offsets the origin along the geometric normal by that bound, to the side the
+// new ray leaves on (pbrt-v4's approach, Sec. 6.8.6 of its book), and rays start at t = 0.
+#include <embree3/rtcore.h>
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "geometry/vector.h"
+
+namespace prism {
+
+// A triangle mesh in render (world) space.
+struct TriangleMesh {
+  std::vector<Point3> positions;
+  std::vector<Normal3> normals;        // per vertex, optional (empty: flat shading)
+  std::vector<std::uint32_t> indices;  // three per triangle
+  std::size_t triangle_count() const { return indices.size() / 3; }
+};
+
+struct Sphere {
+  Point3 centre;
+  float radius = 1.0f;
+};
+
+struct SurfaceHit {
+  float t = 0.0f;
+  Point3 p;
+  Vector3 p_error;      // |error| bound per component of p
+  Normal3 ng;           // geometric normal, unit; faces the side the mesh's winding (or the sphere's outside) says
+  Normal3 ns;           // shading normal, unit, same hemisphere as ng
+  unsigned geometry = 0;
+  unsigned primitive = 0;
+};
+
+class EmbreeScene {
+ public:
+  EmbreeScene();
+  ~EmbreeScene();
+  EmbreeScene(const EmbreeScene&) = delete;
+  EmbreeScene& operator=(const EmbreeScene&) = delete;
+
+  // Each returns the geometry id that hits report. The scene keeps the data alive.
+  unsigned add_triangle_mesh(std::shared_ptr<const TriangleMesh> mesh);
+  unsigned add_sphere(const Sphere& sphere);
+  // Builds the acceleration structure; call once, after adding everything.
+  void commit();
+
+  std::optional<SurfaceHit> intersect(const Ray& ray, float t_max = INFINITY) const;
+  bool occluded(const Ray& ray, float t_max) const;
+  Bounds3 bounds() const { return bounds_; }
+
+  const TriangleMesh* mesh(unsigned geometry) const;
+  const Sphere* sphere(unsigned geometry) const;
+
+ private:
+  struct Geometry {
+    std::shared_ptr<const TriangleMesh> mesh;
+    std::unique_ptr<Sphere> sphere;
+    std::vector<float> padded_positions;  // Embree reads 16 bytes at the last vertex
+  };
+  RTCDevice device_ = nullptr;
+  RTCScene scene_ = nullptr;
+  std::vector<Geometry> geometries_;
+  Bounds3 bounds_;
+};
+
+// A ray leaving the hit in direction w, its origin offset past the hit's error bound.
+Ray spawn_ray(const SurfaceHit& hit, const Vector3& w);
+// A ray from the hit towards `target` (a point on another surface or a light); the returned
+// t_max stops just short of the target.
+Ray spawn_ray_to(const SurfaceHit& hit, const Point3& target, float* t_max);
+
+}  // namespace prism

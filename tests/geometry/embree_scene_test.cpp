@@ -1,0 +1,100 @@
+#include "geometry/embree_scene.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "geometry/transform.h"
+
+namespace prism {
+namespace {
+
+std::shared_ptr<TriangleMesh> quad(const Point3& centre, float half) {
+  auto m = std::make_shared<TriangleMesh>();
+  m->positions = {centre + Vector3(-half, 0, -half), centre + Vector3(half, 0, -half), centre + Vector3(half, 0, half),
+                  centre + Vector3(-half, 0, half)};
+  m->indices = {0, 2, 1, 0, 3, 2};  // normal +y
+  return m;
+}
+
+TEST(EmbreeScene, HitsTrianglesAndSpheres) {
+  EmbreeScene scene;
+  const unsigned floor = scene.add_triangle_mesh(quad({0, 0, 0}, 1));
+  const unsigned ball = scene.add_sphere({{0, 2, 0}, 0.5f});
+  scene.commit();
+  auto down = scene.intersect({{0.2f, 5, 0.1f}, {0, -1, 0}});
+  ASSERT_TRUE(down);
+  EXPECT_EQ(down->geometry, ball);
+  EXPECT_NEAR(down->t, 3.0f - std::sqrt(0.2f), 1e-5f);
+  EXPECT_NEAR(down->ng.y, std::sqrt(1.0f - 0.05f / 0.25f), 1e-4f);
+  auto up = scene.intersect({{0.9f, 5, 0.9f}, {0, -1, 0}});
+  ASSERT_TRUE(up);
+  EXPECT_EQ(up->geometry, floor);
+  EXPECT_NEAR(up->ng.y, 1.0f, 1e-6f);
+  EXPECT_FALSE(scene.intersect({{3, 5, 0}, {0, -1, 0}}));
+  EXPECT_TRUE(scene.occluded({{0, 5, 0}, {0, -1, 0}}, 10.0f));
+  EXPECT_FALSE(scene.occluded({{0, 5, 0}, {0, -1, 0}}, 2.0f));
+}
+
+// Rays spawned off surfaces — grazing, and far from the origin — never hit the surface they
+// leave (a plane cannot be hit again; a sphere only from the inside, at its far side).
+TEST(EmbreeScene, SpawnedRaysDoNotSelfIntersect) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  for (const Point3 centre : {Point3(0, 0, 0), Point3(1e4f, -3e4f, 2e4f), Point3(-2e5f, 1e5f, 3e5f)}) {
+    EmbreeScene scene;
+    const float size = std::max(1.0f, std::abs(centre.x) * 1e-3f);
+    scene.add_triangle_mesh(quad(centre, size));
+    const unsigned ball = scene.add_sphere({centre + Vector3(0, 3 * size, 0), size});
+    scene.commit();
+    int self_hits = 0, trials = 0;
+    for (int i = 0; i < 20000; ++i) {
+      // Hit the plane or the sphere from above at a random point.
+      const Point3 from = centre + Vector3(u(rng) * size, 6 * size, u(rng) * size);
+      const Point3 aim = centre + Vector3(u(rng) * size * 0.9f, (i % 2) * 3.0f * size, u(rng) * size * 0.9f);
+      const auto hit = scene.intersect({from, normalize(aim - from)});
+      if (!hit) continue;
+      // Leave at a grazing angle (within ~0.05° of the tangent plane), on the outside.
+      Vector3 s, t;
+      coordinate_system(to_vector(hit->ng), s, t);
+      const float phi = 3.14159f * u(rng);
+      const Vector3 w = normalize(std::cos(phi) * s + std::sin(phi) * t + 1e-3f * to_vector(hit->ng));
+      const auto again = scene.intersect(spawn_ray(*hit, w));
+      ++trials;
+      if (again && again->geometry == hit->geometry) ++self_hits;
+      // And into the sphere: the next hit must be the far side, not the entry point.
+      if (hit->geometry == ball) {
+        const auto inside = scene.intersect(spawn_ray(*hit, -to_vector(hit->ng)));
+        ASSERT_TRUE(inside);
+        EXPECT_GT(inside->t, 1.9f * size);
+      }
+    }
+    EXPECT_GT(trials, 10000);
+    EXPECT_EQ(self_hits, 0) << "centre " << centre.x;
+  }
+}
+
+TEST(Transform, ComposesAndInverts) {
+  const Transform t = Transform::translate({1, 2, 3}) * Transform::rotate(90, {0, 0, 1}) * Transform::scale(2, 2, 2);
+  const Point3 p = t(Point3(1, 0, 0));
+  EXPECT_NEAR(p.x, 1.0f, 1e-6f);
+  EXPECT_NEAR(p.y, 4.0f, 1e-6f);
+  EXPECT_NEAR(p.z, 3.0f, 1e-6f);
+  const Point3 back = t.inverse()(p);
+  EXPECT_NEAR(back.x, 1.0f, 1e-6f);
+  EXPECT_NEAR(back.y, 0.0f, 1e-6f);
+  EXPECT_FALSE(t.swaps_handedness());
+  EXPECT_TRUE(Transform::scale(-1, 1, 1).swaps_handedness());
+  // Normals stay perpendicular to surfaces under non-uniform scale.
+  const Transform squash = Transform::scale(1, 4, 1);
+  const Vector3 tangent = squash(Vector3(1, 1, 0));
+  const Normal3 n = squash(Normal3(1, -1, 0));
+  EXPECT_NEAR(dot(n, tangent), 0.0f, 1e-6f);
+  // LookAt maps the eye to the origin and the look direction to +z.
+  const Transform camera = Transform::look_at({0, 0, -5}, {0, 0, 0}, {0, 1, 0});
+  EXPECT_NEAR(camera(Point3(0, 0, 0)).z, 5.0f, 1e-6f);
+  EXPECT_THROW(Transform(Matrix4{{{{0, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}}}), std::exception);
+}
+
+}  // namespace
+}  // namespace prism
