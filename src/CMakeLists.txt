@@ -13,6 +13,8 @@ add_library(prism_core STATIC
   spectrum/spectrum_io.cpp
   spectrum/wavelength_sampling.cpp
   geometry/transform.cpp
+  material/fresnel.cpp
+  material/material.cpp
   geometry/embree_scene.cpp
   film/image.cpp
   film/image_io.cpp

@@ -21,6 +21,8 @@ prism_test(spectrum_test unit
 prism_test(wavelength_sampling_test stat spectrum/wavelength_sampling_test.cpp)
 prism_test(image_io_test unit film/image_io_test.cpp)
 target_link_libraries(image_io_test PRIVATE OpenEXR::OpenEXR)
+prism_test(material_test unit material/fresnel_test.cpp material/material_test.cpp)
+prism_test(material_sampling_test stat material/material_sampling_test.cpp)
 prism_test(cli_test unit cli/cli_test.cpp)
 add_dependencies(cli_test prism)
 prism_test(geometry_test unit geometry/embree_scene_test.cpp)
