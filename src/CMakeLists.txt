@@ -16,6 +16,10 @@ add_library(prism_core STATIC
   material/fresnel.cpp
   material/material.cpp
   geometry/embree_scene.cpp
+  scene/tokenizer.cpp
+  scene/parameters.cpp
+  scene/parser.cpp
+  scene/ply.cpp
   film/image.cpp
   film/image_io.cpp
 )

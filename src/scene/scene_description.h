@@ -1,0 +1,90 @@
+#pragma once
+// What a pbrt-v4 scene file says, before anything is built: entities with their type, their
+// parameters as written and the graphics state they were declared in. The parser fills this in;
+// the scene builder (src/geometry, src/material, src/light, src/integrator) reads each entity's
+// parameters, then calls params.report_unused() so that nothing the file says is silently lost.
+//
+// Render space is world space: every render_from_* transform maps into the coordinate system
+// that is current at WorldBegin (pbrt-v4 renders in camera-world space by default; prism does not
+// move the origin to the camera).
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "geometry/transform.h"
+#include "scene/parameters.h"
+#include "util/error.h"
+
+namespace prism {
+
+struct EntityBase {
+  std::string type;  // "sphere", "diffuse", "perspective", …
+  ParameterList params;
+  FileLocation where;  // the directive's location
+};
+
+struct CameraEntity : EntityBase {
+  Transform camera_from_world;  // the CTM at the Camera directive
+};
+
+struct ShapeEntity : EntityBase {
+  Transform render_from_object;
+  // ReverseOrientation's state at the shape. The builder should also flip when
+  // render_from_object.swaps_handedness(), as pbrt-v4 does.
+  bool reverse_orientation = false;
+  int material = -1;    // index into SceneDescription::materials
+  int area_light = -1;  // index into SceneDescription::area_lights, -1 when not emissive
+  std::string inside_medium, outside_medium;  // MediumInterface names, empty when none
+};
+
+struct LightEntity : EntityBase {
+  Transform render_from_light;
+};
+
+struct MaterialEntity : EntityBase {
+  std::string name;  // empty unless made with MakeNamedMaterial
+};
+
+struct AreaLightEntity : EntityBase {};
+
+// Stored so that nothing is dropped; prism does not build textures yet.
+struct TextureEntity : EntityBase {
+  std::string name;        // Texture "name" …
+  std::string value_type;  // "float" or "spectrum"
+  Transform render_from_texture;
+};
+
+// ObjectBegin "name" … ObjectEnd. Each shape's render_from_object is the CTM at the shape, as in
+// pbrt-v4; an instance places it with render_from_instance * shape.render_from_object.
+struct InstanceDefinition {
+  std::string name;
+  std::vector<ShapeEntity> shapes;
+  FileLocation where;
+};
+
+struct InstanceUse {
+  std::string name;
+  Transform render_from_instance;  // the CTM at ObjectInstance
+  FileLocation where;
+};
+
+struct SceneDescription {
+  std::optional<CameraEntity> camera;
+  EntityBase film{"rgb", {}, {}};
+  EntityBase sampler{"zsobol", {}, {}};
+  EntityBase integrator{"volpath", {}, {}};
+  std::vector<ShapeEntity> shapes;
+  std::vector<LightEntity> lights;
+  // materials[0] is the default, a "diffuse" material with "float reflectance" 0.5, used by
+  // shapes declared before any Material or NamedMaterial.
+  std::vector<MaterialEntity> materials;
+  std::vector<AreaLightEntity> area_lights;
+  std::vector<TextureEntity> textures;
+  std::vector<InstanceDefinition> instances;
+  std::vector<InstanceUse> instance_uses;  // every name refers to an entry of `instances`
+  std::vector<std::string> warnings;       // "file:line: message"
+  std::filesystem::path base_folder;       // folder of the main scene file
+};
+
+}  // namespace prism

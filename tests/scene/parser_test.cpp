@@ -1,0 +1,380 @@
+#include "scene/parser.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <gtest/gtest.h>
+
+namespace prism {
+namespace {
+
+const std::filesystem::path kData = PRISM_TEST_DATA_DIR "/../scene/data";
+
+SceneDescription parse(const std::string& text) { return parse_scene_string(text, "/scenes/s.pbrt"); }
+
+std::string error_of(const std::string& text) {
+  try {
+    parse(text);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+void expect_point(const Point3& p, const Point3& expected, float eps = 1e-5f) {
+  EXPECT_NEAR(p.x, expected.x, eps);
+  EXPECT_NEAR(p.y, expected.y, eps);
+  EXPECT_NEAR(p.z, expected.z, eps);
+}
+
+void expect_matrix(const Matrix4& a, const Matrix4& b) {
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) EXPECT_NEAR(a.m[i][j], b.m[i][j], 1e-6) << i << "," << j;
+}
+
+bool has_warning(const SceneDescription& s, const std::string& text) {
+  for (const auto& w : s.warnings)
+    if (w.find(text) != std::string::npos) return true;
+  return false;
+}
+
+TEST(Parser, DefaultsWithoutDirectives) {
+  const SceneDescription s = parse("");
+  EXPECT_FALSE(s.camera);
+  EXPECT_EQ(s.film.type, "rgb");
+  EXPECT_EQ(s.sampler.type, "zsobol");
+  EXPECT_EQ(s.integrator.type, "volpath");
+  ASSERT_EQ(s.materials.size(), 1u);
+  EXPECT_EQ(s.materials[0].type, "diffuse");
+  EXPECT_FLOAT_EQ(s.materials[0].params.get_float("reflectance", 0.0f), 0.5f);
+  EXPECT_EQ(s.base_folder, std::filesystem::path("/scenes"));
+}
+
+TEST(Parser, OptionsBlockEntities) {
+  const SceneDescription s = parse(R"(
+    Film "gbuffer" "integer xresolution" 64 "string filename" "out.exr"
+    Sampler "independent" "integer pixelsamples" 16
+    Integrator "sppm" "integer maxdepth" 5
+    Camera "orthographic"
+    WorldBegin)");
+  EXPECT_EQ(s.film.type, "gbuffer");
+  EXPECT_EQ(s.film.params.get_int("xresolution", 0), 64);
+  EXPECT_EQ(s.film.where.to_string(), "/scenes/s.pbrt:2:5");
+  EXPECT_EQ(s.sampler.type, "independent");
+  EXPECT_EQ(s.integrator.params.get_int("maxdepth", 0), 5);
+  ASSERT_TRUE(s.camera);
+  EXPECT_EQ(s.camera->type, "orthographic");
+}
+
+TEST(Parser, ShapeGetsTheGraphicsState) {
+  const SceneDescription s = parse(R"(WorldBegin
+    Translate 1 2 3
+    Shape "sphere" "float radius" 2)");
+  ASSERT_EQ(s.shapes.size(), 1u);
+  const ShapeEntity& sh = s.shapes[0];
+  EXPECT_EQ(sh.type, "sphere");
+  EXPECT_EQ(sh.where.to_string(), "/scenes/s.pbrt:3:5");
+  EXPECT_FALSE(sh.reverse_orientation);
+  EXPECT_EQ(sh.material, 0);
+  EXPECT_EQ(sh.area_light, -1);
+  expect_point(sh.render_from_object(Point3(0, 0, 0)), Point3(1, 2, 3));
+  EXPECT_FLOAT_EQ(sh.params.get_float("radius", 1), 2.0f);
+}
+
+TEST(Parser, TransformsCompose) {
+  const SceneDescription s = parse(R"(WorldBegin
+    Translate 0 0 5 Scale 2 2 2 Rotate 90 0 0 1
+    Shape "a")");
+  // x → rotated to y → scaled → translated.
+  expect_point(s.shapes[0].render_from_object(Point3(1, 0, 0)), Point3(0, 2, 5));
+}
+
+TEST(Parser, IdentityResets) {
+  const SceneDescription s = parse("WorldBegin Translate 1 0 0 Identity Shape \"a\"");
+  EXPECT_TRUE(s.shapes[0].render_from_object.matrix().is_identity());
+}
+
+TEST(Parser, TransformAndConcatTransformAreColumnMajor) {
+  // A translation by (1, 2, 3) written as pbrt writes it: the translation in the last four numbers.
+  const SceneDescription s = parse(R"(WorldBegin
+    AttributeBegin Transform [1 0 0 0  0 1 0 0  0 0 1 0  1 2 3 1] Shape "a" AttributeEnd
+    Scale 2 2 2
+    ConcatTransform [1 0 0 0  0 1 0 0  0 0 1 0  1 2 3 1] Shape "b")");
+  Matrix4 expected;
+  expected.m[0][3] = 1, expected.m[1][3] = 2, expected.m[2][3] = 3;
+  expect_matrix(s.shapes[0].render_from_object.matrix(), expected);
+  expect_point(s.shapes[1].render_from_object(Point3(0, 0, 0)), Point3(2, 4, 6));
+}
+
+TEST(Parser, LookAtSetsCameraFromWorld) {
+  const SceneDescription s = parse(R"(LookAt 0 0 -5  0 0 0  0 1 0
+    Camera "perspective" "float fov" 40
+    WorldBegin
+    CoordSysTransform "camera" Shape "at-camera")");
+  ASSERT_TRUE(s.camera);
+  // The eye maps to the camera origin, the look-at point to +z.
+  expect_point(s.camera->camera_from_world(Point3(0, 0, -5)), Point3(0, 0, 0));
+  expect_point(s.camera->camera_from_world(Point3(0, 0, 0)), Point3(0, 0, 5));
+  EXPECT_FLOAT_EQ(s.camera->params.get_float("fov", 90), 40.0f);
+  // "camera" names the camera's coordinate system: its origin is the eye.
+  expect_point(s.shapes[0].render_from_object(Point3(0, 0, 0)), Point3(0, 0, -5));
+}
+
+TEST(Parser, WorldBeginResetsTheCtm) {
+  const SceneDescription s = parse("Translate 5 5 5 WorldBegin Shape \"a\"");
+  EXPECT_TRUE(s.shapes[0].render_from_object.matrix().is_identity());
+}
+
+TEST(Parser, CoordinateSystemNamesTheCtm) {
+  const SceneDescription s = parse(R"(WorldBegin
+    Translate 1 0 0 CoordinateSystem "here" Identity
+    CoordSysTransform "here" Shape "a"
+    CoordSysTransform "nowhere")");
+  expect_point(s.shapes[0].render_from_object(Point3(0, 0, 0)), Point3(1, 0, 0));
+  EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:4: CoordSysTransform: unknown coordinate system 'nowhere'; ignored"));
+}
+
+TEST(Parser, AttributeStackPushesAndPops) {
+  const SceneDescription s = parse(R"(WorldBegin
+    Material "conductor"
+    AttributeBegin
+      Translate 1 0 0 ReverseOrientation Material "dielectric"
+      AreaLightSource "diffuse" "rgb L" [1 1 1]
+      Shape "inner"
+    AttributeEnd
+    Shape "outer"
+    TransformBegin Translate 0 1 0 Material "coateddiffuse" TransformEnd
+    Shape "after-transform-block")");
+  ASSERT_EQ(s.shapes.size(), 3u);
+  const auto& inner = s.shapes[0];
+  const auto& outer = s.shapes[1];
+  expect_point(inner.render_from_object(Point3(0, 0, 0)), Point3(1, 0, 0));
+  EXPECT_TRUE(inner.reverse_orientation);
+  EXPECT_EQ(s.materials[inner.material].type, "dielectric");
+  ASSERT_EQ(inner.area_light, 0);
+  EXPECT_EQ(s.area_lights[0].type, "diffuse");
+  EXPECT_TRUE(outer.render_from_object.matrix().is_identity());
+  EXPECT_FALSE(outer.reverse_orientation);
+  EXPECT_EQ(s.materials[outer.material].type, "conductor");
+  EXPECT_EQ(outer.area_light, -1);
+  // TransformEnd restores the transform only (pbrt-v4): the material chosen inside stays.
+  EXPECT_TRUE(s.shapes[2].render_from_object.matrix().is_identity());
+  EXPECT_EQ(s.materials[s.shapes[2].material].type, "coateddiffuse");
+}
+
+TEST(Parser, ReverseOrientationToggles) {
+  const SceneDescription s = parse("WorldBegin ReverseOrientation Shape \"a\" ReverseOrientation Shape \"b\"");
+  EXPECT_TRUE(s.shapes[0].reverse_orientation);
+  EXPECT_FALSE(s.shapes[1].reverse_orientation);
+}
+
+TEST(Parser, NamedMaterials) {
+  const SceneDescription s = parse(R"(WorldBegin
+    MakeNamedMaterial "gold" "string type" "conductor" "spectrum eta" "metal-Au-eta" "spectrum k" "metal-Au-k"
+    MakeNamedMaterial "white" "string type" "diffuse"
+    Shape "default"
+    NamedMaterial "gold" Shape "gold"
+    NamedMaterial "white" Shape "white")");
+  ASSERT_EQ(s.materials.size(), 3u);
+  EXPECT_EQ(s.materials[1].name, "gold");
+  EXPECT_EQ(s.materials[1].type, "conductor");
+  EXPECT_TRUE(s.materials[1].params.find("type")->used);
+  EXPECT_EQ(s.shapes[0].material, 0);
+  EXPECT_EQ(s.shapes[1].material, 1);
+  EXPECT_EQ(s.shapes[2].material, 2);
+  EXPECT_TRUE(s.materials[1].params.get_spectrum("eta", SpectrumKind::unbounded));
+}
+
+TEST(Parser, NamedMaterialErrors) {
+  EXPECT_EQ(error_of("WorldBegin\n  NamedMaterial \"nope\""), "/scenes/s.pbrt:2:3: NamedMaterial: unknown material 'nope'");
+  EXPECT_EQ(error_of("WorldBegin MakeNamedMaterial \"m\" \"float x\" 1"),
+            "/scenes/s.pbrt:1:12: MakeNamedMaterial 'm': expected a \"string type\" parameter");
+  EXPECT_EQ(error_of("WorldBegin MakeNamedMaterial \"m\" \"string type\" \"diffuse\"\nMakeNamedMaterial \"m\" \"string type\" \"diffuse\""),
+            "/scenes/s.pbrt:2:1: MakeNamedMaterial: material 'm' defined twice (first at /scenes/s.pbrt:1:12)");
+}
+
+TEST(Parser, LightsKeepTheirTransform) {
+  const SceneDescription s = parse(R"(WorldBegin
+    Translate 0 10 0
+    LightSource "point" "blackbody I" 2700 "float power" 100)");
+  ASSERT_EQ(s.lights.size(), 1u);
+  EXPECT_EQ(s.lights[0].type, "point");
+  expect_point(s.lights[0].render_from_light(Point3(0, 0, 0)), Point3(0, 10, 0));
+  EXPECT_TRUE(s.lights[0].params.get_spectrum("I", SpectrumKind::illuminant));
+}
+
+TEST(Parser, ObjectInstances) {
+  const SceneDescription s = parse(R"(WorldBegin
+    ObjectBegin "thing"
+      Translate 1 0 0
+      Shape "sphere"
+      Shape "disk"
+    ObjectEnd
+    Shape "outside"
+    Translate 0 5 0
+    ObjectInstance "thing"
+    ObjectInstance "later"
+    ObjectBegin "later" Shape "x" ObjectEnd)");
+  ASSERT_EQ(s.instances.size(), 2u);
+  EXPECT_EQ(s.instances[0].name, "thing");
+  ASSERT_EQ(s.instances[0].shapes.size(), 2u);
+  expect_point(s.instances[0].shapes[0].render_from_object(Point3(0, 0, 0)), Point3(1, 0, 0));
+  ASSERT_EQ(s.shapes.size(), 1u);
+  EXPECT_TRUE(s.shapes[0].render_from_object.matrix().is_identity());  // ObjectEnd popped the Translate
+  ASSERT_EQ(s.instance_uses.size(), 2u);
+  EXPECT_EQ(s.instance_uses[0].name, "thing");
+  expect_point(s.instance_uses[0].render_from_instance(Point3(0, 0, 0)), Point3(0, 5, 0));
+  EXPECT_EQ(s.instance_uses[0].where.to_string(), "/scenes/s.pbrt:9:5");
+}
+
+TEST(Parser, ObjectErrors) {
+  EXPECT_EQ(error_of("WorldBegin\nObjectInstance \"ghost\""), "/scenes/s.pbrt:2:1: ObjectInstance: unknown object 'ghost'");
+  EXPECT_EQ(error_of("WorldBegin ObjectBegin \"a\" ObjectBegin \"b\""), "/scenes/s.pbrt:1:28: ObjectBegin 'b' inside the definition of 'a'");
+  EXPECT_EQ(error_of("WorldBegin ObjectBegin \"a\""), "/scenes/s.pbrt:1:12: ObjectBegin 'a' without a matching ObjectEnd");
+  EXPECT_EQ(error_of("WorldBegin ObjectEnd"), "/scenes/s.pbrt:1:12: ObjectEnd without a matching ObjectBegin");
+  EXPECT_EQ(error_of("WorldBegin ObjectBegin \"a\" ObjectEnd ObjectBegin \"a\" ObjectEnd"),
+            "/scenes/s.pbrt:1:38: ObjectBegin: object 'a' defined twice (first at /scenes/s.pbrt:1:12)");
+}
+
+TEST(Parser, AreaLightsInInstancesWarn) {
+  const SceneDescription s = parse("WorldBegin AreaLightSource \"diffuse\" ObjectBegin \"a\" Shape \"x\" ObjectEnd");
+  EXPECT_EQ(s.instances[0].shapes[0].area_light, -1);
+  EXPECT_TRUE(has_warning(s, "area lights are not supported in object instances"));
+}
+
+TEST(Parser, MediumInterface) {
+  const SceneDescription s = parse(R"(MakeNamedMedium "fog" "string type" "homogeneous"
+    WorldBegin MediumInterface "fog" "" Shape "a" MediumInterface "water" Shape "b")");
+  EXPECT_EQ(s.shapes[0].inside_medium, "fog");
+  EXPECT_EQ(s.shapes[0].outside_medium, "");
+  EXPECT_EQ(s.shapes[1].inside_medium, "water");
+  EXPECT_EQ(s.shapes[1].outside_medium, "water");
+  EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:1: MakeNamedMedium 'fog' ignored"));
+}
+
+TEST(Parser, IgnoredDirectivesWarn) {
+  const SceneDescription s = parse(R"(PixelFilter "gaussian" "float xradius" 2
+    ColorSpace "aces2065-1"
+    Option "bool disablepixeljitter" true
+    Accelerator "bvh"
+    WorldBegin
+    Attribute "shape" "float radius" 2
+    Texture "checks" "spectrum" "checkerboard" "rgb tex1" [1 0 0]
+    ActiveTransform EndTime Translate 1 0 0 ActiveTransform All
+    TransformTimes 0 1
+    Shape "a"
+    WorldEnd)");
+  EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:1: PixelFilter \"gaussian\" ignored"));
+  EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:2: ColorSpace \"aces2065-1\" ignored"));
+  EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:3: Option 'disablepixeljitter' ignored"));
+  EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:4: Accelerator \"bvh\" ignored"));
+  EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:6: Attribute \"shape\" ignored"));
+  EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:7: Texture 'checks'"));
+  EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:8: ActiveTransform EndTime"));
+  EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:9: TransformTimes ignored"));
+  EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:11: WorldEnd (pbrt-v3) ignored"));
+  ASSERT_EQ(s.textures.size(), 1u);
+  EXPECT_EQ(s.textures[0].name, "checks");
+  EXPECT_EQ(s.textures[0].value_type, "spectrum");
+  EXPECT_EQ(s.textures[0].type, "checkerboard");
+  // End-time transforms are ignored.
+  EXPECT_TRUE(s.shapes[0].render_from_object.matrix().is_identity());
+}
+
+TEST(Parser, SyntaxErrorsCarryExactPositions) {
+  EXPECT_EQ(error_of("WorldBegin\n  Foo \"x\""), "/scenes/s.pbrt:2:3: unknown directive 'Foo'");
+  EXPECT_EQ(error_of("  [ 1 ]"), "/scenes/s.pbrt:1:3: expected a directive, got '['");
+  EXPECT_EQ(error_of("Translate 1 2"), "/scenes/s.pbrt:1:14: expected a number (z), got the end of the file");
+  EXPECT_EQ(error_of("Translate 1 2 x"), "/scenes/s.pbrt:1:15: expected a number (z), got 'x'");
+  EXPECT_EQ(error_of("Translate 1 2 1.2.3"), "/scenes/s.pbrt:1:15: malformed number '1.2.3'");
+  EXPECT_EQ(error_of("Transform 1 0"), "/scenes/s.pbrt:1:11: expected '[' after Transform, got number 1");
+  EXPECT_EQ(error_of("ConcatTransform [1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1 1]"),
+            "/scenes/s.pbrt:1:50: expected ']' after ConcatTransform's 16 numbers, got number 1");
+  EXPECT_EQ(error_of("WorldBegin\nShape sphere"), "/scenes/s.pbrt:2:7: expected a quoted string (shape type), got 'sphere'");
+  EXPECT_EQ(error_of("Shape \"sphere\""), "/scenes/s.pbrt:1:1: Shape is only allowed after WorldBegin");
+  EXPECT_EQ(error_of("WorldBegin Camera \"perspective\""), "/scenes/s.pbrt:1:12: Camera is only allowed before WorldBegin");
+  EXPECT_EQ(error_of("WorldBegin WorldBegin"), "/scenes/s.pbrt:1:12: WorldBegin is only allowed before WorldBegin");
+  EXPECT_EQ(error_of("Scale 1 0 1"), "/scenes/s.pbrt:1:1: Scale 1 0 1: a zero scale is singular");
+  EXPECT_EQ(error_of("Rotate 10 0 0 0"), "/scenes/s.pbrt:1:1: Rotate: the axis must not be zero");
+  EXPECT_EQ(error_of("LookAt 0 0 0 0 0 0 0 1 0"), "/scenes/s.pbrt:1:1: LookAt: the eye and the look-at point coincide");
+  EXPECT_EQ(error_of("Transform [0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0]"), "/scenes/s.pbrt:1:1: singular transformation matrix");
+}
+
+TEST(Parser, UnbalancedBlocksAreErrors) {
+  EXPECT_EQ(error_of("WorldBegin\nAttributeEnd"), "/scenes/s.pbrt:2:1: AttributeEnd without a matching AttributeBegin");
+  EXPECT_EQ(error_of("WorldBegin\nAttributeBegin"), "/scenes/s.pbrt:2:1: AttributeBegin without a matching AttributeEnd");
+  EXPECT_EQ(error_of("WorldBegin\nAttributeBegin\nTransformEnd"),
+            "/scenes/s.pbrt:3:1: TransformEnd closes AttributeBegin at /scenes/s.pbrt:2:1; expected AttributeEnd");
+}
+
+TEST(Parser, IncludeAndImportResolveRelativePaths) {
+  const SceneDescription s = parse_scene_file(kData / "include_main.pbrt");
+  ASSERT_TRUE(s.camera);
+  ASSERT_EQ(s.shapes.size(), 2u);
+  // From geometry.pbrt (Imported): its Translate and Material apply inside it.
+  expect_point(s.shapes[0].render_from_object(Point3(0, 0, 0)), Point3(1, 2, 3));
+  EXPECT_EQ(s.materials[s.shapes[0].material].type, "dielectric");
+  EXPECT_NE(s.shapes[0].where.file.find("include_sub/geometry.pbrt"), std::string::npos);
+  EXPECT_EQ(s.shapes[0].where.line, 3);
+  // After the Import, the graphics state is what the Included files left: nested.pbrt's material.
+  EXPECT_TRUE(s.shapes[1].render_from_object.matrix().is_identity());
+  const MaterialEntity& m = s.materials[s.shapes[1].material];
+  EXPECT_EQ(m.type, "conductor");
+  const auto eta = m.params.get_spectrum("eta", SpectrumKind::unbounded);  // measured.csv, beside nested.pbrt
+  ASSERT_TRUE(eta);
+  EXPECT_NEAR((*eta)(450), 1.375f, 1e-4f);
+  EXPECT_EQ(s.materials[1].name, "red");
+}
+
+TEST(Parser, MissingIncludeNamesThePathAndTheInclude) {
+  try {
+    parse_scene_file(kData / "missing_include.pbrt");
+    FAIL();
+  } catch (const InputError& e) {
+    const std::string folder = (kData / "missing_include.pbrt").parent_path().lexically_normal().string();
+    EXPECT_EQ(std::string(e.what()), (kData / "missing_include.pbrt").string() + ":2:3: Include: cannot open '" +
+                                         (std::filesystem::path(folder) / "no/such/file.pbrt").lexically_normal().string() + "'");
+  }
+  EXPECT_EQ(error_of("Include \"x.pbrt\""), "/scenes/s.pbrt:1:1: Include: cannot open '/scenes/x.pbrt'");
+  EXPECT_THROW(parse_scene_file("/no/such/scene.pbrt"), InputError);
+}
+
+TEST(Parser, IncludeCycleIsAnError) {
+  const auto dir = std::filesystem::temp_directory_path() / "prism_parser_cycle";
+  std::filesystem::create_directories(dir);
+  {
+    std::ofstream(dir / "a.pbrt") << "Include \"a.pbrt\"\n";
+  }
+  try {
+    parse_scene_file(dir / "a.pbrt");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("nested more than"), std::string::npos);
+  }
+}
+
+TEST(Parser, UnusedParametersAreReportedByTheirOwner) {
+  const SceneDescription s = parse("WorldBegin\nShape \"sphere\" \"float radius\" 1 \"float radiu\" 2");
+  s.shapes[0].params.get_float("radius", 1);
+  std::vector<std::string> warnings;
+  s.shapes[0].params.report_unused([&](const FileLocation& w, const std::string& m) { warnings.push_back(w.to_string() + ": " + m); });
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0], "/scenes/s.pbrt:2:33: unused parameter 'radiu'");
+}
+
+TEST(Parser, FuzzRegressionsParseOrFailCleanly) {
+  const auto dir = kData / "fuzz_regressions";
+  int count = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".pbrt") continue;
+    ++count;
+    try {
+      parse_scene_file(entry.path());
+    } catch (const InputError&) {
+    }
+  }
+  SUCCEED() << count << " regression inputs";
+}
+
+}  // namespace
+}  // namespace prism
