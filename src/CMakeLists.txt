@@ -22,6 +22,12 @@ add_library(prism_core STATIC
   scene/ply.cpp
   film/image.cpp
   film/image_io.cpp
+  film/film.cpp
+  camera/camera.cpp
+  light/light.cpp
+  scene/render_scene.cpp
+  scene/scene_builder.cpp
+  integrator/path_integrator.cpp
 )
 target_include_directories(prism_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(prism_core
@@ -32,6 +38,7 @@ add_executable(prism
   cli/main.cpp
   cli/color_command.cpp
   cli/demo_command.cpp
+  cli/render_command.cpp
 )
 target_link_libraries(prism PRIVATE prism_core CLI11::CLI11)
 # The binary lands at build/prism, where scripts/demo and the CLI tests look for it.

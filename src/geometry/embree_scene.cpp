@@ -170,7 +170,12 @@ std::optional<SurfaceHit> EmbreeScene::intersect(const Ray& ray, float t_max) co
     if (!m.normals.empty()) {
       const Normal3 &n0 = m.normals[tri[0]], &n1 = m.normals[tri[1]], &n2 = m.normals[tri[2]];
       const Normal3 ns = b0 * n0 + b1 * n1 + b2 * n2;
-      hit.ns = dot(ns, ns) > 0.0f ? face_forward(normalize(ns), to_vector(hit.ng)) : hit.ng;
+      if (dot(ns, ns) > 0.0f) {
+        hit.ns = normalize(ns);
+        hit.ng = face_forward(hit.ng, to_vector(hit.ns));
+      } else {
+        hit.ns = hit.ng;
+      }
     } else {
       hit.ns = hit.ng;
     }
@@ -181,7 +186,7 @@ std::optional<SurfaceHit> EmbreeScene::intersect(const Ray& ray, float t_max) co
     hit.p = s.centre + s.radius * offset;
     hit.p_error = gamma(5) * Vector3(std::abs(hit.p.x) + std::abs(s.centre.x), std::abs(hit.p.y) + std::abs(s.centre.y),
                                      std::abs(hit.p.z) + std::abs(s.centre.z));
-    hit.ng = hit.ns = Normal3(offset);
+    hit.ng = hit.ns = s.inward_normals ? -Normal3(offset) : Normal3(offset);
   }
   return hit;
 }

@@ -28,13 +28,15 @@ struct TriangleMesh {
 struct Sphere {
   Point3 centre;
   float radius = 1.0f;
+  bool inward_normals = false;  // ReverseOrientation: the geometric normal points inside
 };
 
 struct SurfaceHit {
   float t = 0.0f;
   Point3 p;
   Vector3 p_error;      // |error| bound per component of p
-  Normal3 ng;           // geometric normal, unit; faces the side the mesh's winding (or the sphere's outside) says
+  Normal3 ng;           // geometric normal, unit: by the triangle's winding, or outward on a sphere;
+                        // flipped to the shading normal's side when the mesh has normals (as pbrt-v4)
   Normal3 ns;           // shading normal, unit, same hemisphere as ng
   unsigned geometry = 0;
   unsigned primitive = 0;

@@ -1,0 +1,47 @@
+#pragma once
+// The immutable scene the integrators render: committed Embree geometry, per-geometry material
+// and area light, the lights with their power-proportional sampler, the camera and the film
+// settings. Built from a SceneDescription by build_render_scene() (scene_builder.h).
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "camera/camera.h"
+#include "geometry/embree_scene.h"
+#include "light/light.h"
+#include "material/material.h"
+
+namespace prism {
+
+struct FilmSettings {
+  int width = 1280, height = 720;
+  std::string filename = "pbrt.exr";
+  float iso = 100.0f, exposure_time = 1.0f;
+  // pbrt-v4's imaging ratio for the default sensor: exposure · ISO / 100.
+  float imaging_ratio() const { return exposure_time * iso / 100.0f; }
+};
+
+struct IntegratorSettings {
+  std::string type = "path";
+  int max_depth = 5;
+  int samples_per_pixel = 16;
+  std::string mode = "spectral";  // or "rgb"
+};
+
+struct RenderScene {
+  EmbreeScene geometry;
+  std::vector<Material> materials;
+  std::vector<int> material_of_geometry;    // by Embree geometry id
+  std::vector<int> area_light_of_geometry;  // index into lights, or −1
+  std::vector<Light> lights;
+  std::unique_ptr<LightSampler> light_sampler;
+  std::optional<PerspectiveCamera> camera;
+  FilmSettings film;
+  IntegratorSettings integrator;
+
+  // Commits the geometry and builds the light sampler; call once everything is added.
+  void finalize();
+};
+
+}  // namespace prism
