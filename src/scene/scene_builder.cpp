@@ -15,7 +15,7 @@ using Warn = std::function<void(const std::string&)>;
 
 void report_unused(const EntityBase& e, const Warn& warn) {
   e.params.report_unused([&](const FileLocation& where, const std::string& message) {
-    warn(fmt::format("{}: {} (in {} \"{}\")", where.to_string(), message, "entity", e.type));
+    warn(fmt::format("{}: {} (of \"{}\")", where.to_string(), message, e.type));
   });
 }
 
@@ -104,7 +104,10 @@ void add_shape(RenderScene& scene, const SceneDescription& d, const ShapeEntity&
     if (std::abs(sx - sy) > 1e-4f * sx || std::abs(sx - sz) > 1e-4f * sx)
       throw InputError(shape.where, "sphere: non-uniform scaling is not supported");
     for (const char* p : {"zmin", "zmax", "phimax"})
-      if (shape.params.has(p)) warn(fmt::format("{}: sphere \"{}\" is not supported; a full sphere is rendered", shape.where.to_string(), p));
+      if (shape.params.has(p)) {
+        shape.params.get_float(p, 0.0f);  // read, so that it is reported here rather than as unused
+        warn(fmt::format("{}: sphere \"{}\" is not supported; a full sphere is rendered", shape.where.to_string(), p));
+      }
     geometry = scene.geometry.add_sphere(
         {render_from_object(Point3(0, 0, 0)), radius * sx, shape.reverse_orientation != render_from_object.swaps_handedness()});
   } else if (shape.type == "trianglemesh" || shape.type == "plymesh") {
@@ -148,7 +151,8 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const
 
   // Integrator.
   if (d.integrator.type == "volpath" || d.integrator.type == "path") {
-    if (d.integrator.type == "volpath") warn(fmt::format("{}: integrator \"volpath\" rendered by \"path\" (no media yet)", d.integrator.where.to_string()));
+    // Without an Integrator directive pbrt-v4 uses volpath: the same as path when there are no media.
+    if (d.integrator.type == "volpath" && !d.integrator.where.file.empty()) warn(fmt::format("{}: integrator \"volpath\" rendered by \"path\" (no media yet)", d.integrator.where.to_string()));
     scene->integrator.type = "path";
   } else {
     unsupported(d.integrator, "integrator", "path");
