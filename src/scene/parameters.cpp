@@ -126,6 +126,15 @@ std::string ParameterList::get_string(const std::string& name, const std::string
   return p->strings[0];
 }
 
+std::filesystem::path ParameterList::get_filename(const std::string& name, const std::filesystem::path& fallback) const {
+  const Parameter* p = lookup(name, {ParameterType::string});
+  if (!p) return fallback;
+  expect_count(*p, 1);
+  std::filesystem::path path(p->strings[0]);
+  if (path.is_relative()) path = std::filesystem::path(p->where.file).parent_path() / path;
+  return path.lexically_normal();
+}
+
 std::string ParameterList::get_texture(const std::string& name) const {
   const Parameter* p = lookup(name, {ParameterType::texture});
   if (!p) return {};

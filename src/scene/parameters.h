@@ -6,6 +6,7 @@
 // Lookups are const (the builder reads entities through const references) and mark use through
 // a mutable flag, as pbrt-v4's ParameterDictionary does.
 #include <array>
+#include <filesystem>
 #include <functional>
 #include <optional>
 #include <string>
@@ -71,6 +72,9 @@ class ParameterList {
   Point3 get_point3(const std::string& name, const Point3& fallback) const;
   Vector3 get_vector3(const std::string& name, const Vector3& fallback) const;
   Normal3 get_normal3(const std::string& name, const Normal3& fallback) const;
+  // A "string" parameter naming a file, resolved against the folder of the scene file that holds
+  // the parameter (so an Included file's "mesh.ply" is found beside it); `fallback` when absent.
+  std::filesystem::path get_filename(const std::string& name, const std::filesystem::path& fallback = {}) const;
   // The name of the texture a "texture" parameter refers to; empty when absent.
   std::string get_texture(const std::string& name) const;
 

@@ -121,8 +121,12 @@ class Parser {
     if (!s.empty() && s.front() == '+') s.remove_prefix(1);
     double v = 0.0;
     const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (ec == std::errc::result_out_of_range && end == s.data() + s.size())
+      throw InputError(tok.location(t), fmt::format("number {} is out of range (beyond single precision)", t.text));
     if (ec != std::errc() || end != s.data() + s.size() || !std::isfinite(v))
       throw InputError(tok.location(t), fmt::format("malformed number '{}'", t.text));
+    if (std::abs(v) > double(std::numeric_limits<float>::max()))
+      throw InputError(tok.location(t), fmt::format("number {} is out of range (beyond single precision)", t.text));
     return v;
   }
 

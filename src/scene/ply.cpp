@@ -252,6 +252,11 @@ TriangleMeshData read_ply_bytes(std::string_view bytes, const std::string& file)
       if (has_uv) mesh.uv.reserve(std::min(e.count, bound));
     }
     if (is_face) mesh.indices.reserve(std::min(e.count, bound) * 3);
+    if (e.properties.empty()) continue;  // nothing to read, however many items it declares
+    // Every item takes at least one byte (binary) or two characters (ASCII).
+    const std::size_t min_item = *format == Format::ascii ? 2 * e.properties.size() : e.properties.size();
+    if (e.count > reader.remaining() / min_item + 1)
+      throw InputError(FileLocation{file, e.line, 0}, fmt::format("element '{}' declares {} items, more than the data can hold", e.name, e.count));
     for (std::size_t item = 0; item < e.count; ++item) {
       float v[8] = {};
       for (std::size_t pi = 0; pi < e.properties.size(); ++pi) {

@@ -4,6 +4,9 @@
 // the scene builder (src/geometry, src/material, src/light, src/integrator) reads each entity's
 // parameters, then calls params.report_unused() so that nothing the file says is silently lost.
 //
+// File names in parameters ("string filename" of a plymesh, an image) are relative to the file
+// holding the statement: read them with params.get_filename(), which resolves them so.
+//
 // Render space is world space: every render_from_* transform maps into the coordinate system
 // that is current at WorldBegin (pbrt-v4 renders in camera-world space by default; prism does not
 // move the origin to the camera).

@@ -326,6 +326,22 @@ TEST(Parser, IncludeAndImportResolveRelativePaths) {
   EXPECT_EQ(s.materials[1].name, "red");
 }
 
+TEST(Parser, FileNamesResolveAgainstTheFileHoldingTheStatement) {
+  const SceneDescription s = parse(R"(WorldBegin Shape "plymesh" "string filename" "meshes/a.ply"
+      Shape "plymesh" "string filename" "/abs/b.ply" Shape "plymesh")");
+  EXPECT_EQ(s.shapes[0].params.get_filename("filename"), std::filesystem::path("/scenes/meshes/a.ply"));
+  EXPECT_EQ(s.shapes[1].params.get_filename("filename"), std::filesystem::path("/abs/b.ply"));
+  EXPECT_EQ(s.shapes[2].params.get_filename("filename", "x.ply"), std::filesystem::path("x.ply"));
+  const SceneDescription included = parse_scene_file(kData / "include_main.pbrt");
+  EXPECT_EQ(included.shapes[0].where.file, (kData / "include_sub/geometry.pbrt").lexically_normal().string());
+}
+
+TEST(Parser, NumbersBeyondSinglePrecisionAreErrors) {
+  EXPECT_EQ(error_of("Translate 1e- 0 0"), "/scenes/s.pbrt:1:11: malformed number '1e-'");
+  EXPECT_EQ(error_of("Translate 1e39 0 0"), "/scenes/s.pbrt:1:11: number 1e39 is out of range (beyond single precision)");
+  EXPECT_EQ(error_of("Translate 1e999 0 0"), "/scenes/s.pbrt:1:11: number 1e999 is out of range (beyond single precision)");
+}
+
 TEST(Parser, MissingIncludeNamesThePathAndTheInclude) {
   try {
     parse_scene_file(kData / "missing_include.pbrt");

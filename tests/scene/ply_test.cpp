@@ -143,6 +143,9 @@ TEST(Ply, MalformedFilesAreErrorsNamingFileAndLine) {
   binary.resize(binary.size() - 10);
   EXPECT_NE(error_of(binary).find("m.ply: unexpected end of data"), std::string::npos);
   EXPECT_EQ(error_of("ply\nformat ascii 1.0\nelement vertex 99999999999\n"), "m.ply:3: expected 'element NAME COUNT', got 'element vertex 99999999999'");
+  EXPECT_EQ(error_of("ply\nformat binary_little_endian 1.0\nelement vertex 2000000000\nproperty float x\nproperty float y\n"
+                     "property float z\nelement face 0\nproperty list uchar int vertex_indices\nend_header\nabc"),
+            "m.ply:3: element 'vertex' declares 2000000000 items, more than the data can hold");
   EXPECT_THROW(read_ply("/no/such/mesh.ply"), InputError);
 }
 
