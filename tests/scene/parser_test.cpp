@@ -385,11 +385,14 @@ TEST(Parser, FuzzRegressionsParseOrFailCleanly) {
     if (entry.path().extension() != ".pbrt") continue;
     ++count;
     try {
-      parse_scene_file(entry.path());
+      const SceneDescription s = parse_scene_file(entry.path());
+      for (const auto& shape : s.shapes)
+        for (const auto& p : shape.params.parameters())
+          if (p.type == ParameterType::rgb) shape.params.get_spectrum(p.name, SpectrumKind::illuminant);
     } catch (const InputError&) {
-    }
+    }  // anything else fails the test
   }
-  SUCCEED() << count << " regression inputs";
+  EXPECT_GT(count, 0);
 }
 
 }  // namespace
