@@ -1,8 +1,14 @@
 // `prism render SCENE.pbrt`: parse, build, render with the scene's integrator, write the image.
-#include <tbb/global_control.h>
+// Ctrl-C finishes the current pass and writes the image so far; --time stops at a wall-clock
+// budget. Progress goes to stderr: a bar with elapsed time and ETA on a terminal, otherwise a
+// plain line every few seconds.
 #include <sys/resource.h>
+#include <tbb/global_control.h>
+#include <unistd.h>
 
+#include <atomic>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <fmt/format.h>
 #include <fstream>
@@ -13,13 +19,47 @@
 #include "integrator/path_integrator.h"
 #include "scene/parser.h"
 #include "scene/scene_builder.h"
+#include "util/error.h"
 
 namespace prism::cli {
+namespace {
+
+std::atomic<bool> g_interrupted{false};
+extern "C" void on_sigint(int) { g_interrupted.store(true); }
+
+std::string format_seconds(double s) {
+  const int total = int(s + 0.5);
+  return total >= 3600 ? fmt::format("{}:{:02}:{:02}", total / 3600, total / 60 % 60, total % 60)
+                       : fmt::format("{}:{:02}", total / 60, total % 60);
+}
+
+std::function<void(int, int, double)> progress_printer(bool quiet) {
+  if (quiet) return {};
+  const bool terminal = isatty(STDERR_FILENO);
+  auto last_print = std::make_shared<double>(-1e9);
+  return [terminal, last_print](int done, int total, double elapsed) {
+    const double eta = done > 0 ? elapsed * (total - done) / done : 0.0;
+    if (terminal) {
+      constexpr int kWidth = 40;
+      const int filled = total > 0 ? kWidth * done / total : kWidth;
+      fmt::print(stderr, "\r[{}{}] {}/{} passes, {} elapsed, ETA {} ", std::string(std::size_t(filled), '#'),
+                 std::string(std::size_t(kWidth - filled), ' '), done, total, format_seconds(elapsed), format_seconds(eta));
+      if (done == total) fmt::print(stderr, "\n");
+    } else if (elapsed - *last_print >= 5.0 || done == total) {
+      *last_print = elapsed;
+      fmt::print(stderr, "prism: {}/{} passes, {} elapsed, ETA {}\n", done, total, format_seconds(elapsed),
+                 format_seconds(eta));
+    }
+  };
+}
+
+}  // namespace
 
 Command add_render_command(CLI::App& app) {
   struct Options {
-    std::string scene, output, stats;
+    std::string scene, output, stats, mode;
     int threads = 0, spp = 0;
+    double time = 0.0;
     std::uint64_t seed = 0;
     bool quiet = false;
   };
@@ -27,44 +67,69 @@ Command add_render_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("render", "Render a pbrt-v4 scene file");
   cmd->add_option("SCENE", o->scene, "Scene file (pbrt-v4 format)")->required();
   cmd->add_option("-o,--output", o->output, "Output image (.exr or .png); default: the Film's filename");
-  cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)");
+  cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::PositiveNumber);
   cmd->add_option("--seed", o->seed, "Random seed");
-  cmd->add_option("--spp", o->spp, "Samples per pixel (overrides the Sampler's pixelsamples)");
+  cmd->add_option("--spp", o->spp, "Samples per pixel (overrides the Sampler's pixelsamples)")->check(CLI::PositiveNumber);
+  cmd->add_option("--time", o->time, "Stop after about this many wall-clock seconds")->check(CLI::PositiveNumber);
+  cmd->add_option("--mode", o->mode, "Transport in spectral or rgb components (overrides the Integrator's mode)")
+      ->check(CLI::IsMember({"spectral", "rgb"}));
   cmd->add_option("--stats", o->stats, "Write statistics as JSON to this file");
   cmd->add_flag("--quiet", o->quiet, "Print no warnings or progress");
   return {cmd, [o] {
             const auto start = std::chrono::steady_clock::now();
             std::unique_ptr<tbb::global_control> threads;
             if (o->threads > 0)
-              threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(o->threads));
+              threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                              std::size_t(o->threads));
             const SceneDescription description = parse_scene_file(o->scene);
             const auto warn = [&](const std::string& w) {
               if (!o->quiet) fmt::print(stderr, "prism: warning: {}\n", w);
             };
-            const std::unique_ptr<RenderScene> scene = build_render_scene(description, warn);
-            PathRenderOptions options;
-            options.samples_per_pixel = o->spp > 0 ? o->spp : scene->integrator.samples_per_pixel;
-            options.max_depth = scene->integrator.max_depth;
-            options.seed = o->seed;
-            Film film(scene->film.width, scene->film.height);
-            RenderStats stats;
-            render_path(*scene, options, film, stats);
+            const std::unique_ptr<RenderScene> scene = build_render_scene(description, warn, o->mode);
             std::filesystem::path output = o->output;
             if (output.empty()) {
               output = scene->film.filename;
               if (output.is_relative()) output = description.base_folder / output;
             }
-            write_image(output, film.to_image(RgbColorSpace::srgb(), scene->film.imaging_ratio()));
+            const std::string ext = output.extension().string();
+            if (ext != ".exr" && ext != ".png")
+              throw InputError(fmt::format("{}: unknown image format \"{}\": expected .exr or .png", output.string(), ext));
+
+            PathRenderOptions options;
+            options.samples_per_pixel = o->spp > 0 ? o->spp : scene->integrator.samples_per_pixel;
+            options.max_depth = scene->integrator.max_depth;
+            options.seed = o->seed;
+            const bool spectral_film = scene->film.spectral && scene->integrator.mode == "spectral";
+            Film film(scene->film.width, scene->film.height,
+                      spectral_film ? scene->film.spectral : std::optional<SpectralBuckets>());
+            RenderStats stats;
+            RenderControl control;
+            control.time_budget_seconds = o->time;
+            control.interrupted = &g_interrupted;
+            control.progress = progress_printer(o->quiet);
+            g_interrupted.store(false);
+            const auto previous = std::signal(SIGINT, on_sigint);
+            render_path(*scene, options, film, stats, control);
+            std::signal(SIGINT, previous);
+
+            const float scale = scene->film.imaging_ratio();
+            const Image image = film.to_image(RgbColorSpace::srgb(), scale);
+            if (spectral_film && ext == ".exr") write_spectral_exr(output, film.to_spectral_image(scale), &image);
+            else write_image(output, image);
             const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-            if (!o->quiet) fmt::print(stderr, "prism: wrote {} ({:.2f} s)\n", output.string(), seconds);
+            if (!o->quiet)
+              fmt::print(stderr, "prism: wrote {} ({} samples per pixel{}, {:.2f} s)\n", output.string(), stats.passes,
+                         stats.stopped_early ? ", stopped early" : "", seconds);
             if (!o->stats.empty()) {
               rusage usage{};
               getrusage(RUSAGE_SELF, &usage);
               const std::string json = fmt::format(
                   "{{\"integrator\": \"{}\", \"mode\": \"{}\", \"resolution\": [{}, {}], \"samples_per_pixel\": {}, "
-                  "\"seed\": {}, \"camera_rays\": {}, \"rays\": {}, \"wall_seconds\": {:.6f}, \"peak_memory_bytes\": {}}}\n",
-                  scene->integrator.type, scene->integrator.mode, film.width(), film.height(), options.samples_per_pixel,
-                  options.seed, stats.camera_rays.load(), stats.rays.load(), seconds, std::int64_t(usage.ru_maxrss) * 1024);
+                  "\"stopped_early\": {}, \"seed\": {}, \"camera_rays\": {}, \"rays\": {}, \"wall_seconds\": {:.6f}, "
+                  "\"peak_memory_bytes\": {}}}\n",
+                  scene->integrator.type, scene->integrator.mode, film.width(), film.height(), stats.passes,
+                  stats.stopped_early, options.seed, stats.camera_rays.load(), stats.rays.load(), seconds,
+                  std::int64_t(usage.ru_maxrss) * 1024);
               std::ofstream(o->stats) << json;
             }
           }};

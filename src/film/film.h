@@ -1,6 +1,8 @@
 #pragma once
-// The film: per pixel, the sum of XYZ estimates and their count (box filter), turned into
-// linear RGB of a colour space on output. Each pixel is written by one worker at a time.
+// The film: per pixel, the sum of XYZ estimates and their count (box filter), turned into linear
+// RGB of a colour space on output; optionally, spectral buckets (Film "spectral") holding the
+// mean spectral radiance over each band. Each pixel is written by one worker at a time.
+#include <optional>
 #include <vector>
 
 #include "film/image.h"
@@ -9,23 +11,49 @@
 
 namespace prism {
 
+struct SpectralBuckets {
+  int count = 16;
+  float lambda_min = 360.0f, lambda_max = 830.0f;
+};
+
 class Film {
  public:
-  Film(int width, int height);
+  Film(int width, int height, std::optional<SpectralBuckets> buckets = std::nullopt);
   int width() const { return width_; }
   int height() const { return height_; }
-  void add_sample(int x, int y, const Xyz& xyz);
-  // The mean XYZ of each pixel, converted to the colour space's linear RGB and multiplied by scale.
-  Image to_image(const RgbColorSpace& cs, float scale = 1.0f) const;
+
+  // One camera sample's radiance at its wavelengths: adds its XYZ estimate (and, with buckets,
+  // L(λᵢ)/pdf(λᵢ)/N to the bucket of each λᵢ, which estimates ∫ L over the bucket).
+  template <int N>
+  void add_sample(int x, int y, const SampledSpectrum<N>& L, const SampledWavelengths<N>& wavelengths) {
+    add_xyz(x, y, sampled_to_xyz(L, wavelengths));
+    if (bucket_count_ == 0) return;
+    for (int i = 0; i < N; ++i)
+      if (wavelengths.pdf[i] > 0.0f) add_to_bucket(x, y, wavelengths.lambda[i], L[i] / (wavelengths.pdf[i] * float(N)));
+  }
+  // A sample whose value is already linear RGB in cs (the RGB rendering mode).
+  void add_rgb_sample(int x, int y, const Rgb& rgb, const RgbColorSpace& cs) { add_xyz(x, y, cs.xyz_from_rgb(rgb)); }
+  void add_xyz(int x, int y, const Xyz& xyz);
+
   Xyz mean(int x, int y) const;
+  // The mean XYZ of each pixel as the colour space's linear RGB, multiplied by scale.
+  Image to_image(const RgbColorSpace& cs, float scale = 1.0f) const;
+  bool has_buckets() const { return bucket_count_ > 0; }
+  // Mean spectral radiance per bucket (per nm), multiplied by scale, at the buckets' centres.
+  SpectralImage to_spectral_image(float scale = 1.0f) const;
 
  private:
+  void add_to_bucket(int x, int y, float lambda, float value);
   struct Pixel {
     double x = 0, y = 0, z = 0;
     double weight = 0;
   };
+  std::size_t index(int x, int y) const { return std::size_t(y) * std::size_t(width_) + std::size_t(x); }
   int width_, height_;
   std::vector<Pixel> pixels_;
+  int bucket_count_ = 0;
+  float bucket_min_ = 0.0f, bucket_width_ = 1.0f;
+  std::vector<float> buckets_;  // bucket_count_ per pixel
 };
 
 }  // namespace prism

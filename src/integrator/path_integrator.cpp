@@ -3,6 +3,8 @@
 #include <tbb/blocked_range2d.h>
 #include <tbb/parallel_for.h>
 
+#include <chrono>
+
 #include "material/frame.h"
 #include "spectrum/wavelength_sampling.h"
 #include "util/random.h"
@@ -10,28 +12,14 @@
 namespace prism {
 namespace {
 
-using Spec = SampledSpectrum<kPathWavelengths>;
-using Wavelengths = SampledWavelengths<kPathWavelengths>;
-
 float power_heuristic(float a, float b) { return a * a / (a * a + b * b); }
-
-Wavelengths sample_camera_wavelengths(float u) {
-  Wavelengths w;
-  const WavelengthRange& range = wavelength_range();
-  for (int i = 0; i < kPathWavelengths; ++i) {
-    float ui = u + float(i) / float(kPathWavelengths);
-    if (ui >= 1.0f) ui -= 1.0f;
-    const WavelengthSample s = sample_visible_wavelength(ui, range);
-    w.lambda[i] = s.lambda_nm;
-    w.pdf[i] = s.pdf;
-  }
-  return w;
-}
 
 }  // namespace
 
-Spec path_radiance(const RenderScene& scene, Ray ray, Wavelengths& wavelengths, int max_depth, Rng& rng,
-                   RenderStats& stats) {
+template <int N>
+SampledSpectrum<N> path_radiance(const RenderScene& scene, Ray ray, SampledWavelengths<N>& wavelengths, int max_depth,
+                                 Rng& rng, RenderStats& stats) {
+  using Spec = SampledSpectrum<N>;
   Spec L, beta(1.0f);
   bool specular_bounce = true;
   float previous_pdf = 1.0f;
@@ -39,7 +27,16 @@ Spec path_radiance(const RenderScene& scene, Ray ray, Wavelengths& wavelengths, 
   for (int depth = 0;; ++depth) {
     stats.rays.fetch_add(1, std::memory_order_relaxed);
     const std::optional<SurfaceHit> hit = scene.geometry.intersect(ray);
-    if (!hit) break;
+    if (!hit) {
+      // Escaped: the uniform infinite light, MIS-weighted against NEE.
+      if (scene.infinite_light >= 0) {
+        const auto& infinite = std::get<UniformInfiniteLight>(scene.lights[std::size_t(scene.infinite_light)]);
+        const Spec Le = infinite.radiance.sample_emission(wavelengths);
+        const float light_pdf = scene.light_sampler->probability(std::size_t(scene.infinite_light)) * kUniformSpherePdf;
+        L += beta * Le * (specular_bounce ? 1.0f : power_heuristic(previous_pdf, light_pdf));
+      }
+      break;
+    }
     const Vector3 wo = -normalize(ray.direction);
 
     // Emission from an area light hit by the path, MIS-weighted against NEE.
@@ -110,23 +107,50 @@ Spec path_radiance(const RenderScene& scene, Ray ray, Wavelengths& wavelengths, 
   return L;
 }
 
-void render_path(const RenderScene& scene, const PathRenderOptions& options, Film& film, RenderStats& stats) {
+template SampledSpectrum<kPathWavelengths> path_radiance<kPathWavelengths>(const RenderScene&, Ray,
+                                                                            SampledWavelengths<kPathWavelengths>&,
+                                                                            int, Rng&, RenderStats&);
+template SampledSpectrum<3> path_radiance<3>(const RenderScene&, Ray, SampledWavelengths<3>&, int, Rng&, RenderStats&);
+
+void render_path(const RenderScene& scene, const PathRenderOptions& options, Film& film, RenderStats& stats,
+                 const RenderControl& control) {
   const PerspectiveCamera& camera = *scene.camera;
+  const bool rgb_mode = scene.integrator.mode == "rgb";
+  const RgbColorSpace& srgb = RgbColorSpace::srgb();
   const int width = film.width(), height = film.height();
-  tbb::parallel_for(tbb::blocked_range2d<int>(0, height, 8, 0, width, 8), [&](const tbb::blocked_range2d<int>& tile) {
-    for (int y = tile.rows().begin(); y < tile.rows().end(); ++y)
-      for (int x = tile.cols().begin(); x < tile.cols().end(); ++x)
-        for (int s = 0; s < options.samples_per_pixel; ++s) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  for (int s = 0; s < options.samples_per_pixel; ++s) {
+    tbb::parallel_for(tbb::blocked_range2d<int>(0, height, 8, 0, width, 8), [&](const tbb::blocked_range2d<int>& tile) {
+      for (int y = tile.rows().begin(); y < tile.rows().end(); ++y)
+        for (int x = tile.cols().begin(); x < tile.cols().end(); ++x) {
           Rng rng(hash_indices(options.seed, std::uint64_t(y) * std::uint64_t(width) + std::uint64_t(x), std::uint64_t(s)));
-          Wavelengths wavelengths = sample_camera_wavelengths(rng.uniform());
+          const float u_lambda = rng.uniform();
           const float px = float(x) + rng.uniform(), py = float(y) + rng.uniform();
           const Ray ray = camera.generate_ray(px, py, {rng.uniform(), rng.uniform()});
           stats.camera_rays.fetch_add(1, std::memory_order_relaxed);
-          const Spec L = path_radiance(scene, ray, wavelengths, options.max_depth, rng, stats);
-          film.add_sample(x, y, sampled_to_xyz(L, wavelengths));
+          if (rgb_mode) {
+            SampledWavelengths<3> channels{{0.0f, 1.0f, 2.0f}, {1.0f, 1.0f, 1.0f}};
+            const SampledSpectrum<3> L = path_radiance(scene, ray, channels, options.max_depth, rng, stats);
+            film.add_rgb_sample(x, y, {L[0], L[1], L[2]}, srgb);
+          } else {
+            auto wavelengths = scene.camera_wavelengths.sample_stratified<kPathWavelengths>(u_lambda);
+            const auto L = path_radiance(scene, ray, wavelengths, options.max_depth, rng, stats);
+            film.add_sample(x, y, L, wavelengths);
+          }
         }
-  });
-  stats.samples_per_pixel = options.samples_per_pixel;
+    });
+    stats.passes = s + 1;
+    const double seconds = elapsed();
+    if (control.progress) control.progress(s + 1, options.samples_per_pixel, seconds);
+    const bool interrupted = control.interrupted && control.interrupted->load();
+    // Stop when the next pass, at the mean pass time so far, would overrun the budget.
+    const bool out_of_time = control.time_budget_seconds > 0.0 && seconds * (s + 2) / (s + 1) > control.time_budget_seconds;
+    if (s + 1 < options.samples_per_pixel && (interrupted || out_of_time)) {
+      stats.stopped_early = true;
+      break;
+    }
+  }
 }
 
 }  // namespace prism

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <type_traits>
 
 #include "spectrum/wavelength_range.h"
 #include "util/error.h"
@@ -10,8 +11,10 @@
 namespace prism {
 namespace {
 
-// ∫ s(λ) dλ over the wavelength range, lines included (trapezoid at 1 nm).
-float spectral_integral(const Spectrum& s) {
+// ∫ s(λ) dλ over the wavelength range, lines included (trapezoid at 1 nm); in RGB mode, the
+// mean of the three components.
+float spectral_integral(const Spectrum& s, bool rgb_mode) {
+  if (rgb_mode) return (s(0.0f) + s(1.0f) + s(2.0f)) / 3.0f;
   const WavelengthRange& range = wavelength_range();
   double sum = 0.0;
   for (float l = range.min_nm; l < range.max_nm; l += 1.0f) sum += 0.5 * (s(l) + s(std::min(l + 1.0f, range.max_nm))) * std::min(1.0f, range.max_nm - l);
@@ -49,10 +52,7 @@ DiffuseAreaLight make_area_light(Spectrum radiance, bool two_sided, unsigned geo
 
 AreaPoint sample_area(const DiffuseAreaLight& light, std::array<float, 2> u, float u_triangle) {
   if (light.sphere) {
-    // Uniform on the sphere: z = 1 − 2u₀, φ = 2πu₁.
-    const float z = 1.0f - 2.0f * u[0], r = std::sqrt(std::max(0.0f, 1.0f - z * z));
-    const float phi = 2.0f * std::numbers::pi_v<float> * u[1];
-    const Vector3 n(r * std::cos(phi), r * std::sin(phi), z);
+    const Vector3 n = uniform_sphere(u);
     return {light.sphere->centre + light.sphere->radius * n, Normal3(n), 1.0f / light.area};
   }
   const TriangleMesh& m = *light.mesh;
@@ -68,17 +68,37 @@ AreaPoint sample_area(const DiffuseAreaLight& light, std::array<float, 2> u, flo
   return {p, normalize(Normal3(cross(p1 - p0, p2 - p0))), 1.0f / light.area};
 }
 
-float light_power(const Light& light) {
-  if (const auto* point = std::get_if<PointLight>(&light))
-    return float(4.0 * std::numbers::pi) * spectral_integral(point->intensity);
-  const auto& area = std::get<DiffuseAreaLight>(light);
-  return float(std::numbers::pi) * area.area * (area.two_sided ? 2.0f : 1.0f) * spectral_integral(area.radiance);
+const Spectrum& light_spectrum(const Light& light) {
+  return std::visit(
+      [](const auto& l) -> const Spectrum& {
+        using T = std::decay_t<decltype(l)>;
+        if constexpr (std::is_same_v<T, PointLight> || std::is_same_v<T, SpotLight>) return l.intensity;
+        else return l.radiance;
+      },
+      light);
 }
 
-LightSampler::LightSampler(const std::vector<Light>& lights) {
+float light_geometric_factor(const Light& light) {
+  constexpr double pi = std::numbers::pi;
+  if (std::get_if<PointLight>(&light)) return float(4.0 * pi);
+  if (const auto* spot = std::get_if<SpotLight>(&light))
+    return float(2.0 * pi * (1.0 - 0.5 * (spot->cos_falloff_start + spot->cos_falloff_end)));
+  if (const auto* distant = std::get_if<DistantLight>(&light))
+    return float(pi * distant->scene_radius * distant->scene_radius);
+  if (const auto* infinite = std::get_if<UniformInfiniteLight>(&light))
+    return float(4.0 * pi * pi * infinite->scene_radius * infinite->scene_radius);
+  const auto& area = std::get<DiffuseAreaLight>(light);
+  return float(pi) * area.area * (area.two_sided ? 2.0f : 1.0f);
+}
+
+float light_power(const Light& light, bool rgb_mode) {
+  return light_geometric_factor(light) * spectral_integral(light_spectrum(light), rgb_mode);
+}
+
+LightSampler::LightSampler(const std::vector<Light>& lights, bool rgb_mode) {
   double total = 0.0;
   std::vector<double> power;
-  for (const Light& l : lights) power.push_back(std::max(0.0f, light_power(l))), total += power.back();
+  for (const Light& l : lights) power.push_back(std::max(0.0f, light_power(l, rgb_mode))), total += power.back();
   double running = 0.0;
   for (double p : power) {
     probability_.push_back(total > 0.0 ? float(p / total) : 1.0f / float(lights.size()));

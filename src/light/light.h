@@ -21,6 +21,34 @@ struct PointLight {
   Spectrum intensity;  // W·sr⁻¹·nm⁻¹, scale applied
 };
 
+// pbrt-v4's spot light: I · smoothstep(cos θ_end, cos θ_start, cos θ) around its axis.
+struct SpotLight {
+  Point3 position;
+  Vector3 axis;  // unit, the direction the spot points to
+  Spectrum intensity;
+  float cos_falloff_start = 1.0f, cos_falloff_end = 0.0f;
+  float falloff(const Vector3& w_from_light) const {
+    const float c = dot(axis, w_from_light);
+    if (c <= cos_falloff_end) return 0.0f;
+    if (c >= cos_falloff_start) return 1.0f;
+    const float t = (c - cos_falloff_end) / (cos_falloff_start - cos_falloff_end);
+    return t * t * (3.0f - 2.0f * t);
+  }
+};
+
+// Light arriving from one direction everywhere (radiance L over a delta of solid angle).
+struct DistantLight {
+  Vector3 w_to_light;  // unit
+  Spectrum radiance;
+  float scene_radius = 1.0f;  // set by RenderScene::finalize (for power and shadow rays)
+};
+
+// Uniform radiance from every direction at infinity.
+struct UniformInfiniteLight {
+  Spectrum radiance;
+  float scene_radius = 1.0f;  // set by RenderScene::finalize
+};
+
 // A diffuse emitter over a whole shape: a triangle mesh (uniform area sampling over its
 // triangles) or a sphere (uniform over its area).
 struct DiffuseAreaLight {
@@ -33,13 +61,18 @@ struct DiffuseAreaLight {
   float area = 0.0f;
 };
 
-using Light = std::variant<PointLight, DiffuseAreaLight>;
+using Light = std::variant<PointLight, SpotLight, DistantLight, UniformInfiniteLight, DiffuseAreaLight>;
 
 // Builds an area light's sampling tables from its shape.
 DiffuseAreaLight make_area_light(Spectrum radiance, bool two_sided, unsigned geometry, const EmbreeScene& scene);
 
-// Total emitted power ∫ Φ(λ) dλ over the wavelength range (the light sampler's weight).
-float light_power(const Light& light);
+// Total emitted power ∫ Φ(λ) dλ over the wavelength range (the light sampler's weight); in RGB
+// mode (spectra reduced to R, G, B at pseudo-wavelengths 0, 1, 2) the mean of the components.
+float light_power(const Light& light, bool rgb_mode = false);
+// The light's spectral distribution (intensity or radiance) and the factor that turns its
+// integral into power: 4π for a point light, π·area for a one-sided area light, …
+const Spectrum& light_spectrum(const Light& light);
+float light_geometric_factor(const Light& light);
 
 template <int N>
 struct LightSample {
@@ -62,7 +95,7 @@ template <int N>
 SampledSpectrum<N> emitted_radiance(const DiffuseAreaLight& light, const Normal3& n, const Vector3& w,
                                     const SampledWavelengths<N>& wavelengths) {
   if (!light.two_sided && dot(n, w) <= 0.0f) return SampledSpectrum<N>();
-  return light.radiance.sample(wavelengths);
+  return light.radiance.sample_emission(wavelengths);
 }
 
 // Solid-angle pdf with which sample_li would pick the point p (normal n) on the light, seen from ref.
@@ -73,6 +106,14 @@ inline float area_light_pdf(const DiffuseAreaLight& light, const Point3& ref, co
   return cos_light > 0.0f ? dist2 / (cos_light * light.area) : 0.0f;
 }
 
+inline constexpr float kUniformSpherePdf = 1.0f / (4.0f * 3.14159265358979f);
+
+inline Vector3 uniform_sphere(std::array<float, 2> u) {
+  const float z = 1.0f - 2.0f * u[0], r = std::sqrt(std::max(0.0f, 1.0f - z * z));
+  const float phi = 2.0f * 3.14159265358979f * u[1];
+  return {r * std::cos(phi), r * std::sin(phi), z};
+}
+
 template <int N>
 std::optional<LightSample<N>> sample_li(const Light& light, const Point3& ref, std::array<float, 2> u, float u_extra,
                                         const SampledWavelengths<N>& wavelengths) {
@@ -80,7 +121,25 @@ std::optional<LightSample<N>> sample_li(const Light& light, const Point3& ref, s
     const Vector3 d = point->position - ref;
     const float dist2 = length_squared(d);
     if (!(dist2 > 0.0f)) return std::nullopt;
-    return LightSample<N>{point->intensity.sample(wavelengths) / dist2, d / std::sqrt(dist2), 1.0f, point->position, true};
+    return LightSample<N>{point->intensity.sample_emission(wavelengths) / dist2, d / std::sqrt(dist2), 1.0f, point->position, true};
+  }
+  if (const auto* spot = std::get_if<SpotLight>(&light)) {
+    const Vector3 d = spot->position - ref;
+    const float dist2 = length_squared(d);
+    if (!(dist2 > 0.0f)) return std::nullopt;
+    const Vector3 wi = d / std::sqrt(dist2);
+    const float falloff = spot->falloff(-wi);
+    if (falloff == 0.0f) return std::nullopt;
+    return LightSample<N>{spot->intensity.sample_emission(wavelengths) * (falloff / dist2), wi, 1.0f, spot->position, true};
+  }
+  if (const auto* distant = std::get_if<DistantLight>(&light)) {
+    const Vector3 wi = distant->w_to_light;
+    return LightSample<N>{distant->radiance.sample_emission(wavelengths), wi, 1.0f, ref + (2.0f * distant->scene_radius) * wi, true};
+  }
+  if (const auto* infinite = std::get_if<UniformInfiniteLight>(&light)) {
+    const Vector3 wi = uniform_sphere(u);
+    return LightSample<N>{infinite->radiance.sample_emission(wavelengths), wi, kUniformSpherePdf,
+                          ref + (2.0f * infinite->scene_radius) * wi, false};
   }
   const auto& area = std::get<DiffuseAreaLight>(light);
   const AreaPoint s = sample_area(area, u, u_extra);
@@ -98,7 +157,7 @@ std::optional<LightSample<N>> sample_li(const Light& light, const Point3& ref, s
 // Chooses lights with probability proportional to light_power.
 class LightSampler {
  public:
-  explicit LightSampler(const std::vector<Light>& lights);
+  explicit LightSampler(const std::vector<Light>& lights, bool rgb_mode = false);
   // The chosen light's index and its probability; nullopt when there are no lights.
   std::optional<std::pair<std::size_t, float>> sample(float u) const;
   float probability(std::size_t index) const { return probability_[index]; }

@@ -8,14 +8,17 @@
 #include <vector>
 
 #include "camera/camera.h"
+#include "film/film.h"
 #include "geometry/embree_scene.h"
 #include "light/light.h"
 #include "material/material.h"
+#include "spectrum/wavelength_sampling.h"
 
 namespace prism {
 
 struct FilmSettings {
   int width = 1280, height = 720;
+  std::optional<SpectralBuckets> spectral;  // Film "spectral"
   std::string filename = "pbrt.exr";
   float iso = 100.0f, exposure_time = 1.0f;
   // pbrt-v4's imaging ratio for the default sensor: exposure · ISO / 100.
@@ -35,7 +38,9 @@ struct RenderScene {
   std::vector<int> material_of_geometry;    // by Embree geometry id
   std::vector<int> area_light_of_geometry;  // index into lights, or −1
   std::vector<Light> lights;
+  int infinite_light = -1;  // index of the uniform infinite light, if any (set by finalize)
   std::unique_ptr<LightSampler> light_sampler;
+  CameraWavelengthSampler camera_wavelengths;  // set by finalize
   std::optional<PerspectiveCamera> camera;
   FilmSettings film;
   IntegratorSettings integrator;

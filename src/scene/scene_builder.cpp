@@ -1,6 +1,8 @@
 #include "scene/scene_builder.h"
 
+#include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <fmt/format.h>
 
 #include "scene/ply.h"
@@ -19,36 +21,75 @@ void report_unused(const EntityBase& e, const Warn& warn) {
   });
 }
 
+// The paper's RGB rendering (DESIGN-NOTES §7): every spectrum reduced to linear sRGB before
+// transport, stored as a 3-entry table read at the pseudo-wavelengths 0, 1, 2.
+enum class Usage { reflectance, emission, index_of_refraction };
+
+Spectrum rgb_mode_spectrum(const Rgb& c) {
+  return Spectrum::tabulated(0.0f, 1.0f, {c.r, c.g, c.b}, Extrapolation::clamp);
+}
+
+Spectrum for_mode(const Spectrum& s, Usage usage, bool rgb_mode) {
+  if (!rgb_mode) return s;
+  const RgbColorSpace& srgb = RgbColorSpace::srgb();
+  switch (usage) {
+    case Usage::reflectance:  // the RGB of the reflected light under the reference white
+      return rgb_mode_spectrum(srgb.rgb_from_xyz(reflectance_to_xyz(s, srgb.illuminant())));
+    case Usage::emission: {  // the emission's own linear sRGB; negative components (outside the gamut) clamped
+      const Rgb c = srgb.rgb_from_xyz(spectrum_to_xyz(s));
+      return rgb_mode_spectrum({std::max(c.r, 0.0f), std::max(c.g, 0.0f), std::max(c.b, 0.0f)});
+    }
+    case Usage::index_of_refraction:  // one index, at the helium d line: RGB rendering has no dispersion
+      return Spectrum::constant(s(587.5618f));
+  }
+  return s;
+}
+
 [[noreturn]] void unsupported(const EntityBase& e, const char* kind, const char* supported) {
   throw InputError(e.where, fmt::format("unsupported {} \"{}\": expected one of {}", kind, e.type, supported));
 }
 
 // pbrt-v4's light normalisation: a spectrum given as "spectrum"/"blackbody" is divided by its
 // luminance ∫ s ȳ dλ, so that scale 1 means 1 nit; an "rgb" emission already has its white at
-// Y = 1 (rgb_illuminant_spectrum), which is pbrt's normalisation of its illuminant part.
-Spectrum emission(const ParameterList& params, const char* name) {
+// Y = 1 (rgb_illuminant_spectrum), which is pbrt's normalisation of its illuminant part. With a
+// photometric quantity (power, illuminance) given, the result is scaled by quantity / k_e, k_e
+// being the light's geometric factor (4π for a point light, …), as pbrt-v4 does.
+Spectrum emission(const EntityBase& light, const char* name, const char* photometric, float k_e) {
+  const ParameterList& params = light.params;
   const Parameter* p = params.find(name);
   Spectrum s = p ? *params.get_spectrum(name, SpectrumKind::illuminant) : RgbColorSpace::srgb().illuminant();
-  if (p && p->type == ParameterType::rgb) return s;
-  const float y = spectrum_to_xyz(s).y;
-  if (!(y > 0.0f)) throw InputError(p ? p->where : FileLocation{}, fmt::format("\"{}\": emission with no luminance", name));
-  return s.scaled(1.0f / y);
+  float scale = params.get_float("scale", 1.0f);
+  if (!p || p->type != ParameterType::rgb) {
+    const float y = spectrum_to_xyz(s).y;
+    if (!(y > 0.0f)) throw InputError(p ? p->where : light.where, fmt::format("\"{}\": emission with no luminance", name));
+    scale /= y;
+  }
+  if (photometric) {
+    const float quantity = params.get_float(photometric, -1.0f);
+    if (quantity > 0.0f) scale *= quantity / k_e;
+  }
+  return s.scaled(scale);
 }
 
-Material make_material(const MaterialEntity& m, const Warn& warn) {
+Material make_material(const MaterialEntity& m, bool rgb, const Warn& warn) {
   Material material;
+  const auto spectrum = [&](const char* name, SpectrumKind kind, Spectrum fallback, Usage usage) {
+    return for_mode(m.params.get_spectrum(name, kind).value_or(std::move(fallback)), usage, rgb);
+  };
   if (m.type == "diffuse") {
-    material = DiffuseMaterial{m.params.get_spectrum("reflectance", SpectrumKind::reflectance).value_or(Spectrum::constant(0.5f))};
+    material = DiffuseMaterial{spectrum("reflectance", SpectrumKind::reflectance, Spectrum::constant(0.5f), Usage::reflectance)};
   } else if (m.type == "conductor") {
     if (m.params.get_float("roughness", 0.0f) > 0.0f || m.params.get_float("uroughness", 0.0f) > 0.0f ||
         m.params.get_float("vroughness", 0.0f) > 0.0f)
       warn(fmt::format("{}: conductor roughness is not supported yet; rendered smooth", m.where.to_string()));
-    material = ConductorMaterial{m.params.get_spectrum("eta", SpectrumKind::unbounded).value_or(named_spectrum("metal-Cu-eta")),
-                                 m.params.get_spectrum("k", SpectrumKind::unbounded).value_or(named_spectrum("metal-Cu-k"))};
+    // In RGB mode η and k are reduced like reflectances (their colour under the white), as
+    // RGB renderers such as pbrt-v3 did.
+    material = ConductorMaterial{spectrum("eta", SpectrumKind::unbounded, named_spectrum("metal-Cu-eta"), Usage::reflectance),
+                                 spectrum("k", SpectrumKind::unbounded, named_spectrum("metal-Cu-k"), Usage::reflectance)};
   } else if (m.type == "dielectric") {
     if (m.params.get_float("roughness", 0.0f) > 0.0f)
       warn(fmt::format("{}: dielectric roughness is not supported yet; rendered smooth", m.where.to_string()));
-    material = DielectricMaterial{m.params.get_spectrum("eta", SpectrumKind::unbounded).value_or(Spectrum::constant(1.5f))};
+    material = DielectricMaterial{spectrum("eta", SpectrumKind::unbounded, Spectrum::constant(1.5f), Usage::index_of_refraction)};
   } else {
     unsupported(m, "material", "diffuse, conductor, dielectric");
   }
@@ -121,18 +162,57 @@ void add_shape(RenderScene& scene, const SceneDescription& d, const ShapeEntity&
   if (shape.area_light >= 0) {
     const AreaLightEntity& a = d.area_lights[std::size_t(shape.area_light)];
     if (a.type != "diffuse") unsupported(a, "area light", "diffuse");
-    if (a.params.has("power")) throw InputError(a.params.find("power")->where, "area light \"power\" is not supported yet; use \"scale\"");
-    const Spectrum L = emission(a.params, "L").scaled(a.params.get_float("scale", 1.0f));
     const bool two_sided = a.params.get_bool("twosided", false);
+    // k_e = π·area (·2 when two-sided) needs the area: build the light, then scale it.
+    DiffuseAreaLight light = make_area_light(Spectrum::constant(0.0f), two_sided, geometry, scene.geometry);
+    const float k_e = float(std::numbers::pi) * light.area * (two_sided ? 2.0f : 1.0f);
+    light.radiance = for_mode(emission(a, "L", "power", k_e), Usage::emission, scene.integrator.mode == "rgb");
     report_unused(a, warn);
     scene.area_light_of_geometry.back() = int(scene.lights.size());
-    scene.lights.push_back(make_area_light(L, two_sided, geometry, scene.geometry));
+    scene.lights.push_back(std::move(light));
   }
+}
+
+Light make_light(const LightEntity& l, bool rgb, const Warn& warn) {
+  constexpr float pi = std::numbers::pi_v<float>;
+  const Transform& t = l.render_from_light;
+  Light light;
+  if (l.type == "point") {
+    const Point3 from = l.params.get_point3("from", Point3(0, 0, 0));
+    light = PointLight{t(from), for_mode(emission(l, "I", "power", 4.0f * pi), Usage::emission, rgb)};
+  } else if (l.type == "spot") {
+    const Point3 from = l.params.get_point3("from", Point3(0, 0, 0)), to = l.params.get_point3("to", Point3(0, 0, 1));
+    const float cone = l.params.get_float("coneangle", 30.0f), delta = l.params.get_float("conedelta", 5.0f);
+    SpotLight spot;
+    spot.position = t(from);
+    const Vector3 axis = t(to - from);
+    if (!(length(axis) > 0.0f)) throw InputError(l.where, "spot light: \"from\" and \"to\" coincide");
+    spot.axis = normalize(axis);
+    spot.cos_falloff_end = std::cos(cone * pi / 180.0f);
+    spot.cos_falloff_start = std::cos(std::max(0.0f, cone - delta) * pi / 180.0f);
+    const float k_e = 2.0f * pi * (1.0f - 0.5f * (spot.cos_falloff_start + spot.cos_falloff_end));
+    spot.intensity = for_mode(emission(l, "I", "power", k_e), Usage::emission, rgb);
+    light = std::move(spot);
+  } else if (l.type == "distant") {
+    const Point3 from = l.params.get_point3("from", Point3(0, 0, 0)), to = l.params.get_point3("to", Point3(0, 0, 1));
+    const Vector3 w = t(from - to);
+    if (!(length(w) > 0.0f)) throw InputError(l.where, "distant light: \"from\" and \"to\" coincide");
+    light = DistantLight{normalize(w), for_mode(emission(l, "L", "illuminance", 1.0f), Usage::emission, rgb)};
+  } else if (l.type == "infinite") {
+    if (l.params.has("filename"))
+      throw InputError(l.params.find("filename")->where, "infinite light: image maps are not supported yet; give \"L\"");
+    light = UniformInfiniteLight{for_mode(emission(l, "L", "illuminance", pi), Usage::emission, rgb)};
+  } else {
+    unsupported(l, "light", "point, spot, distant, infinite (and area lights through AreaLightSource)");
+  }
+  report_unused(l, warn);
+  return light;
 }
 
 }  // namespace
 
-std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const Warn& warn) {
+std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const Warn& warn,
+                                                const std::string& mode_override) {
   for (const std::string& w : d.warnings) warn(w);
   auto scene = std::make_unique<RenderScene>();
 
@@ -143,6 +223,13 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const
   scene->film.height = d.film.params.get_int("yresolution", 720);
   scene->film.filename = d.film.params.get_string("filename", "pbrt.exr");
   scene->film.iso = d.film.params.get_float("iso", 100.0f);
+  if (d.film.type == "spectral") {
+    SpectralBuckets b;
+    b.count = d.film.params.get_int("nbuckets", 16);
+    b.lambda_min = d.film.params.get_float("lambdamin", 360.0f);
+    b.lambda_max = d.film.params.get_float("lambdamax", 830.0f);
+    scene->film.spectral = b;
+  }
   if (scene->film.width <= 0 || scene->film.height <= 0)
     throw InputError(d.film.where, "film: expected positive xresolution and yresolution");
   report_unused(d.film, warn);
@@ -158,9 +245,11 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const
     unsupported(d.integrator, "integrator", "path");
   }
   scene->integrator.max_depth = d.integrator.params.get_int("maxdepth", 5);
-  scene->integrator.mode = d.integrator.params.get_string("mode", "spectral");
-  if (scene->integrator.mode != "spectral")
-    throw InputError(d.integrator.params.find("mode")->where, "integrator mode \"rgb\" is not implemented yet; expected \"spectral\"");
+  scene->integrator.mode = mode_override.empty() ? d.integrator.params.get_string("mode", "spectral") : mode_override;
+  if (scene->integrator.mode != "spectral" && scene->integrator.mode != "rgb")
+    throw InputError(d.integrator.params.has("mode") ? d.integrator.params.find("mode")->where : d.integrator.where,
+                     fmt::format("integrator mode \"{}\": expected \"spectral\" or \"rgb\"", scene->integrator.mode));
+  const bool rgb = scene->integrator.mode == "rgb";
   report_unused(d.integrator, warn);
 
   // Camera.
@@ -178,7 +267,7 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const
   std::vector<int> material_index;
   for (const MaterialEntity& m : d.materials) {
     material_index.push_back(int(scene->materials.size()));
-    scene->materials.push_back(make_material(m, warn));
+    scene->materials.push_back(make_material(m, rgb, warn));
   }
   for (const ShapeEntity& shape : d.shapes) add_shape(*scene, d, shape, shape.render_from_object, material_index, warn);
   for (const InstanceUse& use : d.instance_uses)
@@ -186,14 +275,7 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const
       if (def.name == use.name)
         for (const ShapeEntity& shape : def.shapes)
           add_shape(*scene, d, shape, use.render_from_instance * shape.render_from_object, material_index, warn);
-  for (const LightEntity& l : d.lights) {
-    if (l.type != "point") unsupported(l, "light", "point (and area lights through AreaLightSource)");
-    if (l.params.has("power")) throw InputError(l.params.find("power")->where, "light \"power\" is not supported yet; use \"scale\"");
-    const Spectrum I = emission(l.params, "I").scaled(l.params.get_float("scale", 1.0f));
-    const Point3 from = l.params.get_point3("from", Point3(0, 0, 0));
-    report_unused(l, warn);
-    scene->lights.push_back(PointLight{l.render_from_light(from), I});
-  }
+  for (const LightEntity& l : d.lights) scene->lights.push_back(make_light(l, rgb, warn));
   scene->finalize();
   return scene;
 }

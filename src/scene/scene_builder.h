@@ -11,8 +11,10 @@
 
 namespace prism {
 
-// warn receives "file:line: message" lines (the description's own warnings first).
+// warn receives "file:line: message" lines (the description's own warnings first). A non-empty
+// mode_override ("spectral" or "rgb") replaces the Integrator's "string mode".
 std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& description,
-                                                const std::function<void(const std::string&)>& warn);
+                                                const std::function<void(const std::string&)>& warn,
+                                                const std::string& mode_override = "");
 
 }  // namespace prism

@@ -73,12 +73,17 @@ const Registry& registry() {
         {"glass-BK7", &data::glass_bk7},   {"glass-BAF10", &data::glass_baf10}, {"glass-FK51A", &data::glass_fk51a},
         {"glass-LASF9", &data::glass_lasf9}, {"glass-SF5", &data::glass_sf5},   {"glass-SF10", &data::glass_sf10},
         {"glass-SF11", &data::glass_sf11}, {"glass-fused-silica", &data::glass_fused_silica}};
-    for (const auto& [name, g] : glasses) m[name] = [g] { return from_sellmeier(*g); };
+    // (No structured bindings captured in lambdas: clang before 16 rejects them.)
+    for (const auto& glass : glasses) {
+      const data::SellmeierCoefficients* g = glass.second;
+      m[glass.first] = [g] { return from_sellmeier(*g); };
+    }
     const std::pair<const char*, const data::ComplexIndexTable*> metals[] = {
         {"Au", &data::metal_au}, {"Ag", &data::metal_ag}, {"Cu", &data::metal_cu}, {"Al", &data::metal_al}};
-    for (const auto& [name, t] : metals) {
-      m[fmt::format("metal-{}-eta", name)] = [t] { return from_table(t->eta); };
-      m[fmt::format("metal-{}-k", name)] = [t] { return from_table(t->k); };
+    for (const auto& metal : metals) {
+      const data::ComplexIndexTable* t = metal.second;
+      m[fmt::format("metal-{}-eta", metal.first)] = [t] { return from_table(t->eta); };
+      m[fmt::format("metal-{}-k", metal.first)] = [t] { return from_table(t->k); };
     }
     return m;
   }();

@@ -75,12 +75,15 @@ class SampledSpectrum {
   std::array<float, N> values_;
 };
 
-// N wavelengths (nm) and the pdf (or, for a wavelength taken from a spectral line, the
-// probability mass) with which each was sampled.
+// N wavelengths (nm) and the pdf with which each was sampled. A wavelength drawn from a spectral
+// line (is_line) carries the line's probability mass instead of a density, and emitters report
+// their line power there rather than a density (Spectrum::sample_emission): the estimate
+// value/pdf is then in the same measure for both kinds.
 template <int N>
 struct SampledWavelengths {
   std::array<float, N> lambda{};
   std::array<float, N> pdf{};
+  std::array<bool, N> is_line{};
 
   // Keeps wavelength 0 alone (a dispersive event separates the wavelengths): the others get
   // pdf 0, so their estimates vanish, and the survivor's pdf is divided by N because it now

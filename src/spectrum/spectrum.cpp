@@ -93,6 +93,14 @@ Spectrum Spectrum::line_spectrum(std::vector<SpectralLine> lines) {
   return Spectrum(spectra::Constant{0.0f}, 1.0f, std::move(lines));
 }
 
+float Spectrum::line_power_at(float lambda_nm) const {
+  const auto it = std::lower_bound(lines_.begin(), lines_.end(), lambda_nm,
+                                   [](const SpectralLine& l, float v) { return l.lambda_nm < v; });
+  float power = 0.0f;
+  for (auto l = it; l != lines_.end() && l->lambda_nm == lambda_nm; ++l) power += l->power;
+  return power;
+}
+
 Spectrum Spectrum::scaled(float factor) const {
   Spectrum s = *this;
   s.scale_ *= factor;

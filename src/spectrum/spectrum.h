@@ -132,6 +132,17 @@ class Spectrum {
     return s * scale_;
   }
 
+  // As an emitter: the continuous part at ordinary wavelengths, and at wavelengths drawn from a
+  // line (is_line) the power of this spectrum's line at exactly that wavelength (zero if none).
+  template <int N>
+  SampledSpectrum<N> sample_emission(const SampledWavelengths<N>& wavelengths) const {
+    SampledSpectrum<N> s = sample(wavelengths);
+    for (int i = 0; i < N; ++i)
+      if (wavelengths.is_line[i]) s[i] = line_power_at(wavelengths.lambda[i]);
+    return s;
+  }
+  float line_power_at(float lambda_nm) const;
+
   std::span<const SpectralLine> lines() const { return lines_; }
   const Continuous& continuous() const { return continuous_; }
   float scale() const { return scale_; }

@@ -116,4 +116,33 @@ float SpectrumWavelengthSampler::pdf(float lambda_nm) const {
   return float(value / total_);
 }
 
+CameraWavelengthSampler::CameraWavelengthSampler(std::vector<WeightedLine> lines, float line_probability,
+                                                 const WavelengthRange& range)
+    : range_(range) {
+  std::sort(lines.begin(), lines.end(), [](const WeightedLine& a, const WeightedLine& b) { return a.lambda_nm < b.lambda_nm; });
+  for (const WeightedLine& l : lines) {
+    if (!range.contains(l.lambda_nm) || !(l.weight > 0.0f)) continue;
+    if (!lines_.empty() && lines_.back().lambda_nm == l.lambda_nm) lines_.back().weight += l.weight;
+    else lines_.push_back(l);
+  }
+  double total = 0.0;
+  for (const WeightedLine& l : lines_) line_cdf_.push_back(total += l.weight);
+  for (double& c : line_cdf_) c /= total;
+  line_probability_ = lines_.empty() ? 0.0f : std::clamp(line_probability, 0.0f, 1.0f);
+}
+
+WavelengthSample CameraWavelengthSampler::sample(float u) const {
+  const float q = line_probability_;
+  if (u < q) {
+    const double v = double(u) / q;
+    const std::size_t i = std::min<std::size_t>(
+        std::size_t(std::upper_bound(line_cdf_.begin(), line_cdf_.end(), v) - line_cdf_.begin()), lines_.size() - 1);
+    const double previous = i == 0 ? 0.0 : line_cdf_[i - 1];
+    return {lines_[i].lambda_nm, float((line_cdf_[i] - previous) * q), true};
+  }
+  WavelengthSample s = sample_visible_wavelength(q > 0.0f ? (u - q) / (1.0f - q) : u, range_);
+  s.pdf *= 1.0f - q;
+  return s;
+}
+
 }  // namespace prism

@@ -5,6 +5,7 @@
 // p(λ) = I(λ) / ∫ I(λ) dλ).
 #include <vector>
 
+#include "spectrum/sampled_spectrum.h"
 #include "spectrum/spectrum.h"
 #include "spectrum/wavelength_range.h"
 
@@ -50,6 +51,43 @@ class SpectrumWavelengthSampler {
   std::vector<SpectralLine> lines_;
   std::vector<double> line_cdf_;
   double total_ = 0.0;
+  float line_probability_ = 0.0f;
+};
+
+// Camera-path wavelengths: the visual-importance pdf mixed with the emission lines of the
+// scene's lights. Spectral lines have zero width, so wavelengths drawn from a continuous pdf never
+// meet them; with probability line_probability a wavelength is one of the lines instead (chosen
+// by weight) and carries that probability mass as its pdf. Without lines it is the visual pdf.
+class CameraWavelengthSampler {
+ public:
+  struct WeightedLine {
+    float lambda_nm;
+    float weight;
+  };
+  CameraWavelengthSampler() = default;
+  CameraWavelengthSampler(std::vector<WeightedLine> lines, float line_probability, const WavelengthRange& range);
+
+  // u ∈ [0, line_probability) picks a line, the rest the continuous part.
+  WavelengthSample sample(float u) const;
+  float line_probability() const { return line_probability_; }
+
+  // N wavelengths stratified in u (u, u + 1/N, …), each marginally distributed as sample().
+  template <int N>
+  SampledWavelengths<N> sample_stratified(float u) const {
+    SampledWavelengths<N> w;
+    for (int i = 0; i < N; ++i) {
+      float ui = u + float(i) / float(N);
+      if (ui >= 1.0f) ui -= 1.0f;
+      const WavelengthSample s = sample(ui);
+      w.lambda[i] = s.lambda_nm, w.pdf[i] = s.pdf, w.is_line[i] = s.from_line;
+    }
+    return w;
+  }
+
+ private:
+  WavelengthRange range_;
+  std::vector<WeightedLine> lines_;  // sorted, merged
+  std::vector<double> line_cdf_;
   float line_probability_ = 0.0f;
 };
 

@@ -11,6 +11,9 @@
 
 #include "../spectrum/test_support.h"
 
+#include <filesystem>
+#include <iterator>
+
 namespace {
 
 struct Result {
@@ -88,6 +91,46 @@ TEST(Cli, ErrorsAreOneLineWithStatusTwo) {
   EXPECT_EQ(run("color").status, 2);
   EXPECT_EQ(run("color stdillum-A --as paint").status, 2);
   EXPECT_EQ(run("--wavelength-range 900 300 color stdillum-A").status, 2);
+}
+
+TEST(Cli, RenderWritesTheImageAndStats) {
+  const prism::testing::TemporaryFile scratch("unused", "");
+  const auto png = scratch.folder() / "box.png", stats = scratch.folder() / "stats.json";
+  const std::string scene = std::string(PRISM_TEST_DATA_DIR) + "/cornell-box-32.pbrt";
+  const Result r = run("render " + scene + " -o " + png.string() + " --spp 2 --threads 2 --mode rgb --stats " +
+                       stats.string() + " --quiet");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  EXPECT_GT(std::filesystem::file_size(png), 100u);
+  std::ifstream in(stats);
+  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const char* key : {"\"integrator\": \"path\"", "\"mode\": \"rgb\"", "\"resolution\": [32, 32]",
+                          "\"samples_per_pixel\": 2", "\"rays\"", "\"wall_seconds\"", "\"peak_memory_bytes\""})
+    EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
+}
+
+TEST(Cli, RenderStopsAtItsTimeBudget) {
+  const prism::testing::TemporaryFile scratch("unused", "");
+  const auto exr = scratch.folder() / "box.exr", stats = scratch.folder() / "stats.json";
+  const std::string scene = std::string(PRISM_TEST_DATA_DIR) + "/cornell-box-32.pbrt";
+  // A million passes would take hours; the budget stops it after about a second.
+  const Result r = run("render " + scene + " -o " + exr.string() + " --spp 1000000 --time 0.5 --stats " + stats.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::exists(exr));
+  std::ifstream in(stats);
+  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(json.find("\"stopped_early\": true"), std::string::npos) << json;
+}
+
+TEST(Cli, RenderErrorsNameTheFileAndWriteNothing) {
+  const prism::testing::TemporaryFile bad("bad.pbrt", "Camera \"perspective\"\nWorldBegin\nShape \"cube\"\n");
+  const auto out = bad.folder() / "out.png";
+  const Result r = run("render " + bad.path().string() + " -o " + out.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find(bad.path().string() + ":3:1: unsupported shape \"cube\""), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  EXPECT_EQ(run("render /nonexistent/scene.pbrt").status, 2);
+  EXPECT_EQ(run("render " + bad.path().string() + " -o x.tiff").status, 2);
 }
 
 TEST(Cli, DemoWritesAnImage) {

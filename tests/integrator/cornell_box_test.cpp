@@ -2,6 +2,7 @@
 // stored converged reference. Regenerate the reference, when the renderer's expected output
 // changes on purpose, with:
 //   build/prism render tests/data/cornell-box-32.pbrt --spp 8192 --seed 1000 -o tests/data/cornell-box-32-reference.exr
+//   build/prism render tests/data/cornell-box-32.pbrt --mode rgb --spp 8192 --seed 1000 -o tests/data/cornell-box-32-rgb-reference.exr
 // Caustic paths through the glass make block errors heavy-tailed, so the test asks for the mean
 // within 3% and for 48 of the 64 4×4-pixel blocks within 15% (six seeds at 512 spp measured
 // mean errors of 0.5–1.0% and 55–61 blocks within 15% when this was written).
@@ -17,10 +18,14 @@
 namespace prism {
 namespace {
 
-TEST(CornellBox, MatchesTheStoredReference) {
+class CornellBox : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(CornellBox, MatchesTheStoredReference) {
   const std::filesystem::path data = PRISM_TEST_DATA_DIR;
-  const Image reference = read_exr(data / "cornell-box-32-reference.exr");
-  const auto scene = build_render_scene(parse_scene_file(data / "cornell-box-32.pbrt"), [](const std::string&) {});
+  const bool rgb = GetParam() == "rgb";
+  const Image reference = read_exr(data / (rgb ? "cornell-box-32-rgb-reference.exr" : "cornell-box-32-reference.exr"));
+  const auto scene =
+      build_render_scene(parse_scene_file(data / "cornell-box-32.pbrt"), [](const std::string&) {}, GetParam());
   ASSERT_EQ(scene->film.width, reference.width());
   Film film(scene->film.width, scene->film.height);
   RenderStats stats;
@@ -44,6 +49,8 @@ TEST(CornellBox, MatchesTheStoredReference) {
   EXPECT_NEAR(total / total_reference, 1.0, 0.03);
   EXPECT_GE(within, 48);
 }
+
+INSTANTIATE_TEST_SUITE_P(Modes, CornellBox, ::testing::Values("spectral", "rgb"));
 
 }  // namespace
 }  // namespace prism

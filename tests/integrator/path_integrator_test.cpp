@@ -11,12 +11,21 @@
 
 #include "scene/parser.h"
 #include "scene/scene_builder.h"
+#include "spectrum/cie.h"
 
 namespace prism {
 namespace {
 
-std::unique_ptr<RenderScene> build(const std::string& text) {
-  return build_render_scene(parse_scene_string(text, "test.pbrt"), [](const std::string& w) { ADD_FAILURE() << w; });
+std::unique_ptr<RenderScene> build(const std::string& text, const std::string& mode = "") {
+  return build_render_scene(parse_scene_string(text, "test.pbrt"), [](const std::string& w) { ADD_FAILURE() << w; }, mode);
+}
+
+Film render(const RenderScene& scene, int spp, std::uint64_t seed, int max_depth,
+            std::optional<SpectralBuckets> buckets = std::nullopt) {
+  Film film(scene.film.width, scene.film.height, buckets);
+  RenderStats stats;
+  render_path(scene, {.samples_per_pixel = spp, .seed = seed, .max_depth = max_depth}, film, stats);
+  return film;
 }
 
 // Mean and standard error of the pixels' Y.
@@ -55,27 +64,27 @@ TEST(PathIntegrator, WhiteFurnace) {
 }
 
 // A point light of intensity I at height h over a Lambertian plane of reflectance ρ: the point
-// below it has irradiance E = I/h² and radiance ρE/π.
+// below it has irradiance E = I/h² and radiance ρE/π. With a continuous spectrum, a line
+// spectrum (sodium: its lines must be sampled, or it would render black) and a mixed one.
 TEST(PathIntegrator, PointLightOverLambertianPlane) {
   const float h = 2.0f, rho = 0.6f;
-  const auto scene = build(fmt::format(R"(
-    LookAt 0 0.001 5  0 0 0  0 1 0
-    Camera "perspective" "float fov" 0.2
-    Film "rgb" "integer xresolution" 4 "integer yresolution" 4
-    Integrator "path" "integer maxdepth" 1
-    WorldBegin
-    LightSource "point" "spectrum I" "stdillum-E" "point3 from" [0 0 {}]
-    Material "diffuse" "float reflectance" {}
-    Shape "trianglemesh" "integer indices" [0 1 2 0 2 3] "point3 P" [-10 -10 0  10 -10 0  10 10 0  -10 10 0]
-  )", h, rho));
-  Film film(4, 4);
-  RenderStats stats;
-  render_path(*scene, {.samples_per_pixel = 16, .seed = 2, .max_depth = 1}, film, stats);
-  const auto [mean, error] = mean_luminance(film);
-  const double expected = rho / std::numbers::pi / (h * h);  // cos θ ≈ 1 in the narrow view
-  // The remaining noise is the wavelength sampling's (ȳ/p over four visible-importance samples).
-  EXPECT_NEAR(mean, expected, 4.0 * error + 1e-4 * expected);
-  EXPECT_LT(error, 0.01 * expected);
+  for (const char* lamp : {"stdillum-E", "lamp-sodium-lp", "stdillum-F11"}) {
+    const auto scene = build(fmt::format(R"(
+      LookAt 0 0.001 5  0 0 0  0 1 0
+      Camera "perspective" "float fov" 0.2
+      Film "rgb" "integer xresolution" 4 "integer yresolution" 4
+      Integrator "path" "integer maxdepth" 1
+      WorldBegin
+      LightSource "point" "spectrum I" "{}" "point3 from" [0 0 {}]
+      Material "diffuse" "float reflectance" {}
+      Shape "trianglemesh" "integer indices" [0 1 2 0 2 3] "point3 P" [-10 -10 0  10 -10 0  10 10 0  -10 10 0]
+    )", lamp, h, rho));
+    const auto [mean, error] = mean_luminance(render(*scene, 16, 2, 1));
+    const double expected = rho / std::numbers::pi / (h * h);  // I normalised to Y = 1; cos θ ≈ 1 in the narrow view
+    // The remaining noise is the wavelength sampling's (ȳ/p over four samples).
+    EXPECT_NEAR(mean, expected, 4.0 * error + 1e-4 * expected) << lamp;
+    EXPECT_LT(error, 0.1 * expected) << lamp;  // the check above is not vacuous
+  }
 }
 
 TEST(PathIntegrator, SameImageWithOneAndTwoThreads) {
@@ -110,6 +119,104 @@ TEST(PathIntegrator, SameImageWithOneAndTwoThreads) {
       ASSERT_EQ(one.mean(x, y).x, two.mean(x, y).x);
       ASSERT_EQ(one.mean(x, y).y, two.mean(x, y).y);
     }
+}
+
+// The spectral buckets of Film "spectral": in the furnace with an equal-energy emitter every
+// bucket holds the same radiance, L/(1 − ρ), L = 1/∫ȳ (the emitter normalised to Y = 1).
+TEST(PathIntegrator, SpectralFilmBucketsInTheFurnace) {
+  const auto scene = build(R"(
+    LookAt 0 0 0  0 0 1  0 1 0
+    Camera "perspective" "float fov" 60
+    Film "spectral" "integer xresolution" 8 "integer yresolution" 8 "integer nbuckets" 8 "float lambdamin" 400 "float lambdamax" 720
+    Integrator "path" "integer maxdepth" 100
+    WorldBegin
+    AreaLightSource "diffuse" "spectrum L" "stdillum-E" "bool twosided" true
+    Material "diffuse" "float reflectance" 0.5
+    Shape "sphere" "float radius" 5
+  )");
+  ASSERT_TRUE(scene->film.spectral);
+  const Film film = render(*scene, 256, 4, 100, scene->film.spectral);
+  const SpectralImage spectral = film.to_spectral_image();
+  ASSERT_EQ(spectral.lambda_nm.size(), 8u);
+  EXPECT_FLOAT_EQ(spectral.lambda_nm[0], 420.0f);
+  const double L = 1.0 / spectrum_to_xyz(Spectrum::constant(1.0f)).y;
+  for (std::size_t b = 0; b < 8; ++b) {
+    double sum = 0.0;
+    for (float v : spectral.channels[b]) sum += v;
+    EXPECT_NEAR(sum / 64.0, 2.0 * L, 0.05 * 2.0 * L) << "bucket " << b;
+  }
+}
+
+// The paper's sodium experiment: a sphere whose reflectance is 0 on 575–605 nm and 0.9
+// elsewhere, over a white floor, lit by low-pressure sodium. Spectral transport renders it
+// black; RGB transport (the lamp and the reflectance reduced to RGB first) makes it bright.
+TEST(PathIntegrator, SodiumLampBlackensANotchedReflectanceOnlyInSpectralMode) {
+  const std::string text = R"(
+    LookAt 0 3 0.001  0 0 0  0 1 0
+    Camera "perspective" "float fov" 60
+    Film "rgb" "integer xresolution" 32 "integer yresolution" 32
+    Integrator "path" "integer maxdepth" 1
+    WorldBegin
+    LightSource "point" "spectrum I" "lamp-sodium-lp" "point3 from" [0 10 0] "float scale" 100
+    Material "diffuse" "float reflectance" 0.9
+    Shape "trianglemesh" "integer indices" [0 1 2 0 2 3] "point3 P" [-9 0 -9  -9 0 9  9 0 9  9 0 -9]
+    Material "diffuse" "spectrum reflectance" [360 0.9 574 0.9 575 0 605 0 606 0.9 830 0.9]
+    Translate 0 0.5 0
+    Shape "sphere" "float radius" 0.5
+  )";
+  for (const std::string mode : {"spectral", "rgb"}) {
+    const auto scene = build(text, mode);
+    const Film film = render(*scene, 16, 5, 1);
+    const double sphere = film.mean(16, 16).y;  // the image centre: the top of the sphere
+    const double floor = film.mean(1, 1).y;     // a corner: the lit floor
+    ASSERT_GT(floor, 0.0);
+    if (mode == "spectral") EXPECT_LT(sphere, 0.01 * floor) << "spectral: the sphere must be black";
+    else EXPECT_GT(sphere, 0.5 * floor) << "rgb: the sphere is bright";
+  }
+}
+
+// Distant light (E = L cos θ) and a uniform infinite light (radiance ρL off an open plane).
+TEST(PathIntegrator, DistantAndInfiniteLightsOverAPlane) {
+  const char* plane = R"(
+    Material "diffuse" "float reflectance" 0.5
+    Shape "trianglemesh" "integer indices" [0 1 2 0 2 3] "point3 P" [-50 0 -50  -50 0 50  50 0 50  50 0 -50])";
+  const std::string camera = R"(
+    LookAt 0 2 0.001  0 0 0  0 1 0
+    Camera "perspective" "float fov" 10
+    Film "rgb" "integer xresolution" 8 "integer yresolution" 8
+    Integrator "path" "integer maxdepth" 1
+    WorldBegin
+  )";
+  const auto distant = build(camera + R"(LightSource "distant" "spectrum L" "stdillum-E" "point3 from" [0 1 1] "point3 to" [0 0 0])" + plane);
+  const auto [d_mean, d_error] = mean_luminance(render(*distant, 16, 6, 1));
+  const double d_expected = 0.5 / std::numbers::pi * std::cos(std::numbers::pi / 4);
+  EXPECT_NEAR(d_mean, d_expected, 4 * d_error + 1e-3 * d_expected);
+  const auto infinite = build(camera + R"(LightSource "infinite" "spectrum L" "stdillum-E")" + plane);
+  const auto [i_mean, i_error] = mean_luminance(render(*infinite, 64, 7, 1));
+  EXPECT_NEAR(i_mean, 0.5, 4 * i_error + 1e-3);
+}
+
+// pbrt-v4's photometric light parameters: a point light of power Φ has intensity Φ/4π.
+TEST(PathIntegrator, PointLightPowerAndSpotFalloff) {
+  const std::string base = R"(
+    LookAt 0 0.001 5  0 0 0  0 1 0
+    Camera "perspective" "float fov" 0.2
+    Film "rgb" "integer xresolution" 4 "integer yresolution" 4
+    Integrator "path" "integer maxdepth" 1
+    WorldBegin
+  )";
+  const char* plane = R"(
+    Material "diffuse" "float reflectance" 1
+    Shape "trianglemesh" "integer indices" [0 1 2 0 2 3] "point3 P" [-10 -10 0  10 -10 0  10 10 0  -10 10 0])";
+  const auto point = build(base + R"(LightSource "point" "spectrum I" "stdillum-E" "float power" 100 "point3 from" [0 0 1])" + plane);
+  const auto [p_mean, p_error] = mean_luminance(render(*point, 16, 8, 1));
+  EXPECT_NEAR(p_mean, 100.0 / (4 * std::numbers::pi) / std::numbers::pi, 4 * p_error + 1e-3 * p_mean);
+  // The spot points along −z at the plane: full intensity inside its cone, none outside.
+  const auto inside = build(base + R"(LightSource "spot" "spectrum I" "stdillum-E" "point3 from" [0 0 1] "point3 to" [0 0 0])" + plane);
+  const auto [s_mean, s_error] = mean_luminance(render(*inside, 16, 9, 1));
+  EXPECT_NEAR(s_mean, 1.0 / std::numbers::pi, 4 * s_error + 1e-3);
+  const auto away = build(base + R"(LightSource "spot" "spectrum I" "stdillum-E" "point3 from" [0 0 1] "point3 to" [0 5 1])" + plane);
+  EXPECT_EQ(mean_luminance(render(*away, 4, 9, 1)).first, 0.0);
 }
 
 }  // namespace
