@@ -25,6 +25,7 @@ find_package(OpenEXR 3 REQUIRED CONFIG)
 find_package(PNG REQUIRED)
 find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
+find_package(tinyobjloader REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
 
 add_subdirectory(src)

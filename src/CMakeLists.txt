@@ -20,6 +20,7 @@ add_library(prism_core STATIC
   scene/parameters.cpp
   scene/parser.cpp
   scene/ply.cpp
+  scene/obj.cpp
   film/image.cpp
   film/image_io.cpp
   film/film.cpp
@@ -32,7 +33,7 @@ add_library(prism_core STATIC
 target_include_directories(prism_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(prism_core
   PUBLIC prism_options fmt::fmt embree TBB::tbb
-  PRIVATE OpenEXR::OpenEXR PNG::PNG)
+  PRIVATE OpenEXR::OpenEXR PNG::PNG tinyobjloader::tinyobjloader)
 
 add_executable(prism
   cli/main.cpp

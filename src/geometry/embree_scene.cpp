@@ -81,59 +81,145 @@ EmbreeScene::EmbreeScene() {
 }
 
 EmbreeScene::~EmbreeScene() {
+  for (Prototype& p : prototypes_) rtcReleaseScene(p.scene);
   if (scene_) rtcReleaseScene(scene_);
   if (device_) rtcReleaseDevice(device_);
 }
 
-unsigned EmbreeScene::add_triangle_mesh(std::shared_ptr<const TriangleMesh> mesh) {
-  Geometry g;
-  g.padded_positions.reserve(mesh->positions.size() * 3 + 1);
-  for (const Point3& p : mesh->positions) {
-    g.padded_positions.insert(g.padded_positions.end(), {p.x, p.y, p.z});
-    bounds_.extend(p);
+void EmbreeScene::attach(RTCGeometry g, unsigned shape, int prototype) {
+  rtcCommitGeometry(g);
+  if (prototype >= 0) {
+    Prototype& p = prototypes_.at(std::size_t(prototype));
+    const unsigned id = rtcAttachGeometry(p.scene, g);
+    if (id != p.shape_of_geometry.size()) throw std::logic_error("Embree geometry ids out of step");
+    p.shape_of_geometry.push_back(shape);
+  } else {
+    const unsigned id = rtcAttachGeometry(scene_, g);
+    if (id != shape_of_geometry_.size()) throw std::logic_error("Embree geometry ids out of step");
+    shape_of_geometry_.push_back(int(shape));
+    instance_of_geometry_.push_back(-1);
   }
-  g.padded_positions.push_back(0.0f);
+  rtcReleaseGeometry(g);
+}
+
+unsigned EmbreeScene::add_triangle_mesh(std::shared_ptr<const TriangleMesh> mesh, int prototype) {
+  Shape shape;
+  Bounds3& bounds = prototype >= 0 ? prototypes_.at(std::size_t(prototype)).bounds : bounds_;
+  shape.padded_positions.reserve(mesh->positions.size() * 3 + 1);
+  for (const Point3& p : mesh->positions) {
+    shape.padded_positions.insert(shape.padded_positions.end(), {p.x, p.y, p.z});
+    bounds.extend(p);
+  }
+  shape.padded_positions.push_back(0.0f);
   RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-  rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, g.padded_positions.data(), 0,
+  rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, shape.padded_positions.data(), 0,
                              3 * sizeof(float), mesh->positions.size());
   rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh->indices.data(), 0,
                              3 * sizeof(std::uint32_t), mesh->triangle_count());
-  rtcCommitGeometry(geometry);
-  const unsigned id = rtcAttachGeometry(scene_, geometry);
-  rtcReleaseGeometry(geometry);
-  g.mesh = std::move(mesh);
-  if (id != geometries_.size()) throw std::logic_error("Embree geometry ids out of step");
-  geometries_.push_back(std::move(g));
+  shape.mesh = std::move(mesh);
+  const unsigned id = unsigned(shapes_.size());
+  shapes_.push_back(std::move(shape));
+  attach(geometry, id, prototype);
   return id;
 }
 
-unsigned EmbreeScene::add_sphere(const Sphere& sphere) {
-  Geometry g;
-  g.sphere = std::make_unique<Sphere>(sphere);
-  bounds_.extend(sphere.centre - Vector3(sphere.radius, sphere.radius, sphere.radius));
-  bounds_.extend(sphere.centre + Vector3(sphere.radius, sphere.radius, sphere.radius));
+unsigned EmbreeScene::add_sphere(const Sphere& sphere, int prototype) {
+  Shape shape;
+  shape.sphere = std::make_unique<Sphere>(sphere);
+  Bounds3& bounds = prototype >= 0 ? prototypes_.at(std::size_t(prototype)).bounds : bounds_;
+  bounds.extend(sphere.centre - Vector3(sphere.radius, sphere.radius, sphere.radius));
+  bounds.extend(sphere.centre + Vector3(sphere.radius, sphere.radius, sphere.radius));
   RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_USER);
   rtcSetGeometryUserPrimitiveCount(geometry, 1);
-  rtcSetGeometryUserData(geometry, g.sphere.get());
+  rtcSetGeometryUserData(geometry, shape.sphere.get());
   rtcSetGeometryBoundsFunction(geometry, sphere_bounds, nullptr);
   rtcSetGeometryIntersectFunction(geometry, sphere_intersect);
   rtcSetGeometryOccludedFunction(geometry, sphere_occluded);
-  rtcCommitGeometry(geometry);
-  const unsigned id = rtcAttachGeometry(scene_, geometry);
-  rtcReleaseGeometry(geometry);
-  if (id != geometries_.size()) throw std::logic_error("Embree geometry ids out of step");
-  geometries_.push_back(std::move(g));
+  const unsigned id = unsigned(shapes_.size());
+  shapes_.push_back(std::move(shape));
+  attach(geometry, id, prototype);
   return id;
 }
 
-void EmbreeScene::commit() { rtcCommitScene(scene_); }
-
-const TriangleMesh* EmbreeScene::mesh(unsigned geometry) const {
-  return geometry < geometries_.size() ? geometries_[geometry].mesh.get() : nullptr;
+int EmbreeScene::create_prototype() {
+  Prototype p;
+  p.scene = rtcNewScene(device_);
+  rtcSetSceneBuildQuality(p.scene, RTC_BUILD_QUALITY_HIGH);
+  prototypes_.push_back(std::move(p));
+  return int(prototypes_.size()) - 1;
 }
 
-const Sphere* EmbreeScene::sphere(unsigned geometry) const {
-  return geometry < geometries_.size() ? geometries_[geometry].sphere.get() : nullptr;
+int EmbreeScene::add_instance(int prototype, const Transform& render_from_instance) {
+  const Prototype& p = prototypes_.at(std::size_t(prototype));
+  RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
+  rtcSetGeometryInstancedScene(geometry, p.scene);
+  float m[12];
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) m[4 * r + c] = float(render_from_instance.matrix().m[r][c]);
+  rtcSetGeometryTransform(geometry, 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, m);
+  rtcCommitGeometry(geometry);
+  const unsigned id = rtcAttachGeometry(scene_, geometry);
+  rtcReleaseGeometry(geometry);
+  if (id != shape_of_geometry_.size()) throw std::logic_error("Embree geometry ids out of step");
+  shape_of_geometry_.push_back(-1);
+  instance_of_geometry_.push_back(int(instances_.size()));
+  instances_.push_back({prototype, render_from_instance});
+  if (!p.bounds.empty())
+    for (int corner = 0; corner < 8; ++corner)
+      bounds_.extend(render_from_instance(Point3(corner & 1 ? p.bounds.max.x : p.bounds.min.x,
+                                                 corner & 2 ? p.bounds.max.y : p.bounds.min.y,
+                                                 corner & 4 ? p.bounds.max.z : p.bounds.min.z)));
+  return int(instances_.size()) - 1;
+}
+
+void EmbreeScene::commit() {
+  for (Prototype& p : prototypes_) rtcCommitScene(p.scene);
+  rtcCommitScene(scene_);
+}
+
+const TriangleMesh* EmbreeScene::mesh(unsigned shape) const {
+  return shape < shapes_.size() ? shapes_[shape].mesh.get() : nullptr;
+}
+
+const Sphere* EmbreeScene::sphere(unsigned shape) const {
+  return shape < shapes_.size() ? shapes_[shape].sphere.get() : nullptr;
+}
+
+SurfaceHit EmbreeScene::object_space_hit(const Shape& shape, const RTCRayHit& rh) const {
+  SurfaceHit hit;
+  hit.t = rh.ray.tfar;
+  hit.primitive = rh.hit.primID;
+  if (shape.mesh) {
+    // Position from barycentrics of the stored vertices, with its error bound (pbrt-v4 Eq. 6.30).
+    const TriangleMesh& m = *shape.mesh;
+    const std::uint32_t* tri = &m.indices[3 * std::size_t(hit.primitive)];
+    const Point3 &p0 = m.positions[tri[0]], &p1 = m.positions[tri[1]], &p2 = m.positions[tri[2]];
+    const float b1 = rh.hit.u, b2 = rh.hit.v, b0 = 1.0f - b1 - b2;
+    hit.p = Point3(b0 * p0.x + b1 * p1.x + b2 * p2.x, b0 * p0.y + b1 * p1.y + b2 * p2.y, b0 * p0.z + b1 * p1.z + b2 * p2.z);
+    const Vector3 abs_sum(std::abs(b0 * p0.x) + std::abs(b1 * p1.x) + std::abs(b2 * p2.x),
+                          std::abs(b0 * p0.y) + std::abs(b1 * p1.y) + std::abs(b2 * p2.y),
+                          std::abs(b0 * p0.z) + std::abs(b1 * p1.z) + std::abs(b2 * p2.z));
+    hit.p_error = gamma(7) * abs_sum;
+    hit.ng = normalize(Normal3(cross(p1 - p0, p2 - p0)));
+    hit.ns = hit.ng;
+    if (!m.normals.empty()) {
+      const Normal3 &n0 = m.normals[tri[0]], &n1 = m.normals[tri[1]], &n2 = m.normals[tri[2]];
+      const Normal3 ns = b0 * n0 + b1 * n1 + b2 * n2;
+      if (dot(ns, ns) > 0.0f) {
+        hit.ns = normalize(ns);
+        hit.ng = face_forward(hit.ng, to_vector(hit.ns));
+      }
+    }
+  } else {
+    // Reproject onto the sphere so that the error is a few ulps of the position (pbrt-v4 Sec. 6.8.5).
+    const Sphere& s = *shape.sphere;
+    const Vector3 offset = normalize(Vector3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
+    hit.p = s.centre + s.radius * offset;
+    hit.p_error = gamma(5) * Vector3(std::abs(hit.p.x) + std::abs(s.centre.x), std::abs(hit.p.y) + std::abs(s.centre.y),
+                                     std::abs(hit.p.z) + std::abs(s.centre.z));
+    hit.ng = hit.ns = s.inward_normals ? -Normal3(offset) : Normal3(offset);
+  }
+  return hit;
 }
 
 std::optional<SurfaceHit> EmbreeScene::intersect(const Ray& ray, float t_max) const {
@@ -150,44 +236,31 @@ std::optional<SurfaceHit> EmbreeScene::intersect(const Ray& ray, float t_max) co
   rtcIntersect1(scene_, &context, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
 
-  SurfaceHit hit;
-  hit.t = rh.ray.tfar;
-  hit.geometry = rh.hit.geomID;
-  hit.primitive = rh.hit.primID;
-  const Geometry& g = geometries_[hit.geometry];
-  if (g.mesh) {
-    // Position from barycentrics of the stored vertices, with its error bound (pbrt-v4 Eq. 6.30).
-    const TriangleMesh& m = *g.mesh;
-    const std::uint32_t* tri = &m.indices[3 * std::size_t(hit.primitive)];
-    const Point3 &p0 = m.positions[tri[0]], &p1 = m.positions[tri[1]], &p2 = m.positions[tri[2]];
-    const float b1 = rh.hit.u, b2 = rh.hit.v, b0 = 1.0f - b1 - b2;
-    hit.p = Point3(b0 * p0.x + b1 * p1.x + b2 * p2.x, b0 * p0.y + b1 * p1.y + b2 * p2.y, b0 * p0.z + b1 * p1.z + b2 * p2.z);
-    const Vector3 abs_sum(std::abs(b0 * p0.x) + std::abs(b1 * p1.x) + std::abs(b2 * p2.x),
-                          std::abs(b0 * p0.y) + std::abs(b1 * p1.y) + std::abs(b2 * p2.y),
-                          std::abs(b0 * p0.z) + std::abs(b1 * p1.z) + std::abs(b2 * p2.z));
-    hit.p_error = gamma(7) * abs_sum;
-    hit.ng = normalize(Normal3(cross(p1 - p0, p2 - p0)));
-    if (!m.normals.empty()) {
-      const Normal3 &n0 = m.normals[tri[0]], &n1 = m.normals[tri[1]], &n2 = m.normals[tri[2]];
-      const Normal3 ns = b0 * n0 + b1 * n1 + b2 * n2;
-      if (dot(ns, ns) > 0.0f) {
-        hit.ns = normalize(ns);
-        hit.ng = face_forward(hit.ng, to_vector(hit.ns));
-      } else {
-        hit.ns = hit.ng;
-      }
-    } else {
-      hit.ns = hit.ng;
-    }
-  } else {
-    // Reproject onto the sphere so that the error is a few ulps of the position (pbrt-v4 Sec. 6.8.5).
-    const Sphere& s = *g.sphere;
-    const Vector3 offset = normalize(Vector3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
-    hit.p = s.centre + s.radius * offset;
-    hit.p_error = gamma(5) * Vector3(std::abs(hit.p.x) + std::abs(s.centre.x), std::abs(hit.p.y) + std::abs(s.centre.y),
-                                     std::abs(hit.p.z) + std::abs(s.centre.z));
-    hit.ng = hit.ns = s.inward_normals ? -Normal3(offset) : Normal3(offset);
+  if (rh.hit.instID[0] == RTC_INVALID_GEOMETRY_ID) {
+    const unsigned shape = unsigned(shape_of_geometry_[rh.hit.geomID]);
+    SurfaceHit hit = object_space_hit(shapes_[shape], rh);
+    hit.geometry = shape;
+    return hit;
   }
+  // An instance: compute the hit in the prototype's space, then move it to render space with
+  // the error growth of an affine transform (pbrt-v4 Sec. 6.8.6).
+  const int instance = instance_of_geometry_[rh.hit.instID[0]];
+  const Instance& inst = instances_[std::size_t(instance)];
+  const unsigned shape = prototypes_[std::size_t(inst.prototype)].shape_of_geometry[rh.hit.geomID];
+  SurfaceHit local = object_space_hit(shapes_[shape], rh);
+  const Transform& T = inst.render_from_instance;
+  SurfaceHit hit = local;
+  hit.geometry = shape;
+  hit.instance = instance;
+  hit.p = T(local.p);
+  const auto& m = T.matrix().m;
+  for (int i = 0; i < 3; ++i) {
+    double err = 0.0, mag = std::abs(m[i][3]);
+    for (int j = 0; j < 3; ++j) err += std::abs(m[i][j]) * local.p_error[j], mag += std::abs(m[i][j] * local.p[j]);
+    hit.p_error[i] = float((1.0 + gamma(3)) * err + gamma(3) * mag);
+  }
+  hit.ng = normalize(T(local.ng));
+  hit.ns = normalize(T(local.ns));
   return hit;
 }
 

@@ -1,7 +1,12 @@
 #pragma once
 // The render scene's ray queries, all through Embree 3: triangle meshes (Embree reads prism's
-// vertex and index buffers in place, no copies) and exact spheres (user geometry intersected in
-// double precision). Built once, then immutable and safe to query from many threads.
+// vertex and index buffers in place, no copies), exact spheres (user geometry intersected in
+// double precision) and instances of prototypes (Embree instances: one copy of the prototype's
+// geometry whatever the number of instances). Built once, then immutable and safe to query from
+// many threads.
+//
+// Every mesh or sphere gets a shape id, in the order added; a hit names the shape it hit (for an
+// instance, the prototype's shape) and the instance, if any.
 //
 // Self-intersection policy: a hit carries a conservative bound on its position's floating-point
 // error; spawn_ray() offsets the origin along the geometric normal by that bound, to the side the
@@ -13,6 +18,7 @@
 #include <optional>
 #include <vector>
 
+#include "geometry/transform.h"
 #include "geometry/vector.h"
 
 namespace prism {
@@ -38,8 +44,9 @@ struct SurfaceHit {
   Normal3 ng;           // geometric normal, unit: by the triangle's winding, or outward on a sphere;
                         // flipped to the shading normal's side when the mesh has normals (as pbrt-v4)
   Normal3 ns;           // shading normal, unit, same hemisphere as ng
-  unsigned geometry = 0;
+  unsigned geometry = 0;  // shape id
   unsigned primitive = 0;
+  int instance = -1;      // the instance hit, or −1
 };
 
 class EmbreeScene {
@@ -49,28 +56,51 @@ class EmbreeScene {
   EmbreeScene(const EmbreeScene&) = delete;
   EmbreeScene& operator=(const EmbreeScene&) = delete;
 
-  // Each returns the geometry id that hits report. The scene keeps the data alive.
-  unsigned add_triangle_mesh(std::shared_ptr<const TriangleMesh> mesh);
-  unsigned add_sphere(const Sphere& sphere);
-  // Builds the acceleration structure; call once, after adding everything.
+  // Each returns the shape id that hits report. The scene keeps the data alive. With a prototype
+  // (from create_prototype), the shape goes into it, in the prototype's own space, instead of
+  // the scene.
+  unsigned add_triangle_mesh(std::shared_ptr<const TriangleMesh> mesh, int prototype = -1);
+  unsigned add_sphere(const Sphere& sphere, int prototype = -1);
+  int create_prototype();
+  // Places the prototype in the scene; returns the instance index hits report.
+  int add_instance(int prototype, const Transform& render_from_instance);
+  // Builds the acceleration structures; call once, after adding everything.
   void commit();
 
   std::optional<SurfaceHit> intersect(const Ray& ray, float t_max = INFINITY) const;
   bool occluded(const Ray& ray, float t_max) const;
   Bounds3 bounds() const { return bounds_; }
 
-  const TriangleMesh* mesh(unsigned geometry) const;
-  const Sphere* sphere(unsigned geometry) const;
+  const TriangleMesh* mesh(unsigned shape) const;
+  const Sphere* sphere(unsigned shape) const;
+  std::size_t shape_count() const { return shapes_.size(); }
 
  private:
-  struct Geometry {
+  struct Shape {
     std::shared_ptr<const TriangleMesh> mesh;
     std::unique_ptr<Sphere> sphere;
     std::vector<float> padded_positions;  // Embree reads 16 bytes at the last vertex
   };
+  struct Prototype {
+    RTCScene scene = nullptr;
+    std::vector<unsigned> shape_of_geometry;  // Embree geometry id in the prototype → shape id
+    Bounds3 bounds;
+  };
+  struct Instance {
+    int prototype;
+    Transform render_from_instance;
+  };
+  // Attaches g to the scene or prototype and records which shape its Embree id stands for.
+  void attach(RTCGeometry g, unsigned shape, int prototype);
+  SurfaceHit object_space_hit(const Shape& shape, const RTCRayHit& rh) const;
+
   RTCDevice device_ = nullptr;
   RTCScene scene_ = nullptr;
-  std::vector<Geometry> geometries_;
+  std::vector<Shape> shapes_;
+  std::vector<Prototype> prototypes_;
+  std::vector<Instance> instances_;
+  std::vector<int> shape_of_geometry_;     // top-level Embree geometry id → shape id, or −1 for an instance
+  std::vector<int> instance_of_geometry_;  // top-level Embree geometry id → instance index, or −1
   Bounds3 bounds_;
 };
 

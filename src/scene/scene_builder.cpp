@@ -5,6 +5,7 @@
 #include <numbers>
 #include <fmt/format.h>
 
+#include "scene/obj.h"
 #include "scene/ply.h"
 #include "spectrum/cie.h"
 #include "spectrum/color_space.h"
@@ -91,7 +92,7 @@ Material make_material(const MaterialEntity& m, bool rgb, const Warn& warn) {
       warn(fmt::format("{}: dielectric roughness is not supported yet; rendered smooth", m.where.to_string()));
     material = DielectricMaterial{spectrum("eta", SpectrumKind::unbounded, Spectrum::constant(1.5f), Usage::index_of_refraction)};
   } else {
-    unsupported(m, "material", "diffuse, conductor, dielectric");
+    unsupported(m, "material", "diffuse, conductor, dielectric, interface");
   }
   report_unused(m, warn);
   return material;
@@ -107,13 +108,11 @@ std::shared_ptr<TriangleMesh> make_mesh(const ShapeEntity& shape, const Transfor
     shape.params.get_point2s("uv");
     if (data.indices.empty() && data.p.size() == 3) data.indices = {0, 1, 2};
   } else {
-    const std::string filename = shape.params.get_string("filename", "");
-    if (filename.empty()) throw InputError(shape.where, "plymesh: expected a \"string filename\"");
-    const Parameter* p = shape.params.find("filename");
-    std::filesystem::path path(filename);
-    if (path.is_relative()) path = std::filesystem::path(p->where.file).parent_path() / path;
-    if (!std::filesystem::exists(path)) throw InputError(p->where, fmt::format("plymesh: no such file {}", path.string()));
-    data = read_ply(path);
+    const std::filesystem::path path = shape.params.get_filename("filename");
+    if (path.empty()) throw InputError(shape.where, fmt::format("{}: expected a \"string filename\"", shape.type));
+    if (!std::filesystem::exists(path))
+      throw InputError(shape.params.find("filename")->where, fmt::format("{}: no such file {}", shape.type, path.string()));
+    data = shape.type == "objmesh" ? read_obj(path) : read_ply(path);
   }
   if (data.p.empty() || data.indices.empty() || data.indices.size() % 3 != 0)
     throw InputError(shape.where, fmt::format("{}: expected \"point3 P\" and a multiple of 3 \"integer indices\"", shape.type));
@@ -134,8 +133,16 @@ std::shared_ptr<TriangleMesh> make_mesh(const ShapeEntity& shape, const Transfor
   return mesh;
 }
 
+// Materials as built: their index in RenderScene::materials, or −1 for "interface" (a boundary
+// between media, which prism does not have: such shapes are not added at all).
 void add_shape(RenderScene& scene, const SceneDescription& d, const ShapeEntity& shape, const Transform& render_from_object,
-               const std::vector<int>& material_index, const Warn& warn) {
+               const std::vector<int>& material_index, int prototype, const Warn& warn) {
+  const int material = material_index[std::size_t(std::max(shape.material, 0))];
+  if (material < 0) {
+    if (shape.area_light >= 0) throw InputError(shape.where, "an \"interface\" shape cannot be an area light");
+    for (const Parameter& p : shape.params.parameters()) p.used = true;  // deliberately not built, not unread
+    return;
+  }
   unsigned geometry = 0;
   if (shape.type == "sphere") {
     const float radius = shape.params.get_float("radius", 1.0f);
@@ -150,14 +157,16 @@ void add_shape(RenderScene& scene, const SceneDescription& d, const ShapeEntity&
         warn(fmt::format("{}: sphere \"{}\" is not supported; a full sphere is rendered", shape.where.to_string(), p));
       }
     geometry = scene.geometry.add_sphere(
-        {render_from_object(Point3(0, 0, 0)), radius * sx, shape.reverse_orientation != render_from_object.swaps_handedness()});
-  } else if (shape.type == "trianglemesh" || shape.type == "plymesh") {
-    geometry = scene.geometry.add_triangle_mesh(make_mesh(shape, render_from_object, d.base_folder));
+        {render_from_object(Point3(0, 0, 0)), radius * sx, shape.reverse_orientation != render_from_object.swaps_handedness()},
+        prototype);
+  } else if (shape.type == "trianglemesh" || shape.type == "plymesh" || shape.type == "objmesh") {
+    geometry = scene.geometry.add_triangle_mesh(make_mesh(shape, render_from_object, d.base_folder), prototype);
   } else {
-    unsupported(shape, "shape", "sphere, trianglemesh, plymesh");
+    unsupported(shape, "shape", "sphere, trianglemesh, plymesh, objmesh");
   }
   report_unused(shape, warn);
-  scene.material_of_geometry.push_back(material_index[std::size_t(std::max(shape.material, 0))]);
+  if (geometry != scene.material_of_geometry.size()) throw std::logic_error("shape ids out of step");
+  scene.material_of_geometry.push_back(material);
   scene.area_light_of_geometry.push_back(-1);
   if (shape.area_light >= 0) {
     const AreaLightEntity& a = d.area_lights[std::size_t(shape.area_light)];
@@ -266,15 +275,28 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const
   // Materials, shapes (with their area lights), instances, lights.
   std::vector<int> material_index;
   for (const MaterialEntity& m : d.materials) {
+    if (m.type == "interface") {
+      material_index.push_back(-1);
+      report_unused(m, warn);
+      continue;
+    }
     material_index.push_back(int(scene->materials.size()));
     scene->materials.push_back(make_material(m, rgb, warn));
   }
-  for (const ShapeEntity& shape : d.shapes) add_shape(*scene, d, shape, shape.render_from_object, material_index, warn);
-  for (const InstanceUse& use : d.instance_uses)
-    for (const InstanceDefinition& def : d.instances)
-      if (def.name == use.name)
+  for (const ShapeEntity& shape : d.shapes) add_shape(*scene, d, shape, shape.render_from_object, material_index, -1, warn);
+  // Each instanced object becomes one Embree prototype, placed by every use.
+  for (const InstanceDefinition& def : d.instances) {
+    int prototype = -1;
+    for (const InstanceUse& use : d.instance_uses) {
+      if (use.name != def.name) continue;
+      if (prototype < 0) {
+        prototype = scene->geometry.create_prototype();
         for (const ShapeEntity& shape : def.shapes)
-          add_shape(*scene, d, shape, use.render_from_instance * shape.render_from_object, material_index, warn);
+          add_shape(*scene, d, shape, shape.render_from_object, material_index, prototype, warn);
+      }
+      scene->geometry.add_instance(prototype, use.render_from_instance);
+    }
+  }
   for (const LightEntity& l : d.lights) scene->lights.push_back(make_light(l, rgb, warn));
   scene->finalize();
   return scene;

@@ -74,6 +74,40 @@ TEST(EmbreeScene, SpawnedRaysDoNotSelfIntersect) {
   }
 }
 
+TEST(EmbreeScene, InstancesShareOnePrototype) {
+  EmbreeScene scene;
+  const int prototype = scene.create_prototype();
+  const unsigned floor = scene.add_triangle_mesh(quad({0, 0, 0}, 1), prototype);
+  const unsigned ball = scene.add_sphere({{0, 1, 0}, 0.5f}, prototype);
+  const int left = scene.add_instance(prototype, Transform::translate({-5, 0, 0}));
+  // Rotated 90° about z: the quad's +y normal becomes −x; scaled ×2 non-uniformly in y (the sphere
+  // becomes an ellipsoid, intersected exactly in the prototype's space).
+  const int right = scene.add_instance(prototype, Transform::translate({5, 0, 0}) * Transform::scale(1, 2, 1));
+  scene.commit();
+  EXPECT_EQ(scene.shape_count(), 2u) << "no copies per instance";
+
+  const auto a = scene.intersect({{-5.5f, 5, 0.2f}, {0, -1, 0}});
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->geometry, floor);
+  EXPECT_EQ(a->instance, left);
+  EXPECT_NEAR(a->p.x, -5.5f, 1e-5f);
+  EXPECT_NEAR(a->t, 5.0f, 1e-5f);
+  EXPECT_NEAR(a->ng.y, 1.0f, 1e-6f);
+
+  const auto b = scene.intersect({{5, 10, 0}, {0, -1, 0}});
+  ASSERT_TRUE(b);
+  EXPECT_EQ(b->geometry, ball);
+  EXPECT_EQ(b->instance, right);
+  EXPECT_NEAR(b->p.y, 3.0f, 1e-5f);  // top of the stretched sphere: (1 + 0.5)·2
+  EXPECT_NEAR(b->ng.y, 1.0f, 1e-5f);
+  // Spawned rays off instanced surfaces do not re-hit them.
+  const auto again = scene.intersect(spawn_ray(*b, normalize(Vector3(1, 1e-3f, 0))));
+  EXPECT_FALSE(again && again->geometry == ball && again->instance == right);
+  const Bounds3 bounds = scene.bounds();
+  EXPECT_NEAR(bounds.max.y, 3.0f, 1e-5f);
+  EXPECT_NEAR(bounds.min.x, -6.0f, 1e-5f);
+}
+
 TEST(Transform, ComposesAndInverts) {
   const Transform t = Transform::translate({1, 2, 3}) * Transform::rotate(90, {0, 0, 1}) * Transform::scale(2, 2, 2);
   const Point3 p = t(Point3(1, 0, 0));

@@ -12,6 +12,7 @@
 #include "scene/parser.h"
 #include "scene/scene_builder.h"
 #include "spectrum/cie.h"
+#include "../spectrum/test_support.h"
 
 namespace prism {
 namespace {
@@ -217,6 +218,50 @@ TEST(PathIntegrator, PointLightPowerAndSpotFalloff) {
   EXPECT_NEAR(s_mean, 1.0 / std::numbers::pi, 4 * s_error + 1e-3);
   const auto away = build(base + R"(LightSource "spot" "spectrum I" "stdillum-E" "point3 from" [0 0 1] "point3 to" [0 5 1])" + plane);
   EXPECT_EQ(mean_luminance(render(*away, 4, 9, 1)).first, 0.0);
+}
+
+// ObjectInstance through Embree instances renders what the same shapes written out would; an
+// objmesh reads through tinyobjloader; an "interface" shape is not there at all.
+TEST(SceneBuilder, InstancesObjMeshesAndInterfaces) {
+  const std::string header = R"(
+    LookAt 0 4 6  0 0 0  0 1 0
+    Camera "perspective" "float fov" 50
+    Film "rgb" "integer xresolution" 16 "integer yresolution" 16
+    Integrator "path" "integer maxdepth" 3
+    WorldBegin
+    LightSource "point" "spectrum I" "stdillum-D65" "point3 from" [0 5 2] "float scale" 20
+    Shape "trianglemesh" "integer indices" [0 1 2 0 2 3] "point3 P" [-5 0 -5  -5 0 5  5 0 5  5 0 -5]
+  )";
+  const auto instanced = build(header + R"(
+    ObjectBegin "ball"
+      Material "diffuse" "rgb reflectance" [0.8 0.2 0.2]
+      Shape "sphere" "float radius" 0.5
+    ObjectEnd
+    AttributeBegin Translate -1 0.5 0 ObjectInstance "ball" AttributeEnd
+    AttributeBegin Translate 1 0.5 0 ObjectInstance "ball" AttributeEnd
+  )");
+  const auto flat = build(header + R"(
+    Material "diffuse" "rgb reflectance" [0.8 0.2 0.2]
+    AttributeBegin Translate -1 0.5 0 Shape "sphere" "float radius" 0.5 AttributeEnd
+    AttributeBegin Translate 1 0.5 0 Shape "sphere" "float radius" 0.5 AttributeEnd
+  )");
+  EXPECT_EQ(instanced->geometry.shape_count(), 2u);  // the floor and one sphere
+  const Film a = render(*instanced, 4, 11, 3), b = render(*flat, 4, 11, 3);
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x) EXPECT_NEAR(a.mean(x, y).y, b.mean(x, y).y, 1e-4f * (1.0f + b.mean(x, y).y));
+
+  const prism::testing::TemporaryFile obj("quad.obj", "v -1 0.2 -1\nv 1 0.2 -1\nv 1 0.2 1\nv -1 0.2 1\nf 1 4 3 2\n");
+  const auto with_obj = build(header + "Shape \"objmesh\" \"string filename\" \"" + obj.path().string() + "\"\n");
+  EXPECT_EQ(with_obj->geometry.mesh(1)->triangle_count(), 2u);
+  const auto hit = with_obj->geometry.intersect({{0, 3, 0}, {0, -1, 0}});
+  ASSERT_TRUE(hit);
+  EXPECT_NEAR(hit->p.y, 0.2f, 1e-6f);
+
+  const auto with_interface = build(header + R"(
+    Material "interface"
+    Shape "sphere" "float radius" 10
+  )");
+  EXPECT_EQ(with_interface->geometry.shape_count(), 1u);
 }
 
 }  // namespace
