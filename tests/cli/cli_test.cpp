@@ -122,6 +122,26 @@ TEST(Cli, RenderStopsAtItsTimeBudget) {
   EXPECT_NE(json.find("\"stopped_early\": true"), std::string::npos) << json;
 }
 
+TEST(Cli, RenderWritesTheImageSoFarOnCtrlC) {
+  const prism::testing::TemporaryFile scratch("unused", "");
+  const auto exr = scratch.folder() / "box.exr", stats = scratch.folder() / "stats.json";
+  const std::string scene = std::string(PRISM_TEST_DATA_DIR) + "/cornell-box-32.pbrt";
+  // Start a render of a million passes, interrupt it after a second, and wait for it.
+  const std::string script = std::string(PRISM_BINARY) + " render " + scene + " -o " + exr.string() +
+                             " --spp 1000000 --quiet --stats " + stats.string() +
+                             " & pid=$!; sleep 1; kill -INT $pid; wait $pid; echo status=$?";
+  FILE* pipe = popen(("sh -c '" + script + "'").c_str(), "r");
+  std::string out;
+  std::array<char, 256> buffer{};
+  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
+  pclose(pipe);
+  EXPECT_NE(out.find("status=0"), std::string::npos) << out;
+  EXPECT_TRUE(std::filesystem::exists(exr));
+  std::ifstream in(stats);
+  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(json.find("\"stopped_early\": true"), std::string::npos) << json;
+}
+
 TEST(Cli, RenderErrorsNameTheFileAndWriteNothing) {
   const prism::testing::TemporaryFile bad("bad.pbrt", "Camera \"perspective\"\nWorldBegin\nShape \"cube\"\n");
   const auto out = bad.folder() / "out.png";
