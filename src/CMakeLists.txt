@@ -29,6 +29,8 @@ add_library(prism_core STATIC
   scene/render_scene.cpp
   scene/scene_builder.cpp
   integrator/path_integrator.cpp
+  integrator/photon_tracer.cpp
+  integrator/sppm_integrator.cpp
 )
 target_include_directories(prism_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(prism_core

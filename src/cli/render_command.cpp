@@ -17,6 +17,7 @@
 #include "cli/commands.h"
 #include "film/image_io.h"
 #include "integrator/path_integrator.h"
+#include "integrator/sppm_integrator.h"
 #include "scene/parser.h"
 #include "scene/scene_builder.h"
 #include "util/error.h"
@@ -58,7 +59,7 @@ std::function<void(int, int, double)> progress_printer(bool quiet) {
 Command add_render_command(CLI::App& app) {
   struct Options {
     std::string scene, output, stats, mode;
-    int threads = 0, spp = 0;
+    int threads = 0, spp = 0, passes = 0;
     double time = 0.0;
     std::uint64_t seed = 0;
     bool quiet = false;
@@ -70,6 +71,8 @@ Command add_render_command(CLI::App& app) {
   cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::PositiveNumber);
   cmd->add_option("--seed", o->seed, "Random seed");
   cmd->add_option("--spp", o->spp, "Samples per pixel (overrides the Sampler's pixelsamples)")->check(CLI::PositiveNumber);
+  cmd->add_option("--passes", o->passes, "Photon-mapping iterations (overrides the Integrator's iterations)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--time", o->time, "Stop after about this many wall-clock seconds")->check(CLI::PositiveNumber);
   cmd->add_option("--mode", o->mode, "Transport in spectral or rgb components (overrides the Integrator's mode)")
       ->check(CLI::IsMember({"spectral", "rgb"}));
@@ -109,7 +112,15 @@ Command add_render_command(CLI::App& app) {
             control.progress = progress_printer(o->quiet);
             g_interrupted.store(false);
             const auto previous = std::signal(SIGINT, on_sigint);
-            render_path(*scene, options, film, stats, control);
+            SppmStats sppm;
+            if (scene->integrator.type == "path") {
+              render_path(*scene, options, film, stats, control);
+            } else {
+              SppmSettings settings = scene->integrator.photon;
+              if (o->passes > 0) settings.iterations = o->passes;
+              settings.seed ^= o->seed;
+              render_sppm(*scene, settings, film, stats, sppm, control);
+            }
             std::signal(SIGINT, previous);
 
             const float scale = scene->film.imaging_ratio();
@@ -118,7 +129,7 @@ Command add_render_command(CLI::App& app) {
             else write_image(output, image);
             const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             if (!o->quiet)
-              fmt::print(stderr, "prism: wrote {} ({} samples per pixel{}, {:.2f} s)\n", output.string(), stats.passes,
+              fmt::print(stderr, "prism: wrote {} ({} passes{}, {:.2f} s)\n", output.string(), stats.passes,
                          stats.stopped_early ? ", stopped early" : "", seconds);
             if (!o->stats.empty()) {
               rusage usage{};
@@ -126,10 +137,12 @@ Command add_render_command(CLI::App& app) {
               const std::string json = fmt::format(
                   "{{\"integrator\": \"{}\", \"mode\": \"{}\", \"resolution\": [{}, {}], \"samples_per_pixel\": {}, "
                   "\"stopped_early\": {}, \"seed\": {}, \"camera_rays\": {}, \"rays\": {}, \"wall_seconds\": {:.6f}, "
-                  "\"peak_memory_bytes\": {}}}\n",
+                  "\"peak_memory_bytes\": {}, \"photons\": {}, \"photon_bounces\": {}, \"visible_points\": {}, "
+                  "\"bytes_per_visible_point\": {}, \"initial_radius\": {}, \"final_radius\": {}}}\n",
                   scene->integrator.type, scene->integrator.mode, film.width(), film.height(), stats.passes,
                   stats.stopped_early, options.seed, stats.camera_rays.load(), stats.rays.load(), seconds,
-                  std::int64_t(usage.ru_maxrss) * 1024);
+                  std::int64_t(usage.ru_maxrss) * 1024, sppm.photons, sppm.photon_bounces, sppm.visible_points,
+                  sppm.bytes_per_visible_point, sppm.initial_radius, sppm.final_radius);
               std::ofstream(o->stats) << json;
             }
           }};

@@ -95,6 +95,83 @@ float light_power(const Light& light, bool rgb_mode) {
   return light_geometric_factor(light) * spectral_integral(light_spectrum(light), rgb_mode);
 }
 
+namespace {
+
+// Cosine-weighted direction about +z (Malley's method on a concentric-mapped disk).
+Vector3 cosine_hemisphere(std::array<float, 2> u) {
+  const float a = 2.0f * u[0] - 1.0f, b = 2.0f * u[1] - 1.0f;
+  float r = 0.0f, theta = 0.0f;
+  if (a != 0.0f || b != 0.0f) {
+    const float quarter = std::numbers::pi_v<float> / 4.0f;
+    if (std::abs(a) > std::abs(b)) r = a, theta = quarter * (b / a);
+    else r = b, theta = 2.0f * quarter - quarter * (a / b);
+  }
+  const float x = r * std::cos(theta), y = r * std::sin(theta);
+  return {x, y, std::sqrt(std::max(0.0f, 1.0f - x * x - y * y))};
+}
+
+Vector3 from_frame(const Vector3& n, const Vector3& local) {
+  Vector3 s, t;
+  coordinate_system(n, s, t);
+  return local.x * s + local.y * t + local.z * n;
+}
+
+// A point on the disk of radius r perpendicular to w, centred at c.
+Point3 disk_point(const Point3& c, const Vector3& w, float r, std::array<float, 2> u) {
+  const float rad = r * std::sqrt(u[0]), phi = 2.0f * std::numbers::pi_v<float> * u[1];
+  return c + from_frame(w, {rad * std::cos(phi), rad * std::sin(phi), 0.0f});
+}
+
+}  // namespace
+
+LightEmission sample_le(const Light& light, std::array<float, 2> u_position, std::array<float, 2> u_direction,
+                        float u_extra) {
+  constexpr float pi = std::numbers::pi_v<float>;
+  if (const auto* point = std::get_if<PointLight>(&light))
+    return {{point->position, uniform_sphere(u_direction)}, 4.0f * pi};  // 1 / (1 · 1/4π)
+  if (const auto* spot = std::get_if<SpotLight>(&light)) {
+    // Uniform in the cone of cos θ_end, the falloff as a weight.
+    const float cos_theta = 1.0f - u_direction[0] * (1.0f - spot->cos_falloff_end);
+    const float sin_theta = std::sqrt(std::max(0.0f, 1.0f - cos_theta * cos_theta));
+    const float phi = 2.0f * pi * u_direction[1];
+    const Vector3 w = from_frame(spot->axis, {sin_theta * std::cos(phi), sin_theta * std::sin(phi), cos_theta});
+    const float pdf_dir = 1.0f / (2.0f * pi * (1.0f - spot->cos_falloff_end));
+    return {{spot->position, w}, spot->falloff(w) / pdf_dir};
+  }
+  if (const auto* distant = std::get_if<DistantLight>(&light)) {
+    // From a disk covering the scene, perpendicular to the light's direction.
+    const float r = distant->scene_radius;
+    const Point3 o = disk_point(distant->scene_centre, distant->w_to_light, r, u_position) + r * distant->w_to_light;
+    return {{o, -distant->w_to_light}, pi * r * r};
+  }
+  if (const auto* infinite = std::get_if<UniformInfiniteLight>(&light)) {
+    const float r = infinite->scene_radius;
+    const Vector3 w = uniform_sphere(u_direction);  // towards the light
+    const Point3 o = disk_point(infinite->scene_centre, w, r, u_position) + r * w;
+    return {{o, -w}, 4.0f * pi * pi * r * r};  // 1 / (1/(πr²) · 1/(4π))
+  }
+  const auto& area = std::get<DiffuseAreaLight>(light);
+  const AreaPoint a = sample_area(area, u_position, u_extra);
+  Vector3 n = to_vector(a.n);
+  float side_pdf = 1.0f;
+  std::array<float, 2> u_dir = u_direction;
+  if (area.two_sided) {  // pick a side with u_direction[0], reusing the rest of it
+    side_pdf = 0.5f;
+    if (u_dir[0] < 0.5f) n = -n, u_dir[0] *= 2.0f;
+    else u_dir[0] = 2.0f * u_dir[0] - 1.0f;
+    u_dir[0] = std::min(u_dir[0], 0.99999994f);
+  }
+  const Vector3 local = cosine_hemisphere(u_dir);
+  const Vector3 w = from_frame(n, local);
+  // |cos θ| / (pdf_area · side_pdf · cos θ / π) = π · area / side_pdf.
+  if (!(local.z > 0.0f)) return {};
+  Ray ray{a.p, w};
+  // Offset from the surface as spawn_ray does for hits: a few ulps along the normal.
+  const float offset = 1e-6f * (std::abs(a.p.x) + std::abs(a.p.y) + std::abs(a.p.z) + 1.0f);
+  ray.origin = a.p + offset * n;
+  return {ray, pi / (a.pdf_area * side_pdf)};
+}
+
 LightSampler::LightSampler(const std::vector<Light>& lights, bool rgb_mode) {
   double total = 0.0;
   std::vector<double> power;

@@ -40,13 +40,15 @@ struct SpotLight {
 struct DistantLight {
   Vector3 w_to_light;  // unit
   Spectrum radiance;
-  float scene_radius = 1.0f;  // set by RenderScene::finalize (for power and shadow rays)
+  float scene_radius = 1.0f;  // the scene's bounding sphere, set by RenderScene::finalize
+  Point3 scene_centre;
 };
 
 // Uniform radiance from every direction at infinity.
 struct UniformInfiniteLight {
   Spectrum radiance;
-  float scene_radius = 1.0f;  // set by RenderScene::finalize
+  float scene_radius = 1.0f;  // the scene's bounding sphere, set by RenderScene::finalize
+  Point3 scene_centre;
 };
 
 // A diffuse emitter over a whole shape: a triangle mesh (uniform area sampling over its
@@ -153,6 +155,18 @@ std::optional<LightSample<N>> sample_li(const Light& light, const Point3& ref, s
   if (L.is_black()) return std::nullopt;
   return LightSample<N>{L, wi, pdf, s.p, false};
 }
+
+// Photon emission. Contract: sample_le() returns a ray leaving the light and the factor
+// |cos θ| / (pdf_pos · pdf_dir) that, times the emitted spectrum at the photon's wavelengths
+// (emitted_spectrum), and divided by the light's selection probability and the wavelengths'
+// pdfs, is the photon's power: Φ = Le · |cos θ| / (p_light · pdf_pos · pdf_dir · p(λ)).
+struct LightEmission {
+  Ray ray;
+  float weight = 0.0f;  // |cos θ| / (pdf_pos · pdf_dir); zero means failure
+  // Spot lights: the falloff in the emitted direction is folded into weight.
+};
+LightEmission sample_le(const Light& light, std::array<float, 2> u_position, std::array<float, 2> u_direction,
+                        float u_extra);
 
 // Chooses lights with probability proportional to light_power.
 class LightSampler {

@@ -10,10 +10,11 @@ void RenderScene::finalize() {
   geometry.commit();
   const Bounds3 b = geometry.bounds();
   const float radius = b.empty() ? 1.0f : std::max(1e-3f, 0.5f * length(b.diagonal()));
+  const Point3 centre = b.empty() ? Point3(0, 0, 0) : b.min + 0.5f * b.diagonal();
   for (Light& light : lights) {
-    if (auto* d = std::get_if<DistantLight>(&light)) d->scene_radius = radius;
+    if (auto* d = std::get_if<DistantLight>(&light)) d->scene_radius = radius, d->scene_centre = centre;
     if (auto* i = std::get_if<UniformInfiniteLight>(&light)) {
-      i->scene_radius = radius;
+      i->scene_radius = radius, i->scene_centre = centre;
       infinite_light = int(&light - lights.data());
     }
   }

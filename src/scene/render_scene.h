@@ -9,6 +9,7 @@
 
 #include "camera/camera.h"
 #include "film/film.h"
+#include "integrator/photon_settings.h"
 #include "geometry/embree_scene.h"
 #include "light/light.h"
 #include "material/material.h"
@@ -26,10 +27,11 @@ struct FilmSettings {
 };
 
 struct IntegratorSettings {
-  std::string type = "path";
+  std::string type = "path";  // path | sppm | ppm
   int max_depth = 5;
   int samples_per_pixel = 16;
   std::string mode = "spectral";  // or "rgb"
+  SppmSettings photon;            // sppm, ppm
 };
 
 struct RenderScene {

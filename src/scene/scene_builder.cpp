@@ -80,13 +80,20 @@ Material make_material(const MaterialEntity& m, bool rgb, const Warn& warn) {
   if (m.type == "diffuse") {
     material = DiffuseMaterial{spectrum("reflectance", SpectrumKind::reflectance, Spectrum::constant(0.5f), Usage::reflectance)};
   } else if (m.type == "conductor") {
-    if (m.params.get_float("roughness", 0.0f) > 0.0f || m.params.get_float("uroughness", 0.0f) > 0.0f ||
-        m.params.get_float("vroughness", 0.0f) > 0.0f)
-      warn(fmt::format("{}: conductor roughness is not supported yet; rendered smooth", m.where.to_string()));
     // In RGB mode η and k are reduced like reflectances (their colour under the white), as
     // RGB renderers such as pbrt-v3 did.
-    material = ConductorMaterial{spectrum("eta", SpectrumKind::unbounded, named_spectrum("metal-Cu-eta"), Usage::reflectance),
-                                 spectrum("k", SpectrumKind::unbounded, named_spectrum("metal-Cu-k"), Usage::reflectance)};
+    ConductorMaterial c{spectrum("eta", SpectrumKind::unbounded, named_spectrum("metal-Cu-eta"), Usage::reflectance),
+                        spectrum("k", SpectrumKind::unbounded, named_spectrum("metal-Cu-k"), Usage::reflectance)};
+    // GGX roughness as pbrt-v4: u/v default to "roughness", remapped to α = √roughness unless
+    // "remaproughness" is false.
+    const float roughness = m.params.get_float("roughness", 0.0f);
+    const float u = m.params.get_float("uroughness", roughness), v = m.params.get_float("vroughness", roughness);
+    const bool remap = m.params.get_bool("remaproughness", true);
+    c.alpha_x = remap ? roughness_to_alpha(u) : u;
+    c.alpha_y = remap ? roughness_to_alpha(v) : v;
+    if (m.params.has("reflectance"))
+      throw InputError(m.params.find("reflectance")->where, "conductor \"reflectance\" is not supported yet; give eta and k");
+    material = std::move(c);
   } else if (m.type == "dielectric") {
     if (m.params.get_float("roughness", 0.0f) > 0.0f)
       warn(fmt::format("{}: dielectric roughness is not supported yet; rendered smooth", m.where.to_string()));
@@ -206,11 +213,16 @@ Light make_light(const LightEntity& l, bool rgb, const Warn& warn) {
     const Point3 from = l.params.get_point3("from", Point3(0, 0, 0)), to = l.params.get_point3("to", Point3(0, 0, 1));
     const Vector3 w = t(from - to);
     if (!(length(w) > 0.0f)) throw InputError(l.where, "distant light: \"from\" and \"to\" coincide");
-    light = DistantLight{normalize(w), for_mode(emission(l, "L", "illuminance", 1.0f), Usage::emission, rgb)};
+    DistantLight distant;
+    distant.w_to_light = normalize(w);
+    distant.radiance = for_mode(emission(l, "L", "illuminance", 1.0f), Usage::emission, rgb);
+    light = std::move(distant);
   } else if (l.type == "infinite") {
     if (l.params.has("filename"))
       throw InputError(l.params.find("filename")->where, "infinite light: image maps are not supported yet; give \"L\"");
-    light = UniformInfiniteLight{for_mode(emission(l, "L", "illuminance", pi), Usage::emission, rgb)};
+    UniformInfiniteLight infinite;
+    infinite.radiance = for_mode(emission(l, "L", "illuminance", pi), Usage::emission, rgb);
+    light = std::move(infinite);
   } else {
     unsupported(l, "light", "point, spot, distant, infinite (and area lights through AreaLightSource)");
   }
@@ -246,17 +258,57 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const
   report_unused(d.sampler, warn);
 
   // Integrator.
+  const ParameterList& ip = d.integrator.params;
   if (d.integrator.type == "volpath" || d.integrator.type == "path") {
     // Without an Integrator directive pbrt-v4 uses volpath: the same as path when there are no media.
-    if (d.integrator.type == "volpath" && !d.integrator.where.file.empty()) warn(fmt::format("{}: integrator \"volpath\" rendered by \"path\" (no media yet)", d.integrator.where.to_string()));
+    if (d.integrator.type == "volpath" && !d.integrator.where.file.empty())
+      warn(fmt::format("{}: integrator \"volpath\" rendered by \"path\" (no media yet)", d.integrator.where.to_string()));
     scene->integrator.type = "path";
+  } else if (d.integrator.type == "sppm" || d.integrator.type == "ppm") {
+    scene->integrator.type = d.integrator.type;
+    SppmSettings& sp = scene->integrator.photon;
+    const auto where = [&](const char* name) { return ip.has(name) ? ip.find(name)->where : d.integrator.where; };
+    const auto parsed = [&](const char* name, const char* fallback, auto parse) {
+      try {
+        return parse(ip.get_string(name, fallback));
+      } catch (const InputError& e) {
+        throw InputError(where(name), e.what());
+      }
+    };
+    sp.photons.model = parsed("wavelengths", "single", parse_wavelength_model);
+    sp.photons.sampling = parsed("wavelengthsampling", "light", parse_wavelength_sampling);
+    sp.photons.roulette =
+        parsed("roulette", sp.photons.model == WavelengthModel::multi ? "reflectance" : "relative", parse_roulette);
+    sp.photons.wavelength_count = ip.get_int("wavelengthcount", 16);
+    if (sp.photons.model != WavelengthModel::single && sp.photons.wavelength_count != 4 &&
+        sp.photons.wavelength_count != 8 && sp.photons.wavelength_count != 16 && sp.photons.wavelength_count != 32)
+      throw InputError(where("wavelengthcount"), "wavelengthcount: expected 4, 8, 16 or 32");
+    sp.photons.band = {ip.get_float("lambdamin", 380.0f), ip.get_float("lambdamax", 780.0f)};
+    if (!(sp.photons.band.max_nm > sp.photons.band.min_nm)) throw InputError(where("lambdamax"), "expected lambdamin < lambdamax");
+    sp.photons.max_depth = ip.get_int("maxdepth", 5);
+    sp.photons_per_iteration = ip.get_int("photonsperiteration", 100000);
+    sp.iterations = ip.get_int("iterations", 64);
+    // "radius" is the initial radius as a float, or the radius mode as a string (the and
+    // pbrt's names collide); "radiusmode" and "initialradius" name each unambiguously.
+    const Parameter* radius = ip.find("radius");
+    const bool radius_is_mode = radius && radius->type == ParameterType::string;
+    sp.initial_radius = ip.get_float(ip.has("initialradius") || radius_is_mode ? "initialradius" : "radius", 0.0f);
+    sp.alpha = ip.get_float("alpha", 0.7f);
+    sp.spectral_bandwidth = ip.get_float("spectralbandwidth", 10.0f);
+    sp.seed = std::uint64_t(std::max(0, ip.get_int("seed", 0)));
+    sp.single_eye_pass = d.integrator.type == "ppm";
+    sp.radius_mode = ip.get_string(radius_is_mode ? "radius" : "radiusmode", std::string(sp.single_eye_pass ? "local" : "global"));
+    if (sp.radius_mode != "global" && sp.radius_mode != "local")
+      throw InputError(where(radius_is_mode ? "radius" : "radiusmode"), "radius mode: expected \"global\" or \"local\"");
+    if (sp.photons_per_iteration <= 0 || sp.iterations <= 0 || !(sp.alpha > 0.0f && sp.alpha < 1.0f))
+      throw InputError(d.integrator.where, "expected photonsperiteration > 0, iterations > 0 and 0 < alpha < 1");
   } else {
-    unsupported(d.integrator, "integrator", "path");
+    unsupported(d.integrator, "integrator", "path, sppm, ppm");
   }
-  scene->integrator.max_depth = d.integrator.params.get_int("maxdepth", 5);
-  scene->integrator.mode = mode_override.empty() ? d.integrator.params.get_string("mode", "spectral") : mode_override;
+  scene->integrator.max_depth = ip.get_int("maxdepth", 5);
+  scene->integrator.mode = mode_override.empty() ? ip.get_string("mode", "spectral") : mode_override;
   if (scene->integrator.mode != "spectral" && scene->integrator.mode != "rgb")
-    throw InputError(d.integrator.params.has("mode") ? d.integrator.params.find("mode")->where : d.integrator.where,
+    throw InputError(ip.has("mode") ? ip.find("mode")->where : d.integrator.where,
                      fmt::format("integrator mode \"{}\": expected \"spectral\" or \"rgb\"", scene->integrator.mode));
   const bool rgb = scene->integrator.mode == "rgb";
   report_unused(d.integrator, warn);

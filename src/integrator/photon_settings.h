@@ -1,0 +1,41 @@
+#pragma once
+// The settings of the photon integrators (sppm, ppm), parsed from the scene's Integrator by the
+// scene builder; see photon_tracer.h and sppm_integrator.h for what each means.
+#include <cstdint>
+#include <string>
+
+#include "spectrum/wavelength_range.h"
+
+namespace prism {
+
+enum class WavelengthModel { single, multi, hero, hybrid };
+enum class WavelengthSampling { uniform, light, lightvisual };
+enum class Roulette { reflectance, relative, jensen };
+
+struct PhotonSettings {
+  WavelengthModel model = WavelengthModel::single;
+  WavelengthSampling sampling = WavelengthSampling::light;
+  Roulette roulette = Roulette::relative;
+  int wavelength_count = 16;  // multi, hero, hybrid: 4, 8, 16 or 32
+  WavelengthRange band{380.0f, 780.0f};
+  int max_depth = 5;
+};
+
+// Parses the Integrator's strings; throws InputError naming the valid values.
+WavelengthModel parse_wavelength_model(const std::string& s);
+WavelengthSampling parse_wavelength_sampling(const std::string& s);
+Roulette parse_roulette(const std::string& s);
+
+struct SppmSettings {
+  PhotonSettings photons;
+  std::string radius_mode = "global";  // global | local; ppm forces local with one eye pass
+  bool single_eye_pass = false;        // ppm
+  int photons_per_iteration = 100000;
+  int iterations = 64;
+  float initial_radius = 0.0f;     // 0: two pixel footprints at the median visible-point distance
+  float alpha = 0.7f;
+  float spectral_bandwidth = 10.0f;  // h₁ (nm) for visible points behind dispersion
+  std::uint64_t seed = 0;
+};
+
+}  // namespace prism

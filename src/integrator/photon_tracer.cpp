@@ -1,0 +1,305 @@
+#include "integrator/photon_tracer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "material/frame.h"
+#include "util/error.h"
+
+namespace prism {
+
+WavelengthModel parse_wavelength_model(const std::string& s) {
+  if (s == "single") return WavelengthModel::single;
+  if (s == "multi") return WavelengthModel::multi;
+  if (s == "hero") return WavelengthModel::hero;
+  if (s == "hybrid") return WavelengthModel::hybrid;
+  throw InputError(fmt::format("wavelengths \"{}\": expected single, multi, hero or hybrid", s));
+}
+
+WavelengthSampling parse_wavelength_sampling(const std::string& s) {
+  if (s == "uniform") return WavelengthSampling::uniform;
+  if (s == "light") return WavelengthSampling::light;
+  if (s == "lightvisual") return WavelengthSampling::lightvisual;
+  throw InputError(fmt::format("wavelengthsampling \"{}\": expected uniform, light or lightvisual", s));
+}
+
+Roulette parse_roulette(const std::string& s) {
+  if (s == "reflectance") return Roulette::reflectance;
+  if (s == "relative") return Roulette::relative;
+  if (s == "jensen") return Roulette::jensen;
+  throw InputError(fmt::format("roulette \"{}\": expected reflectance, relative or jensen", s));
+}
+
+float continuation_probability(Roulette roulette, int count, const float* rho, const float* phi, const float* phi_light) {
+  float p = 0.0f;
+  switch (roulette) {
+    case Roulette::reflectance: {  // the surface alone
+      for (int k = 0; k < count; ++k) p += rho[k];
+      p /= float(count);
+      break;
+    }
+    case Roulette::relative:  // Eq. 2: p = maxₖ ρₖ · Φₖ/Φ_Lₖ
+      for (int k = 0; k < count; ++k)
+        if (phi_light[k] > 0.0f) p = std::max(p, rho[k] * phi[k] / phi_light[k]);
+      break;
+    case Roulette::jensen: {  // max(ρ⊙Φ) / max(Φ)
+      float num = 0.0f, den = 0.0f;
+      for (int k = 0; k < count; ++k) num = std::max(num, rho[k] * phi[k]), den = std::max(den, phi[k]);
+      p = den > 0.0f ? num / den : 0.0f;
+      break;
+    }
+  }
+  return std::min(p, 1.0f);
+}
+
+PhotonWavelengths::PhotonWavelengths(const RenderScene& scene, const PhotonSettings& settings) : settings_(settings) {
+  const WavelengthRange& band = settings.band;
+  for (const Light& light : scene.lights) {
+    const Spectrum& s = light_spectrum(light);
+    PerLight p;
+    if (settings.sampling == WavelengthSampling::uniform && settings.model != WavelengthModel::hybrid) {
+      // Uniform for the continuous part; lines mixed in by their share of the light's power.
+      double continuous = 0.0, lines = 0.0;
+      for (float l = band.min_nm; l < band.max_nm; l += 1.0f) continuous += 0.5 * (s(l) + s(std::min(l + 1.0f, band.max_nm)));
+      for (const SpectralLine& line : s.lines())
+        if (band.contains(line.lambda_nm) && line.power > 0.0f) {
+          p.lines.push_back(line);
+          p.line_cdf.push_back(lines += line.power);
+        }
+      for (double& c : p.line_cdf) c /= lines;
+      p.line_probability = lines > 0.0 ? float(lines / (lines + continuous)) : 0.0f;
+    } else {
+      Spectrum target = s;
+      if (settings.sampling == WavelengthSampling::lightvisual && settings.model != WavelengthModel::hybrid) {
+        std::vector<float> v;
+        for (float l = band.min_nm; l <= band.max_nm; l += 1.0f) v.push_back(visible_wavelength_pdf(l, band));
+        target = s.multiplied_by(Spectrum::tabulated(band.min_nm, 1.0f, std::move(v)));
+      }
+      p.spectrum.emplace(target, band);
+    }
+    lights_.push_back(std::move(p));
+  }
+}
+
+WavelengthSample PhotonWavelengths::sample(std::size_t light, float u) const {
+  const PerLight& p = lights_[light];
+  if (p.spectrum) return p.spectrum->sample(u);
+  const float q = p.line_probability;
+  if (u < q) {
+    const double v = double(u) / q;
+    const std::size_t i = std::min<std::size_t>(
+        std::size_t(std::upper_bound(p.line_cdf.begin(), p.line_cdf.end(), v) - p.line_cdf.begin()), p.lines.size() - 1);
+    const double previous = i == 0 ? 0.0 : p.line_cdf[i - 1];
+    return {p.lines[i].lambda_nm, float((p.line_cdf[i] - previous) * q), true};
+  }
+  WavelengthSample s = sample_uniform_wavelength(q > 0.0f ? (u - q) / (1.0f - q) : u, settings_.band);
+  s.pdf *= 1.0f - q;
+  return s;
+}
+
+float PhotonWavelengths::continuous_pdf(std::size_t light, float lambda) const {
+  const PerLight& p = lights_[light];
+  if (p.spectrum) return p.spectrum->pdf(lambda);
+  return (1.0f - p.line_probability) * uniform_wavelength_pdf(lambda, settings_.band);
+}
+
+namespace {
+
+constexpr int kMaxWavelengths = 32;
+
+// A photon in flight: N wavelengths, their powers Φₖ (Le·|cos|/(p_light·pdf_pos·pdf_dir), the
+// 1/pdf(λₖ) kept in the wavelengths) and their powers when they left the light (for Eq. 2).
+template <int N>
+struct Photon {
+  Ray ray;
+  SampledSpectrum<N> power;
+  SampledSpectrum<N> power_at_light;
+  SampledWavelengths<N> wavelengths;
+  int depth = 0;
+  bool collapses_at_dispersion = false;  // hero, hybrid: continue with one wavelength
+  float hero_pdf = 0.0f;                 // hero: λ₀'s own pdf (for the collapse)
+};
+
+struct Context {
+  const RenderScene& scene;
+  const PhotonSettings& settings;
+  const std::function<void(const PhotonHit&)>& deposit;
+  PhotonTraceStats& stats;
+  Rng& rng;
+};
+
+template <int N>
+void trace(Photon<N> photon, Context& c);
+
+// The dispersive event of a multi-wavelength photon: split or collapse into single-wavelength
+// photons whose estimates add up to the original's.
+template <int N>
+void separate(const Photon<N>& photon, const SurfaceHit& /*hit*/, Context& c) {
+  const auto& w = photon.wavelengths;
+  auto single = [&](int k, float pdf) {
+    Photon<1> p;
+    p.ray = photon.ray;
+    p.depth = photon.depth;
+    p.power[0] = photon.power[k];
+    p.power_at_light[0] = photon.power_at_light[k];
+    p.wavelengths.lambda[0] = w.lambda[k];
+    p.wavelengths.pdf[0] = pdf;
+    p.wavelengths.is_line[0] = w.is_line[k];
+    trace(p, c);
+  };
+  if (c.settings.model == WavelengthModel::hero) {
+    // The hero alone, with its own pdf: f(λ₀)/p(λ₀) is an unbiased estimate by itself.
+    if (w.pdf[0] > 0.0f) single(0, photon.hero_pdf);
+    return;
+  }
+  if (photon.collapses_at_dispersion) {
+    // Hybrid: one wavelength chosen ∝ its estimate's weight Φₖ/pdfₖ, the weight corrected.
+    float total = 0.0f;
+    std::array<float, N> weight{};
+    for (int k = 0; k < N; ++k) total += weight[k] = w.pdf[k] > 0.0f ? photon.power[k] / w.pdf[k] : 0.0f;
+    if (!(total > 0.0f)) return;
+    float u = c.rng.uniform() * total;
+    int k = 0;
+    while (k < N - 1 && u >= weight[k]) u -= weight[k], ++k;
+    // (1/N)·Φₖ/pdfₖ / qₖ with qₖ = weightₖ/total: a single photon with pdf N·pdfₖ·qₖ.
+    single(k, float(N) * w.pdf[k] * (weight[k] / total));
+    return;
+  }
+  // Multi: N single-wavelength photons, each (1/N)·Φₖ/pdfₖ: pdf N·pdfₖ.
+  ++c.stats.splits;
+  for (int k = 0; k < N; ++k)
+    if (w.pdf[k] > 0.0f) single(k, float(N) * w.pdf[k]);
+}
+
+template <int N>
+void trace(Photon<N> photon, Context& c) {
+  const RenderScene& scene = c.scene;
+  for (;;) {
+    if (photon.depth > c.settings.max_depth) return;
+    const std::optional<SurfaceHit> hit = scene.geometry.intersect(photon.ray);
+    if (!hit) return;
+    ++c.stats.bounces;
+    const Material& material = scene.materials[std::size_t(scene.material_of_geometry[hit->geometry])];
+    const Vector3 wi_world = -normalize(photon.ray.direction);
+    if (!is_specular(material)) {
+      std::array<float, N> lambda, pdf, power;
+      for (int k = 0; k < N; ++k) lambda[k] = photon.wavelengths.lambda[k], pdf[k] = photon.wavelengths.pdf[k], power[k] = photon.power[k];
+      c.deposit(PhotonHit{&*hit, wi_world, N, lambda.data(), pdf.data(), power.data(), photon.depth});
+      ++c.stats.deposits;
+    }
+    if (photon.depth == c.settings.max_depth) return;
+
+    // A dispersive interface separates a multi-wavelength photon's wavelengths.
+    if constexpr (N > 1) {
+      if (const auto* d = std::get_if<DielectricMaterial>(&material); d && d->dispersive()) {
+        separate(photon, *hit, c);
+        return;
+      }
+    }
+
+    const ShadingFrame frame = ShadingFrame::from_normal(hit->ns);
+    const Vector3 wo_local = frame.to_local(wi_world);
+    const float u_lobe = c.rng.uniform();
+    const std::array<float, 2> u{c.rng.uniform(), c.rng.uniform()};
+    const auto bs = sample(material, wo_local, u_lobe, u, photon.wavelengths, TransportMode::importance);
+    if (!bs || !(bs->pdf > 0.0f)) return;
+    const SampledSpectrum<N> rho = bs->f * (std::abs(bs->wi.z) / bs->pdf);
+    if (rho.is_black()) return;
+    if (bs->specular) {
+      photon.power *= rho;
+    } else {
+      const float p = continuation_probability(c.settings.roulette, N, rho.values().data(), photon.power.values().data(),
+                                               photon.power_at_light.values().data());
+      if (!(p > 0.0f) || c.rng.uniform() >= p) return;
+      photon.power *= rho / p;
+    }
+    photon.ray = spawn_ray(*hit, frame.from_local(bs->wi));
+    ++photon.depth;
+  }
+}
+
+template <int N>
+void emit(const RenderScene& scene, const PhotonWavelengths& wavelengths, std::size_t light, float light_probability,
+          Context& c) {
+  const Light& l = scene.lights[light];
+  Rng& rng = c.rng;
+  Photon<N> photon;
+  const WavelengthModel model = c.settings.model;
+  const WavelengthRange& band = c.settings.band;
+  auto& w = photon.wavelengths;
+  if (model == WavelengthModel::multi) {
+    // Stratified over the band with a fresh jitter (lines mixed in through the sampler's CDF).
+    const float u = rng.uniform();
+    for (int k = 0; k < N; ++k) {
+      const WavelengthSample s = wavelengths.sample(light, (float(k) + u) / float(N));
+      w.lambda[k] = s.lambda_nm, w.pdf[k] = s.pdf, w.is_line[k] = s.from_line;
+    }
+  } else if (model == WavelengthModel::hybrid) {
+    photon.collapses_at_dispersion = true;
+    const float u = rng.uniform();
+    for (int k = 0; k < N; ++k) {
+      const WavelengthSample s = wavelengths.sample(light, (float(k) + u) / float(N));
+      w.lambda[k] = s.lambda_nm, w.pdf[k] = s.pdf, w.is_line[k] = s.from_line;
+    }
+  } else if (model == WavelengthModel::hero) {
+    photon.collapses_at_dispersion = true;
+    const WavelengthSample hero = wavelengths.sample(light, rng.uniform());
+    photon.hero_pdf = hero.pdf;
+    w.lambda[0] = hero.lambda_nm, w.is_line[0] = hero.from_line;
+    if (hero.from_line || N == 1) {
+      w.pdf[0] = hero.pdf / float(N);  // a line: the hero alone (its rotations would not be lines)
+    } else {
+      const float width = band.width();
+      for (int k = 0; k < N; ++k) {
+        float t = (hero.lambda_nm - band.min_nm) / width + float(k) / float(N);
+        if (t >= 1.0f) t -= 1.0f;
+        w.lambda[k] = band.min_nm + t * width;
+      }
+      // Balance heuristic over the N rotations: pdfₖ = (1/N) Σⱼ p(λₖ − jΔ).
+      for (int k = 0; k < N; ++k) {
+        float sum = 0.0f;
+        for (int j = 0; j < N; ++j) {
+          float t = (w.lambda[k] - band.min_nm) / width - float(j) / float(N);
+          if (t < 0.0f) t += 1.0f;
+          sum += wavelengths.continuous_pdf(light, band.min_nm + t * width);
+        }
+        w.pdf[k] = sum / float(N);
+      }
+    }
+  } else {
+    const WavelengthSample s = wavelengths.sample(light, rng.uniform());
+    w.lambda[0] = s.lambda_nm, w.pdf[0] = s.pdf, w.is_line[0] = s.from_line;
+  }
+
+  const std::array<float, 2> u_pos{rng.uniform(), rng.uniform()}, u_dir{rng.uniform(), rng.uniform()};
+  const LightEmission e = sample_le(l, u_pos, u_dir, rng.uniform());
+  if (!(e.weight > 0.0f)) return;
+  photon.ray = e.ray;
+  photon.power = light_spectrum(l).sample_emission(w) * (e.weight / light_probability);
+  photon.power_at_light = photon.power;
+  if (photon.power.is_black()) return;
+  trace(photon, c);
+}
+
+}  // namespace
+
+void trace_photon(const RenderScene& scene, const PhotonSettings& settings, const PhotonWavelengths& wavelengths,
+                  std::uint64_t seed, std::uint64_t pass, std::uint64_t index,
+                  const std::function<void(const PhotonHit&)>& deposit, PhotonTraceStats& stats) {
+  Rng rng(hash_indices(seed ^ 0x70686f746f6eULL, pass, index));
+  Context c{scene, settings, deposit, stats, rng};
+  const auto chosen = scene.light_sampler->sample(rng.uniform());
+  if (!chosen) return;
+  const auto [light, probability] = *chosen;
+  if (settings.model == WavelengthModel::single) return emit<1>(scene, wavelengths, light, probability, c);
+  switch (settings.wavelength_count) {
+    case 4: return emit<4>(scene, wavelengths, light, probability, c);
+    case 8: return emit<8>(scene, wavelengths, light, probability, c);
+    case 16: return emit<16>(scene, wavelengths, light, probability, c);
+    case 32: return emit<32>(scene, wavelengths, light, probability, c);
+    default: throw InputError(fmt::format("wavelengthcount {}: expected 4, 8, 16 or 32", settings.wavelength_count));
+  }
+}
+
+}  // namespace prism

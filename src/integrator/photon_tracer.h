@@ -1,0 +1,88 @@
+#pragma once
+// Photon tracing with the wavelength models of Watanabe et al., "Physically Based Spectral
+// Rendering" (Sec. 4), and beyond. Photons carry their own wavelengths; a photon's power at
+// wavelength λₖ is Φₖ = Le(λₖ)·|cos θ| / (p_light·pdf_pos·pdf_dir) and its estimate of any
+// spectral quantity g is (1/N) Σₖ Φₖ g(λₖ) / pdf(λₖ) — the sampled-spectrum convention of the
+// rest of prism (see SampledWavelengths).
+//
+// Models ("string wavelengths"):
+//  - single: one wavelength per photon, sampled by "wavelengthsampling" — uniform over the band,
+//    light (the paper's Eq. 1: p(λ) = I(λ)/∫I), or lightvisual (∝ I(λ)·V(λ), V the visual-
+//    importance weight). Dispersion is exact.
+//  - multi: N wavelengths stratified over the band with a fresh jitter per photon; at a
+//    dispersive interface the photon splits into N single-wavelength photons, each with its own
+//    power (exact).
+//  - hero: one wavelength by "wavelengthsampling" and N−1 rotations of it, equally spaced over
+//    the band (Wilkie et al. 2014), combined by the balance heuristic over the N rotations; at a
+//    dispersive event only the hero continues, with its own pdf.
+//  - hybrid: N stratified samples of the emitting light's spectrum (Eq. 1), Eq. 2 roulette, and
+//    at the first dispersive event a collapse to one wavelength chosen in proportion to power.
+// Spectral lines (lamp-sodium-lp) have zero width: every sampler mixes the lights' lines, with
+// probability equal to their share of the light's power, into its continuous density ("uniform"
+// is uniform for the continuous part), so line lamps are never missed.
+//
+// Roulette ("string roulette") at every non-specular bounce, p clamped to 1 and the survivor
+// divided by p: reflectance — the mean of the BSDF weight ρₖ = f·|cos|/pdf over the wavelengths
+// (the traditional choice, surface only); relative — the paper's Eq. 2, p = maxₖ ρₖ·Irₖ with
+// Ir = Φ/Φ_L the photon's power relative to its power when it left the light; jensen — maxₖ(ρₖΦₖ) /
+// maxₖ Φₖ (Jensen 2001).
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "integrator/photon_settings.h"
+#include "scene/render_scene.h"
+#include "spectrum/wavelength_sampling.h"
+#include "util/random.h"
+
+namespace prism {
+
+// A photon arriving at a non-specular surface: where, from where (wi points back along the
+// photon), and its (power, wavelengths) — up to 32, `count` of them in use.
+struct PhotonHit {
+  const SurfaceHit* hit;
+  Vector3 wi;
+  int count;
+  const float* lambda;
+  const float* pdf;
+  const float* power;
+  int depth;  // bounces since the light (0: direct)
+};
+
+// Per-light wavelength samplers, built once per scene and photon settings.
+class PhotonWavelengths {
+ public:
+  PhotonWavelengths(const RenderScene& scene, const PhotonSettings& settings);
+  // The continuous-and-line sampler for light i (for `uniform`, uniform plus the light's lines).
+  WavelengthSample sample(std::size_t light, float u) const;
+  // Density of the continuous part at λ (lines excluded).
+  float continuous_pdf(std::size_t light, float lambda) const;
+
+ private:
+  struct PerLight {
+    std::optional<SpectrumWavelengthSampler> spectrum;  // light / lightvisual
+    std::vector<SpectralLine> lines;                    // uniform: the lines mixed in
+    std::vector<double> line_cdf;
+    float line_probability = 0.0f;
+  };
+  PhotonSettings settings_;
+  std::vector<PerLight> lights_;
+};
+
+struct PhotonTraceStats {
+  std::uint64_t bounces = 0, deposits = 0, splits = 0;
+};
+
+// Traces photon `index` of a pass (its random stream hashed from seed, pass and index) and calls
+// deposit for every non-specular surface it reaches.
+void trace_photon(const RenderScene& scene, const PhotonSettings& settings, const PhotonWavelengths& wavelengths,
+                  std::uint64_t seed, std::uint64_t pass, std::uint64_t index,
+                  const std::function<void(const PhotonHit&)>& deposit, PhotonTraceStats& stats);
+
+// One Russian-roulette decision on a photon with per-wavelength BSDF weights rho, powers phi and
+// powers at emission phi_light (each `count` long): the continuation probability (≤ 1).
+float continuation_probability(Roulette roulette, int count, const float* rho, const float* phi, const float* phi_light);
+
+}  // namespace prism

@@ -1,0 +1,383 @@
+#include "integrator/sppm_integrator.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <bit>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "material/fresnel.h"
+#include "material/frame.h"
+#include "util/error.h"
+
+namespace prism {
+namespace {
+
+constexpr int kMaxChain = 6;
+constexpr int kCameraWavelengths = 4;
+
+enum class ChainKind : std::uint8_t { conductor, reflect, transmit };
+
+// One specular vertex of an eye path: enough to recompute its weight f·|cos|/pdf at any λ.
+struct ChainVertex {
+  std::uint16_t material;
+  ChainKind kind;
+  float cos_o;             // cos θ of wo in the local frame (signed: the side of the normal)
+  float lobe_probability;  // the pdf of the lobe chosen (1 for conductors)
+};
+
+struct VisiblePoint {
+  Point3 p;
+  Normal3 ns, ng;
+  Vector3 wo;  // towards the camera
+  std::int32_t material;
+  std::int32_t pixel;
+  float beta;      // the λ-independent part of the eye throughput
+  float lambda_e;  // > 0: behind dispersion, valid at this wavelength only
+  float pdf_e;     // its pdf (camera convention: already divided by the camera's N)
+  std::uint8_t chain_length;
+  ChainVertex chain[kMaxChain];
+};
+
+float chain_weight(const ChainVertex& v, const Material& m, float lambda) {
+  if (v.kind == ChainKind::conductor) {
+    const auto& c = std::get<ConductorMaterial>(m);
+    return fresnel_conductor(std::abs(v.cos_o), {c.eta(lambda), c.k(lambda)});
+  }
+  const float eta = std::get<DielectricMaterial>(m).eta(lambda);
+  const float F = fresnel_dielectric(v.cos_o, eta);
+  if (v.kind == ChainKind::reflect) return F / v.lobe_probability;
+  const float eta_rel = v.cos_o > 0.0f ? eta : 1.0f / eta;  // radiance: 1/η² on crossing (pbrt-v4 Sec. 9.5.2)
+  return (1.0f - F) / v.lobe_probability / (eta_rel * eta_rel);
+}
+
+// A hash grid over visible points, rebuilt per eye pass in O(points): every point is listed in
+// each cell its sphere of radius r overlaps (cells are 2·r_max wide, so at most 8).
+class VisiblePointGrid {
+ public:
+  template <typename RadiusOf>
+  void build(const std::vector<VisiblePoint>& points, const std::vector<int>& alive, RadiusOf&& radius_of) {
+    bounds_ = Bounds3{};
+    float r_max = 0.0f;
+    for (int i : alive) bounds_.extend(points[std::size_t(i)].p), r_max = std::max(r_max, radius_of(i));
+    cell_ = 2.0f * std::max(r_max, 1e-6f);
+    const std::size_t table = std::max<std::size_t>(64, std::bit_ceil(2 * alive.size() + 1));
+    mask_ = table - 1;
+    start_.assign(table + 1, 0);
+    std::vector<std::pair<std::size_t, int>> entries;
+    for (int i : alive) {
+      const VisiblePoint& vp = points[std::size_t(i)];
+      const float r = radius_of(i);
+      const auto lo = cell_of(vp.p - Vector3(r, r, r)), hi = cell_of(vp.p + Vector3(r, r, r));
+      for (int z = lo[2]; z <= hi[2]; ++z)
+        for (int y = lo[1]; y <= hi[1]; ++y)
+          for (int x = lo[0]; x <= hi[0]; ++x) entries.push_back({hash(x, y, z), i});
+    }
+    for (const auto& e : entries) ++start_[e.first + 1];
+    for (std::size_t s = 1; s <= table; ++s) start_[s] += start_[s - 1];
+    items_.assign(entries.size(), 0);
+    std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
+    for (const auto& e : entries) items_[fill[e.first]++] = e.second;
+  }
+
+  // Calls f(index) for the points listed in p's cell (a superset of those within their radius).
+  template <typename F>
+  void for_each_candidate(const Point3& p, F&& f) const {
+    if (items_.empty()) return;
+    const auto c = cell_of(p);
+    const std::size_t h = hash(c[0], c[1], c[2]);
+    for (std::uint32_t k = start_[h]; k < start_[h + 1]; ++k) f(items_[k]);
+  }
+
+ private:
+  std::array<int, 3> cell_of(const Point3& p) const {
+    return {int(std::floor((p.x - bounds_.min.x) / cell_)), int(std::floor((p.y - bounds_.min.y) / cell_)),
+            int(std::floor((p.z - bounds_.min.z) / cell_))};
+  }
+  std::size_t hash(int x, int y, int z) const {
+    return (std::size_t(std::uint32_t(x) * 73856093u ^ std::uint32_t(y) * 19349663u ^ std::uint32_t(z) * 83492791u)) & mask_;
+  }
+  Bounds3 bounds_;
+  float cell_ = 1.0f;
+  std::size_t mask_ = 0;
+  std::vector<std::uint32_t> start_;
+  std::vector<int> items_;
+};
+
+struct Deposit {
+  std::uint32_t point;
+  float x, y, z;
+};
+
+// XYZ a photon adds to a visible point (before the 1/(π r² N_emitted) of the density estimate).
+template <int N>
+Xyz photon_contribution(const RenderScene& scene, const VisiblePoint& vp, const PhotonHit& photon, float bandwidth) {
+  const Material& material = scene.materials[std::size_t(vp.material)];
+  const ShadingFrame frame = ShadingFrame::from_normal(vp.ns);
+  const Vector3 wo = frame.to_local(vp.wo), wi = frame.to_local(photon.wi);
+  Xyz sum;
+  if (vp.lambda_e > 0.0f) {
+    // Behind dispersion: photons near λₑ, box kernel 1/(2h).
+    SampledWavelengths<1> we;
+    we.lambda[0] = vp.lambda_e, we.pdf[0] = 1.0f;
+    const float f = evaluate(material, wo, wi, we, TransportMode::radiance)[0];
+    if (!(f > 0.0f)) return sum;
+    double flux = 0.0;
+    for (int k = 0; k < photon.count; ++k)
+      if (photon.pdf[k] > 0.0f && std::abs(photon.lambda[k] - vp.lambda_e) < bandwidth)
+        flux += double(photon.power[k]) / photon.pdf[k];
+    if (flux == 0.0) return sum;
+    flux /= photon.count * 2.0 * bandwidth;
+    const float value = float(vp.beta * f * flux / (double(vp.pdf_e) * kCameraWavelengths));
+    return value * cie_cmf(vp.lambda_e);
+  }
+  SampledWavelengths<N> w;
+  for (int k = 0; k < N; ++k) w.lambda[k] = photon.lambda[k], w.pdf[k] = photon.pdf[k];
+  SampledSpectrum<N> W(vp.beta);
+  for (int c = 0; c < vp.chain_length; ++c) {
+    const Material& m = scene.materials[vp.chain[c].material];
+    for (int k = 0; k < N; ++k) W[k] *= chain_weight(vp.chain[c], m, w.lambda[k]);
+  }
+  const SampledSpectrum<N> f = evaluate(material, wo, wi, w, TransportMode::radiance);
+  for (int k = 0; k < N; ++k) {
+    if (!(w.pdf[k] > 0.0f)) continue;
+    const float value = W[k] * f[k] * photon.power[k] / (w.pdf[k] * float(N));
+    if (value != 0.0f) sum = sum + value * cie_cmf(w.lambda[k]);
+  }
+  return sum;
+}
+
+Xyz contribution(const RenderScene& scene, const VisiblePoint& vp, const PhotonHit& photon, float bandwidth) {
+  switch (photon.count) {
+    case 1: return photon_contribution<1>(scene, vp, photon, bandwidth);
+    case 4: return photon_contribution<4>(scene, vp, photon, bandwidth);
+    case 8: return photon_contribution<8>(scene, vp, photon, bandwidth);
+    case 16: return photon_contribution<16>(scene, vp, photon, bandwidth);
+    default: return photon_contribution<32>(scene, vp, photon, bandwidth);
+  }
+}
+
+// The camera pass for one pixel: light seen directly along the specular chain (returned as XYZ)
+// and the visible point at the first non-specular surface, if any.
+Xyz trace_eye_path(const RenderScene& scene, int x, int y, std::uint64_t seed, std::uint64_t pass, int max_depth,
+                   VisiblePoint& vp, bool& has_vp) {
+  has_vp = false;
+  Rng rng(hash_indices(seed, std::uint64_t(y) * std::uint64_t(scene.film.width) + std::uint64_t(x), pass));
+  auto wavelengths = scene.camera_wavelengths.sample_stratified<kCameraWavelengths>(rng.uniform());
+  const float px = float(x) + rng.uniform(), py = float(y) + rng.uniform();
+  Ray ray = scene.camera->generate_ray(px, py, {rng.uniform(), rng.uniform()});
+  SampledSpectrum<kCameraWavelengths> beta(1.0f), L;
+  vp.chain_length = 0;
+  for (int depth = 0;; ++depth) {
+    const std::optional<SurfaceHit> hit = scene.geometry.intersect(ray);
+    const Vector3 wo = -normalize(ray.direction);
+    if (!hit) {
+      if (scene.infinite_light >= 0)
+        L += beta * std::get<UniformInfiniteLight>(scene.lights[std::size_t(scene.infinite_light)]).radiance.sample_emission(wavelengths);
+      break;
+    }
+    if (const int li = scene.area_light_of_geometry[hit->geometry]; li >= 0)
+      L += beta * emitted_radiance(std::get<DiffuseAreaLight>(scene.lights[std::size_t(li)]), hit->ng, wo, wavelengths);
+    const int material_index = scene.material_of_geometry[hit->geometry];
+    const Material& material = scene.materials[std::size_t(material_index)];
+    const ShadingFrame frame = ShadingFrame::from_normal(hit->ns);
+    const Vector3 wo_local = frame.to_local(wo);
+    if (!is_specular(material)) {
+      vp.p = hit->p, vp.ns = hit->ns, vp.ng = hit->ng, vp.wo = wo, vp.material = material_index;
+      if (wavelengths.secondaries_terminated()) {  // behind dispersion: valid at the hero only
+        vp.lambda_e = wavelengths.lambda[0], vp.pdf_e = wavelengths.pdf[0], vp.beta = beta[0];
+      } else {
+        vp.lambda_e = 0.0f, vp.pdf_e = 0.0f, vp.beta = 1.0f;
+      }
+      has_vp = true;
+      break;
+    }
+    if (depth == max_depth || vp.chain_length == kMaxChain) break;
+    const float u_lobe = rng.uniform();
+    const std::array<float, 2> u{rng.uniform(), rng.uniform()};
+    const auto bs = sample(material, wo_local, u_lobe, u, wavelengths, TransportMode::radiance);
+    if (!bs || !(bs->pdf > 0.0f)) break;
+    beta *= bs->f * (std::abs(bs->wi.z) / bs->pdf);
+    if (beta.is_black()) break;
+    ChainVertex& v = vp.chain[vp.chain_length++];
+    v.material = std::uint16_t(material_index);
+    v.kind = std::holds_alternative<ConductorMaterial>(material) ? ChainKind::conductor
+             : bs->wi.z * wo_local.z > 0.0f                      ? ChainKind::reflect
+                                                                 : ChainKind::transmit;
+    v.cos_o = wo_local.z;
+    v.lobe_probability = bs->pdf;
+    ray = spawn_ray(*hit, frame.from_local(bs->wi));
+  }
+  return sampled_to_xyz(L, wavelengths);
+}
+
+}  // namespace
+
+void render_sppm(const RenderScene& scene, const SppmSettings& settings, Film& film, RenderStats& stats,
+                 SppmStats& sppm_stats, const RenderControl& control) {
+  if (scene.integrator.mode == "rgb") throw InputError("the photon integrators do not run in RGB mode yet");
+  const int width = film.width(), height = film.height(), pixels = width * height;
+  const bool local = settings.radius_mode == "local" || settings.single_eye_pass;
+  const PhotonWavelengths photon_wavelengths(scene, settings.photons);
+  const auto start = std::chrono::steady_clock::now();
+  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  sppm_stats.bytes_per_visible_point = sizeof(VisiblePoint);
+
+  const std::size_t pixel_count = static_cast<std::size_t>(pixels);
+  std::vector<VisiblePoint> points(pixel_count);
+  std::vector<char> has_point(pixel_count, 0);
+  std::vector<Xyz> direct(pixel_count);
+  // Local statistics (Hachisuka & Jensen 2009): per pixel N, R, τ, and the direct light's sum.
+  std::vector<double> stat_n(pixel_count, 0.0), stat_radius(pixel_count, 0.0);
+  std::vector<std::array<double, 3>> stat_tau(pixel_count, {0, 0, 0}), direct_sum(pixel_count, {0, 0, 0});
+  std::uint64_t emitted_total = 0;
+  float radius = settings.initial_radius;
+  VisiblePointGrid grid;
+
+  int pass = 0;
+  for (; pass < settings.iterations; ++pass) {
+    // Eye pass. PPM keeps the hit points of its first pass, but light seen directly is
+    // re-sampled every pass (new camera position in the pixel and new wavelengths), so that its
+    // noise averages out as the photon estimate's does.
+    const bool new_points = pass == 0 || !settings.single_eye_pass;
+    tbb::parallel_for(tbb::blocked_range<int>(0, pixels, 64), [&](const tbb::blocked_range<int>& r) {
+      VisiblePoint scratch;
+      for (int i = r.begin(); i < r.end(); ++i) {
+        bool has = false;
+        VisiblePoint& vp = new_points ? points[std::size_t(i)] : scratch;
+        direct[std::size_t(i)] = trace_eye_path(scene, i % width, i / width, settings.seed, std::uint64_t(pass),
+                                                settings.photons.max_depth, vp, has);
+        if (new_points) vp.pixel = i, has_point[std::size_t(i)] = has;
+      }
+    });
+    stats.camera_rays += std::uint64_t(pixels);
+    std::vector<int> alive;
+    for (int i = 0; i < pixels; ++i)
+      if (has_point[std::size_t(i)]) alive.push_back(i);
+    sppm_stats.visible_points += alive.size();
+
+    if (pass == 0) {
+      if (!(radius > 0.0f)) {
+        // Two pixel footprints at the median visible-point distance.
+        std::vector<float> distances;
+        for (int i : alive) distances.push_back(distance(points[std::size_t(i)].p, scene.camera->generate_ray(float(i % width) + 0.5f, float(i / width) + 0.5f, {0.5f, 0.5f}).origin));
+        const Ray a = scene.camera->generate_ray(0.5f * width, 0.5f * height, {0.5f, 0.5f});
+        const Ray b = scene.camera->generate_ray(0.5f * width + 1.0f, 0.5f * height, {0.5f, 0.5f});
+        const float angle = std::acos(std::clamp(dot(normalize(a.direction), normalize(b.direction)), -1.0f, 1.0f));
+        float median = 1.0f;
+        if (!distances.empty()) {
+          std::nth_element(distances.begin(), distances.begin() + std::ptrdiff_t(distances.size() / 2), distances.end());
+          median = distances[distances.size() / 2];
+        }
+        radius = std::max(2.0f * median * angle, 1e-5f);
+      }
+      sppm_stats.initial_radius = radius;
+      for (double& r : stat_radius) r = radius;
+    }
+    const auto radius_of = [&](int i) {
+      return local ? float(stat_radius[std::size_t(i)]) : radius;
+    };
+    const auto bandwidth_of = [&](int i) {
+      return settings.spectral_bandwidth * radius_of(i) / sppm_stats.initial_radius;
+    };
+    grid.build(points, alive, radius_of);
+
+    // Photon pass, in fixed chunks merged in order.
+    constexpr int kChunk = 1024;
+    const int photon_count = settings.photons_per_iteration;
+    const int chunks = (photon_count + kChunk - 1) / kChunk;
+    const std::size_t chunk_count = static_cast<std::size_t>(chunks);
+    std::vector<std::vector<Deposit>> chunk_deposits(chunk_count);
+    std::vector<PhotonTraceStats> chunk_stats(chunk_count);
+    tbb::parallel_for(tbb::blocked_range<int>(0, chunks, 1), [&](const tbb::blocked_range<int>& range) {
+      for (int c = range.begin(); c < range.end(); ++c) {
+        std::vector<Deposit>& out = chunk_deposits[std::size_t(c)];
+        const auto deposit = [&](const PhotonHit& photon) {
+          grid.for_each_candidate(photon.hit->p, [&](int i) {
+            const VisiblePoint& vp = points[std::size_t(i)];
+            const float r = radius_of(i);
+            if (length_squared(vp.p - photon.hit->p) > r * r) return;
+            if (dot(vp.ng, photon.hit->ng) < 0.5f) return;  // another surface (a thin wall, a corner)
+            const Xyz xyz = contribution(scene, vp, photon, bandwidth_of(i));
+            if (xyz.x != 0.0f || xyz.y != 0.0f || xyz.z != 0.0f) out.push_back({std::uint32_t(i), xyz.x, xyz.y, xyz.z});
+          });
+        };
+        const int end = std::min(photon_count, (c + 1) * kChunk);
+        for (int k = c * kChunk; k < end; ++k)
+          trace_photon(scene, settings.photons, photon_wavelengths, settings.seed, std::uint64_t(pass), std::uint64_t(k),
+                       deposit, chunk_stats[std::size_t(c)]);
+      }
+    });
+    std::vector<std::array<double, 3>> flux(pixel_count, {0, 0, 0});
+    std::vector<int> photon_hits(pixel_count, 0);
+    for (int c = 0; c < chunks; ++c) {
+      for (const Deposit& d : chunk_deposits[std::size_t(c)]) {
+        auto& f = flux[d.point];
+        f[0] += d.x, f[1] += d.y, f[2] += d.z;
+        ++photon_hits[d.point];
+      }
+      sppm_stats.photon_bounces += chunk_stats[std::size_t(c)].bounces;
+      sppm_stats.deposits += chunk_stats[std::size_t(c)].deposits;
+      stats.rays += chunk_stats[std::size_t(c)].bounces;
+    }
+    sppm_stats.photons += std::uint64_t(photon_count);
+    emitted_total += std::uint64_t(photon_count);
+
+    // The pass's estimate.
+    if (!local) {
+      const double norm = 1.0 / (std::numbers::pi * double(radius) * radius * double(photon_count));
+      for (int i = 0; i < pixels; ++i) {
+        const Xyz& d = direct[std::size_t(i)];
+        const auto& f = flux[std::size_t(i)];
+        film.add_xyz(i % width, i / width, {float(d.x + f[0] * norm), float(d.y + f[1] * norm), float(d.z + f[2] * norm)});
+      }
+      sppm_stats.final_radius = radius;
+      radius *= std::sqrt((float(pass + 1) + settings.alpha) / float(pass + 2));  // Knaus & Zwicker 2011, Eq. 20
+    } else {
+      for (int i = 0; i < pixels; ++i) {
+        auto& ds = direct_sum[std::size_t(i)];
+        ds[0] += direct[std::size_t(i)].x, ds[1] += direct[std::size_t(i)].y, ds[2] += direct[std::size_t(i)].z;
+        const int m = photon_hits[std::size_t(i)];
+        if (m == 0) continue;
+        // Hachisuka & Jensen 2009: N' = N + αM, R' = R √(N'/(N + M)), τ' = (τ + Φ) R'²/R².
+        const double n = stat_n[std::size_t(i)], n_new = n + settings.alpha * m;
+        const double r = stat_radius[std::size_t(i)], r_new = r * std::sqrt(n_new / (n + m));
+        auto& tau = stat_tau[std::size_t(i)];
+        const double shrink = (r_new * r_new) / (r * r);
+        for (int k = 0; k < 3; ++k) tau[k] = (tau[k] + flux[std::size_t(i)][std::size_t(k)]) * shrink;
+        stat_n[std::size_t(i)] = n_new, stat_radius[std::size_t(i)] = r_new;
+      }
+    }
+    stats.passes = pass + 1;
+    const double seconds = elapsed();
+    if (control.progress) control.progress(pass + 1, settings.iterations, seconds);
+    const bool interrupted = control.interrupted && control.interrupted->load();
+    const bool out_of_time =
+        control.time_budget_seconds > 0.0 && seconds * (pass + 2) / (pass + 1) > control.time_budget_seconds;
+    if (pass + 1 < settings.iterations && (interrupted || out_of_time)) {
+      stats.stopped_early = true;
+      ++pass;
+      break;
+    }
+  }
+  if (local) {
+    const int passes = std::max(stats.passes, 1);
+    double r_sum = 0.0;
+    for (int i = 0; i < pixels; ++i) {
+      const auto& tau = stat_tau[std::size_t(i)];
+      const auto& ds = direct_sum[std::size_t(i)];
+      const double r = stat_radius[std::size_t(i)];
+      r_sum += r;
+      const double norm = 1.0 / (std::numbers::pi * r * r * double(emitted_total));
+      film.add_xyz(i % width, i / width,
+                   {float(ds[0] / passes + tau[0] * norm), float(ds[1] / passes + tau[1] * norm),
+                    float(ds[2] / passes + tau[2] * norm)});
+    }
+    sppm_stats.final_radius = float(r_sum / pixels);
+  }
+}
+
+}  // namespace prism

@@ -1,0 +1,162 @@
+// The photon integrators against the path tracer's converged references (tests/data/photon-*,
+// regenerated with `build/prism render tests/data/photon-NAME.pbrt --spp 16384 --seed 2000
+// -o tests/data/photon-NAME-reference.exr`), for every integrator and wavelength model, on
+// (a) a diffuse box under F11, (b) caustics from a glass sphere (fixed index) and a silver
+// mirror, (c) dispersion by a glass-SF11 sphere under white light.
+//
+// Tolerances, from measurements when these were written (20000 photons per pass, 32×32): the
+// mean within 5% at 16 passes (measured −1% to −3%: the density estimate's bias at corners,
+// which shrinks with the radius), the RMS error of 4×4-pixel blocks below a per-scene bound
+// (measured 0.077, 0.041, 0.134) and at 16 passes below half of its value at 4 passes
+// (measured ratio 0.18–0.68).
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "film/image_io.h"
+#include "integrator/photon_tracer.h"
+#include "integrator/sppm_integrator.h"
+#include "scene/parser.h"
+#include "scene/scene_builder.h"
+
+namespace prism {
+namespace {
+
+struct Case {
+  std::string scene;
+  double block_rms_bound;
+};
+
+struct Errors {
+  double mean, block_rms;
+};
+
+Errors errors_against(const Film& film, const Image& reference) {
+  const Image image = film.to_image(RgbColorSpace::srgb());
+  double total = 0.0, total_reference = 0.0, squared = 0.0;
+  for (int by = 0; by < 8; ++by)
+    for (int bx = 0; bx < 8; ++bx) {
+      double a = 0.0, b = 0.0;
+      for (int y = 4 * by; y < 4 * by + 4; ++y)
+        for (int x = 4 * bx; x < 4 * bx + 4; ++x) {
+          const Rgb p = image.pixel(x, y), q = reference.pixel(x, y);
+          a += p.r + p.g + p.b, b += q.r + q.g + q.b;
+        }
+      total += a, total_reference += b, squared += (a - b) * (a - b);
+    }
+  return {total / total_reference - 1.0, std::sqrt(squared / 64.0) / (total_reference / 64.0)};
+}
+
+std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+Errors render_with(const std::string& scene_name, const std::string& integrator, int passes) {
+  const std::filesystem::path data = PRISM_TEST_DATA_DIR;
+  std::string text = read_text(data / ("photon-" + scene_name + ".pbrt"));
+  const std::string path_line = "Integrator \"path\" \"integer maxdepth\" [ 8 ]";
+  text.replace(text.find(path_line), path_line.size(),
+               "Integrator " + integrator + " \"integer maxdepth\" 8 \"integer photonsperiteration\" 20000 "
+               "\"integer iterations\" " + std::to_string(passes));
+  const auto scene = build_render_scene(parse_scene_string(text, data / "photon-test.pbrt"),
+                                        [](const std::string& w) { ADD_FAILURE() << w; });
+  Film film(scene->film.width, scene->film.height);
+  RenderStats stats;
+  SppmStats sppm;
+  render_sppm(*scene, scene->integrator.photon, film, stats, sppm);
+  EXPECT_EQ(stats.passes, passes);
+  EXPECT_GT(sppm.deposits, 0u);
+  return errors_against(film, read_exr(data / ("photon-" + scene_name + "-reference.exr")));
+}
+
+class PhotonIntegrators : public ::testing::TestWithParam<std::tuple<Case, std::string, std::string>> {};
+
+TEST_P(PhotonIntegrators, ConvergeToThePathTracer) {
+  const auto& [c, integrator, model] = GetParam();
+  const std::string spec = integrator + " \"string wavelengths\" \"" + model + "\"";
+  const Errors coarse = render_with(c.scene, spec, 4);
+  const Errors fine = render_with(c.scene, spec, 16);
+  EXPECT_LT(std::abs(fine.mean), 0.05) << c.scene << " " << spec;
+  EXPECT_LT(fine.block_rms, c.block_rms_bound) << c.scene << " " << spec;
+  EXPECT_LT(fine.block_rms, 0.7 * coarse.block_rms) << c.scene << " " << spec << ": the error must fall";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Scenes, PhotonIntegrators,
+    ::testing::Combine(::testing::Values(Case{"diffuse", 0.12}, Case{"glass", 0.07}, Case{"dispersion", 0.2}),
+                       ::testing::Values("\"sppm\"", "\"sppm\" \"string radius\" \"local\"", "\"ppm\""),
+                       ::testing::Values("single", "multi", "hero", "hybrid")),
+    [](const auto& test_param) {
+      std::string integrator = std::get<1>(test_param.param);
+      const std::string name = integrator.find("local") != std::string::npos ? "sppmlocal"
+                               : integrator == "\"ppm\""                   ? "ppm"
+                                                                           : "sppm";
+      return std::get<0>(test_param.param).scene + "_" + name + "_" + std::get<2>(test_param.param);
+    });
+
+// Roulette keeps the expected power: E[survivor] = ρ⊙Φ for every rule (DESIGN-NOTES §4).
+TEST(PhotonRoulette, ExpectedSurvivingPowerIsRhoTimesPower) {
+  const std::array<float, 4> rho{0.9f, 0.2f, 0.5f, 0.05f}, phi{2.0f, 0.5f, 1.0f, 3.0f}, phi_light{4.0f, 4.0f, 1.0f, 6.0f};
+  for (Roulette r : {Roulette::reflectance, Roulette::relative, Roulette::jensen}) {
+    const float p = continuation_probability(r, 4, rho.data(), phi.data(), phi_light.data());
+    ASSERT_GT(p, 0.0f);
+    ASSERT_LE(p, 1.0f);
+    Rng rng(42);
+    constexpr int n = 400000;
+    std::array<double, 4> sum{};
+    for (int i = 0; i < n; ++i)
+      if (rng.uniform() < p)
+        for (int k = 0; k < 4; ++k) sum[std::size_t(k)] += rho[std::size_t(k)] * phi[std::size_t(k)] / p;
+    for (int k = 0; k < 4; ++k) {
+      const double expected = rho[std::size_t(k)] * phi[std::size_t(k)];
+      const double sigma = expected * std::sqrt((1.0 - p) / p / n);
+      EXPECT_NEAR(sum[std::size_t(k)] / n, expected, 5.0 * sigma + 1e-12) << int(r) << " " << k;
+    }
+  }
+  // Eq. 2 is max ρₖ·Φₖ/Φ_Lₖ; the traditional rule the mean of ρ; Jensen's max(ρΦ)/max(Φ).
+  EXPECT_FLOAT_EQ(continuation_probability(Roulette::relative, 4, rho.data(), phi.data(), phi_light.data()), 0.5f);
+  EXPECT_FLOAT_EQ(continuation_probability(Roulette::reflectance, 4, rho.data(), phi.data(), phi_light.data()), 0.4125f);
+  EXPECT_FLOAT_EQ(continuation_probability(Roulette::jensen, 4, rho.data(), phi.data(), phi_light.data()), 1.8f / 3.0f);
+  // Clamped to one.
+  const std::array<float, 1> big{3.0f}, one{1.0f};
+  EXPECT_EQ(continuation_probability(Roulette::reflectance, 1, big.data(), one.data(), one.data()), 1.0f);
+}
+
+// The paper's sodium experiment through photons: the notched sphere is black under
+// low-pressure sodium for every wavelength model (the lamp's lines are sampled exactly).
+TEST(PhotonIntegrators, SodiumLampBlackensANotchedReflectance) {
+  for (const char* model : {"single", "multi", "hero", "hybrid"}) {
+    for (const char* sampling : {"uniform", "light"}) {
+      const auto scene = build_render_scene(parse_scene_string(fmt::format(R"(
+        LookAt 0 3 0.001  0 0 0  0 1 0
+        Camera "perspective" "float fov" 60
+        Film "rgb" "integer xresolution" 16 "integer yresolution" 16
+        Integrator "sppm" "integer maxdepth" 2 "integer photonsperiteration" 20000 "integer iterations" 4
+          "string wavelengths" "{}" "string wavelengthsampling" "{}"
+        WorldBegin
+        LightSource "point" "spectrum I" "lamp-sodium-lp" "point3 from" [0 10 0] "float scale" 100
+        Material "diffuse" "float reflectance" 0.9
+        Shape "trianglemesh" "integer indices" [0 1 2 0 2 3] "point3 P" [-9 0 -9  -9 0 9  9 0 9  9 0 -9]
+        Material "diffuse" "spectrum reflectance" [360 0.9 574 0.9 575 0 605 0 606 0.9 830 0.9]
+        Translate 0 0.5 0
+        Shape "sphere" "float radius" 0.5
+      )", model, sampling), "sodium.pbrt"), [](const std::string& w) { ADD_FAILURE() << w; });
+      Film film(16, 16);
+      RenderStats stats;
+      SppmStats sppm;
+      render_sppm(*scene, scene->integrator.photon, film, stats, sppm);
+      const double sphere = film.mean(8, 8).y, floor = film.mean(0, 0).y;
+      EXPECT_GT(floor, 0.0) << model << " " << sampling;
+      EXPECT_LT(sphere, 0.01 * floor) << model << " " << sampling;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace prism
