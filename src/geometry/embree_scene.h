@@ -69,6 +69,8 @@ class EmbreeScene {
 
   std::optional<SurfaceHit> intersect(const Ray& ray, float t_max = INFINITY) const;
   bool occluded(const Ray& ray, float t_max) const;
+  // rtcIntersect1 alone, without building a hit record: the baseline benchmarks compare with.
+  bool intersect_bare(const Ray& ray) const;
   Bounds3 bounds() const { return bounds_; }
 
   const TriangleMesh* mesh(unsigned shape) const;

@@ -19,6 +19,9 @@ struct PhotonSettings {
   int wavelength_count = 16;  // multi, hero, hybrid: 4, 8, 16 or 32
   WavelengthRange band{380.0f, 780.0f};
   int max_depth = 5;
+  // RGB rendering: every spectrum already reduced to R, G, B at pseudo-wavelengths 0, 1, 2 by the
+  // scene builder; photons then carry those three components (the wavelength model is moot).
+  bool rgb_mode = false;
 };
 
 // Parses the Integrator's strings; throws InputError naming the valid values.

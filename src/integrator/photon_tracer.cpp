@@ -55,6 +55,7 @@ float continuation_probability(Roulette roulette, int count, const float* rho, c
 
 PhotonWavelengths::PhotonWavelengths(const RenderScene& scene, const PhotonSettings& settings) : settings_(settings) {
   const WavelengthRange& band = settings.band;
+  if (settings.rgb_mode) return;  // no wavelengths to sample
   for (const Light& light : scene.lights) {
     const Spectrum& s = light_spectrum(light);
     PerLight p;
@@ -177,6 +178,7 @@ void trace(Photon<N> photon, Context& c) {
   const RenderScene& scene = c.scene;
   for (;;) {
     if (photon.depth > c.settings.max_depth) return;
+    if (c.stats.recorded_rays) c.stats.recorded_rays->push_back(photon.ray);
     const std::optional<SurfaceHit> hit = scene.geometry.intersect(photon.ray);
     if (!hit) return;
     ++c.stats.bounces;
@@ -228,7 +230,10 @@ void emit(const RenderScene& scene, const PhotonWavelengths& wavelengths, std::s
   const WavelengthModel model = c.settings.model;
   const WavelengthRange& band = c.settings.band;
   auto& w = photon.wavelengths;
-  if (model == WavelengthModel::multi) {
+  if (c.settings.rgb_mode) {
+    // Channels R, G, B with pdf 1/3 each, so that (1/N) Σ Φₖ/pdfₖ keeps each channel's power.
+    for (int k = 0; k < N; ++k) w.lambda[k] = float(k), w.pdf[k] = 1.0f / float(N);
+  } else if (model == WavelengthModel::multi) {
     // Stratified over the band with a fresh jitter (lines mixed in through the sampler's CDF).
     const float u = rng.uniform();
     for (int k = 0; k < N; ++k) {
@@ -292,6 +297,7 @@ void trace_photon(const RenderScene& scene, const PhotonSettings& settings, cons
   const auto chosen = scene.light_sampler->sample(rng.uniform());
   if (!chosen) return;
   const auto [light, probability] = *chosen;
+  if (settings.rgb_mode) return emit<3>(scene, wavelengths, light, probability, c);
   if (settings.model == WavelengthModel::single) return emit<1>(scene, wavelengths, light, probability, c);
   switch (settings.wavelength_count) {
     case 4: return emit<4>(scene, wavelengths, light, probability, c);

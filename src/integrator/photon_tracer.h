@@ -73,6 +73,7 @@ class PhotonWavelengths {
 
 struct PhotonTraceStats {
   std::uint64_t bounces = 0, deposits = 0, splits = 0;
+  std::vector<Ray>* recorded_rays = nullptr;  // benchmarks: every ray traced, when set
 };
 
 // Traces photon `index` of a pass (its random stream hashed from seed, pass and index) and calls

@@ -142,6 +142,13 @@ Xyz photon_contribution(const RenderScene& scene, const VisiblePoint& vp, const 
     for (int k = 0; k < N; ++k) W[k] *= chain_weight(vp.chain[c], m, w.lambda[k]);
   }
   const SampledSpectrum<N> f = evaluate(material, wo, wi, w, TransportMode::radiance);
+  if constexpr (N == 3) {
+    if (scene.integrator.mode == "rgb") {  // channels, not wavelengths: linear sRGB
+      float c[3];
+      for (int k = 0; k < 3; ++k) c[k] = W[k] * f[k] * photon.power[k] / (w.pdf[k] * 3.0f);
+      return RgbColorSpace::srgb().xyz_from_rgb({c[0], c[1], c[2]});
+    }
+  }
   for (int k = 0; k < N; ++k) {
     if (!(w.pdf[k] > 0.0f)) continue;
     const float value = W[k] * f[k] * photon.power[k] / (w.pdf[k] * float(N));
@@ -153,6 +160,7 @@ Xyz photon_contribution(const RenderScene& scene, const VisiblePoint& vp, const 
 Xyz contribution(const RenderScene& scene, const VisiblePoint& vp, const PhotonHit& photon, float bandwidth) {
   switch (photon.count) {
     case 1: return photon_contribution<1>(scene, vp, photon, bandwidth);
+    case 3: return photon_contribution<3>(scene, vp, photon, bandwidth);
     case 4: return photon_contribution<4>(scene, vp, photon, bandwidth);
     case 8: return photon_contribution<8>(scene, vp, photon, bandwidth);
     case 16: return photon_contribution<16>(scene, vp, photon, bandwidth);
@@ -166,7 +174,12 @@ Xyz trace_eye_path(const RenderScene& scene, int x, int y, std::uint64_t seed, s
                    VisiblePoint& vp, bool& has_vp) {
   has_vp = false;
   Rng rng(hash_indices(seed, std::uint64_t(y) * std::uint64_t(scene.film.width) + std::uint64_t(x), pass));
+  const bool rgb = scene.integrator.mode == "rgb";
   auto wavelengths = scene.camera_wavelengths.sample_stratified<kCameraWavelengths>(rng.uniform());
+  if (rgb) {  // R, G, B in the first three slots (RGB mode has no dispersion); the fourth unused
+    wavelengths.lambda = {0.0f, 1.0f, 2.0f, 0.0f}, wavelengths.pdf = {1.0f, 1.0f, 1.0f, 0.0f};
+    wavelengths.is_line = {};
+  }
   const float px = float(x) + rng.uniform(), py = float(y) + rng.uniform();
   Ray ray = scene.camera->generate_ray(px, py, {rng.uniform(), rng.uniform()});
   SampledSpectrum<kCameraWavelengths> beta(1.0f), L;
@@ -211,6 +224,7 @@ Xyz trace_eye_path(const RenderScene& scene, int x, int y, std::uint64_t seed, s
     v.lobe_probability = bs->pdf;
     ray = spawn_ray(*hit, frame.from_local(bs->wi));
   }
+  if (rgb) return RgbColorSpace::srgb().xyz_from_rgb({L[0], L[1], L[2]});
   return sampled_to_xyz(L, wavelengths);
 }
 
@@ -218,7 +232,6 @@ Xyz trace_eye_path(const RenderScene& scene, int x, int y, std::uint64_t seed, s
 
 void render_sppm(const RenderScene& scene, const SppmSettings& settings, Film& film, RenderStats& stats,
                  SppmStats& sppm_stats, const RenderControl& control) {
-  if (scene.integrator.mode == "rgb") throw InputError("the photon integrators do not run in RGB mode yet");
   const int width = film.width(), height = film.height(), pixels = width * height;
   const bool local = settings.radius_mode == "local" || settings.single_eye_pass;
   const PhotonWavelengths photon_wavelengths(scene, settings.photons);

@@ -311,6 +311,7 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const
     throw InputError(ip.has("mode") ? ip.find("mode")->where : d.integrator.where,
                      fmt::format("integrator mode \"{}\": expected \"spectral\" or \"rgb\"", scene->integrator.mode));
   const bool rgb = scene->integrator.mode == "rgb";
+  scene->integrator.photon.photons.rgb_mode = rgb;
   report_unused(d.integrator, warn);
 
   // Camera.

@@ -128,11 +128,32 @@ TEST(PhotonRoulette, ExpectedSurvivingPowerIsRhoTimesPower) {
   EXPECT_EQ(continuation_probability(Roulette::reflectance, 1, big.data(), one.data(), one.data()), 1.0f);
 }
 
+// RGB mode runs the same photon integrators on three components: it converges to the RGB-mode
+// path tracer (tests/data/cornell-box-32-rgb-reference.exr), and the sodium notch is bright.
+TEST(PhotonIntegrators, RgbModeMatchesTheRgbPathTracer) {
+  const std::filesystem::path data = PRISM_TEST_DATA_DIR;
+  std::string text = read_text(data / "cornell-box-32.pbrt");
+  const std::string path_line = "Integrator \"path\" \"integer maxdepth\" [ 8 ]";
+  text.replace(text.find(path_line), path_line.size(),
+               "Integrator \"sppm\" \"integer maxdepth\" 8 \"integer photonsperiteration\" 20000 \"integer iterations\" 16");
+  const auto scene = build_render_scene(parse_scene_string(text, data / "cornell-rgb.pbrt"), [](const std::string&) {}, "rgb");
+  Film film(32, 32);
+  RenderStats stats;
+  SppmStats sppm;
+  render_sppm(*scene, scene->integrator.photon, film, stats, sppm);
+  const Errors e = errors_against(film, read_exr(data / "cornell-box-32-rgb-reference.exr"));
+  // Measured: mean +2.2%, block RMS 0.28 (the spectral mode's is 0.44 at this budget: the small
+  // light and the glass make this box noisy).
+  EXPECT_LT(std::abs(e.mean), 0.05);
+  EXPECT_LT(e.block_rms, 0.4);
+}
+
 // The paper's sodium experiment through photons: the notched sphere is black under
 // low-pressure sodium for every wavelength model (the lamp's lines are sampled exactly).
 TEST(PhotonIntegrators, SodiumLampBlackensANotchedReflectance) {
-  for (const char* model : {"single", "multi", "hero", "hybrid"}) {
+  for (const char* model : {"single", "multi", "hero", "hybrid", "rgb"}) {
     for (const char* sampling : {"uniform", "light"}) {
+      const bool rgb = std::string(model) == "rgb";
       const auto scene = build_render_scene(parse_scene_string(fmt::format(R"(
         LookAt 0 3 0.001  0 0 0  0 1 0
         Camera "perspective" "float fov" 60
@@ -146,14 +167,16 @@ TEST(PhotonIntegrators, SodiumLampBlackensANotchedReflectance) {
         Material "diffuse" "spectrum reflectance" [360 0.9 574 0.9 575 0 605 0 606 0.9 830 0.9]
         Translate 0 0.5 0
         Shape "sphere" "float radius" 0.5
-      )", model, sampling), "sodium.pbrt"), [](const std::string& w) { ADD_FAILURE() << w; });
+      )", rgb ? "single" : model, sampling), "sodium.pbrt"), [](const std::string& w) { ADD_FAILURE() << w; },
+                                            rgb ? "rgb" : "");
       Film film(16, 16);
       RenderStats stats;
       SppmStats sppm;
       render_sppm(*scene, scene->integrator.photon, film, stats, sppm);
       const double sphere = film.mean(8, 8).y, floor = film.mean(0, 0).y;
       EXPECT_GT(floor, 0.0) << model << " " << sampling;
-      EXPECT_LT(sphere, 0.01 * floor) << model << " " << sampling;
+      if (rgb) EXPECT_GT(sphere, 0.3 * floor) << "RGB rendering paints the sphere orange";
+      else EXPECT_LT(sphere, 0.01 * floor) << model << " " << sampling;
     }
   }
 }

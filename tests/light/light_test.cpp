@@ -39,8 +39,9 @@ TEST(Lights, SphereLightIrradiance) {
       // The reported pdf is the solid-angle density of the sampled point (compared away from
       // grazing points, where recomputing the normal from the rounded point changes cos θ).
       const Normal3 n_light = Normal3(normalize(s->p_light - Point3(0, 0, 0)));
-      if (abs_dot(n_light, s->wi) > 0.01f)
+      if (abs_dot(n_light, s->wi) > 0.01f) {
         EXPECT_NEAR(s->pdf, area_light_pdf(area, ref, s->p_light, n_light), 1e-4f * s->pdf);
+      }
       e = s->L[0] * std::max(0.0f, -s->wi.z) / s->pdf;  // the receiving surface faces the light (normal −z)
     }
     sum += e, sum2 += e * e;
