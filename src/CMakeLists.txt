@@ -30,7 +30,9 @@ add_library(prism_core STATIC
   scene/scene_builder.cpp
   integrator/path_integrator.cpp
   integrator/photon_tracer.cpp
+  integrator/eye_chain.cpp
   integrator/sppm_integrator.cpp
+  integrator/photon_map_integrator.cpp
 )
 target_include_directories(prism_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(prism_core

@@ -17,6 +17,7 @@
 #include "cli/commands.h"
 #include "film/image_io.h"
 #include "integrator/path_integrator.h"
+#include "integrator/photon_map_integrator.h"
 #include "integrator/sppm_integrator.h"
 #include "scene/parser.h"
 #include "scene/scene_builder.h"
@@ -113,8 +114,14 @@ Command add_render_command(CLI::App& app) {
             g_interrupted.store(false);
             const auto previous = std::signal(SIGINT, on_sigint);
             SppmStats sppm;
+            PhotonMapStats photon_map;
             if (scene->integrator.type == "path") {
               render_path(*scene, options, film, stats, control);
+            } else if (scene->integrator.type == "photonmap") {
+              render_photon_map(*scene, scene->integrator.photon_map, options.samples_per_pixel, o->seed, film, stats,
+                                photon_map, control);
+              sppm.photons = std::uint64_t(scene->integrator.photon_map.photons_global + scene->integrator.photon_map.photons_caustic);
+              sppm.photon_bounces = photon_map.photon_bounces;
             } else {
               SppmSettings settings = scene->integrator.photon;
               if (o->passes > 0) settings.iterations = o->passes;

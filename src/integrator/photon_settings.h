@@ -41,4 +41,14 @@ struct SppmSettings {
   std::uint64_t seed = 0;
 };
 
+struct PhotonMapSettings {
+  PhotonSettings photons;
+  int photons_global = 200000;   // "photons"
+  int photons_caustic = 200000;  // "causticphotons"
+  int nearest = 50;
+  float max_distance = 0.0f;     // "maxdist"; 0: 5% of the scene's bounding radius
+  bool final_gather = true;
+  int final_gather_samples = 16;
+};
+
 }  // namespace prism

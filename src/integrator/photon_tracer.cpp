@@ -118,6 +118,7 @@ struct Photon {
   SampledSpectrum<N> power_at_light;
   SampledWavelengths<N> wavelengths;
   int depth = 0;
+  bool only_specular = true;             // no diffuse or glossy bounce yet
   bool collapses_at_dispersion = false;  // hero, hybrid: continue with one wavelength
   float hero_pdf = 0.0f;                 // hero: λ₀'s own pdf (for the collapse)
 };
@@ -142,6 +143,7 @@ void separate(const Photon<N>& photon, const SurfaceHit& /*hit*/, Context& c) {
     Photon<1> p;
     p.ray = photon.ray;
     p.depth = photon.depth;
+    p.only_specular = photon.only_specular;
     p.power[0] = photon.power[k];
     p.power_at_light[0] = photon.power_at_light[k];
     p.wavelengths.lambda[0] = w.lambda[k];
@@ -187,7 +189,8 @@ void trace(Photon<N> photon, Context& c) {
     if (!is_specular(material)) {
       std::array<float, N> lambda, pdf, power;
       for (int k = 0; k < N; ++k) lambda[k] = photon.wavelengths.lambda[k], pdf[k] = photon.wavelengths.pdf[k], power[k] = photon.power[k];
-      c.deposit(PhotonHit{&*hit, wi_world, N, lambda.data(), pdf.data(), power.data(), photon.depth});
+      c.deposit(PhotonHit{&*hit, wi_world, N, lambda.data(), pdf.data(), power.data(), photon.depth,
+                          photon.depth > 0 && photon.only_specular});
       ++c.stats.deposits;
     }
     if (photon.depth == c.settings.max_depth) return;
@@ -211,6 +214,7 @@ void trace(Photon<N> photon, Context& c) {
     if (bs->specular) {
       photon.power *= rho;
     } else {
+      photon.only_specular = false;
       const float p = continuation_probability(c.settings.roulette, N, rho.values().data(), photon.power.values().data(),
                                                photon.power_at_light.values().data());
       if (!(p > 0.0f) || c.rng.uniform() >= p) return;

@@ -48,7 +48,8 @@ struct PhotonHit {
   const float* lambda;
   const float* pdf;
   const float* power;
-  int depth;  // bounces since the light (0: direct)
+  int depth;    // bounces since the light (0: direct)
+  bool caustic;  // every bounce so far specular, and at least one (L S+ D paths)
 };
 
 // Per-light wavelength samplers, built once per scene and photon settings.

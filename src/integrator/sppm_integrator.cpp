@@ -9,25 +9,14 @@
 #include <cmath>
 #include <numbers>
 
-#include "material/fresnel.h"
+#include "integrator/eye_chain.h"
 #include "material/frame.h"
 #include "util/error.h"
 
 namespace prism {
 namespace {
 
-constexpr int kMaxChain = 6;
 constexpr int kCameraWavelengths = 4;
-
-enum class ChainKind : std::uint8_t { conductor, reflect, transmit };
-
-// One specular vertex of an eye path: enough to recompute its weight f·|cos|/pdf at any λ.
-struct ChainVertex {
-  std::uint16_t material;
-  ChainKind kind;
-  float cos_o;             // cos θ of wo in the local frame (signed: the side of the normal)
-  float lobe_probability;  // the pdf of the lobe chosen (1 for conductors)
-};
 
 struct VisiblePoint {
   Point3 p;
@@ -38,21 +27,8 @@ struct VisiblePoint {
   float beta;      // the λ-independent part of the eye throughput
   float lambda_e;  // > 0: behind dispersion, valid at this wavelength only
   float pdf_e;     // its pdf (camera convention: already divided by the camera's N)
-  std::uint8_t chain_length;
-  ChainVertex chain[kMaxChain];
+  EyeChain chain;
 };
-
-float chain_weight(const ChainVertex& v, const Material& m, float lambda) {
-  if (v.kind == ChainKind::conductor) {
-    const auto& c = std::get<ConductorMaterial>(m);
-    return fresnel_conductor(std::abs(v.cos_o), {c.eta(lambda), c.k(lambda)});
-  }
-  const float eta = std::get<DielectricMaterial>(m).eta(lambda);
-  const float F = fresnel_dielectric(v.cos_o, eta);
-  if (v.kind == ChainKind::reflect) return F / v.lobe_probability;
-  const float eta_rel = v.cos_o > 0.0f ? eta : 1.0f / eta;  // radiance: 1/η² on crossing (pbrt-v4 Sec. 9.5.2)
-  return (1.0f - F) / v.lobe_probability / (eta_rel * eta_rel);
-}
 
 // A hash grid over visible points, rebuilt per eye pass in O(points): every point is listed in
 // each cell its sphere of radius r overlaps (cells are 2·r_max wide, so at most 8).
@@ -137,10 +113,7 @@ Xyz photon_contribution(const RenderScene& scene, const VisiblePoint& vp, const 
   SampledWavelengths<N> w;
   for (int k = 0; k < N; ++k) w.lambda[k] = photon.lambda[k], w.pdf[k] = photon.pdf[k];
   SampledSpectrum<N> W(vp.beta);
-  for (int c = 0; c < vp.chain_length; ++c) {
-    const Material& m = scene.materials[vp.chain[c].material];
-    for (int k = 0; k < N; ++k) W[k] *= chain_weight(vp.chain[c], m, w.lambda[k]);
-  }
+  for (int k = 0; k < N; ++k) W[k] *= vp.chain.weight(scene, w.lambda[k]);
   const SampledSpectrum<N> f = evaluate(material, wo, wi, w, TransportMode::radiance);
   if constexpr (N == 3) {
     if (scene.integrator.mode == "rgb") {  // channels, not wavelengths: linear sRGB
@@ -183,7 +156,7 @@ Xyz trace_eye_path(const RenderScene& scene, int x, int y, std::uint64_t seed, s
   const float px = float(x) + rng.uniform(), py = float(y) + rng.uniform();
   Ray ray = scene.camera->generate_ray(px, py, {rng.uniform(), rng.uniform()});
   SampledSpectrum<kCameraWavelengths> beta(1.0f), L;
-  vp.chain_length = 0;
+  vp.chain.length = 0;
   for (int depth = 0;; ++depth) {
     const std::optional<SurfaceHit> hit = scene.geometry.intersect(ray);
     const Vector3 wo = -normalize(ray.direction);
@@ -208,20 +181,14 @@ Xyz trace_eye_path(const RenderScene& scene, int x, int y, std::uint64_t seed, s
       has_vp = true;
       break;
     }
-    if (depth == max_depth || vp.chain_length == kMaxChain) break;
+    if (depth == max_depth || vp.chain.full()) break;
     const float u_lobe = rng.uniform();
     const std::array<float, 2> u{rng.uniform(), rng.uniform()};
     const auto bs = sample(material, wo_local, u_lobe, u, wavelengths, TransportMode::radiance);
     if (!bs || !(bs->pdf > 0.0f)) break;
     beta *= bs->f * (std::abs(bs->wi.z) / bs->pdf);
     if (beta.is_black()) break;
-    ChainVertex& v = vp.chain[vp.chain_length++];
-    v.material = std::uint16_t(material_index);
-    v.kind = std::holds_alternative<ConductorMaterial>(material) ? ChainKind::conductor
-             : bs->wi.z * wo_local.z > 0.0f                      ? ChainKind::reflect
-                                                                 : ChainKind::transmit;
-    v.cos_o = wo_local.z;
-    v.lobe_probability = bs->pdf;
+    vp.chain.add(material, material_index, wo_local, bs->wi, bs->pdf);
     ray = spawn_ray(*hit, frame.from_local(bs->wi));
   }
   if (rgb) return RgbColorSpace::srgb().xyz_from_rgb({L[0], L[1], L[2]});

@@ -27,11 +27,12 @@ struct FilmSettings {
 };
 
 struct IntegratorSettings {
-  std::string type = "path";  // path | sppm | ppm
+  std::string type = "path";  // path | sppm | ppm | photonmap
   int max_depth = 5;
   int samples_per_pixel = 16;
   std::string mode = "spectral";  // or "rgb"
   SppmSettings photon;            // sppm, ppm
+  PhotonMapSettings photon_map;   // photonmap
 };
 
 struct RenderScene {

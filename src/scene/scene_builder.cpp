@@ -302,8 +302,31 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const
       throw InputError(where(radius_is_mode ? "radius" : "radiusmode"), "radius mode: expected \"global\" or \"local\"");
     if (sp.photons_per_iteration <= 0 || sp.iterations <= 0 || !(sp.alpha > 0.0f && sp.alpha < 1.0f))
       throw InputError(d.integrator.where, "expected photonsperiteration > 0, iterations > 0 and 0 < alpha < 1");
+  } else if (d.integrator.type == "photonmap") {
+    scene->integrator.type = "photonmap";
+    PhotonMapSettings& pm = scene->integrator.photon_map;
+    const auto where = [&](const char* name) { return ip.has(name) ? ip.find(name)->where : d.integrator.where; };
+    try {
+      pm.photons.model = parse_wavelength_model(ip.get_string("wavelengths", "single"));
+      pm.photons.sampling = parse_wavelength_sampling(ip.get_string("wavelengthsampling", "light"));
+      pm.photons.roulette = parse_roulette(
+          ip.get_string("roulette", pm.photons.model == WavelengthModel::multi ? "reflectance" : "relative"));
+    } catch (const InputError& e) {
+      throw InputError(d.integrator.where, e.what());
+    }
+    pm.photons.wavelength_count = ip.get_int("wavelengthcount", 16);
+    pm.photons.band = {ip.get_float("lambdamin", 380.0f), ip.get_float("lambdamax", 780.0f)};
+    pm.photons.max_depth = ip.get_int("maxdepth", 5);
+    pm.photons_global = ip.get_int("photons", 200000);
+    pm.photons_caustic = ip.get_int("causticphotons", 200000);
+    pm.nearest = ip.get_int("nearest", 50);
+    pm.max_distance = ip.get_float("maxdist", 0.0f);
+    pm.final_gather = ip.get_bool("finalgather", true);
+    pm.final_gather_samples = ip.get_int("finalgathersamples", 16);
+    if (pm.photons_global < 0 || pm.photons_caustic < 0 || pm.nearest < 1 || pm.final_gather_samples < 1)
+      throw InputError(where("photons"), "expected photons, causticphotons ≥ 0 and nearest, finalgathersamples ≥ 1");
   } else {
-    unsupported(d.integrator, "integrator", "path, sppm, ppm");
+    unsupported(d.integrator, "integrator", "path, sppm, ppm, photonmap");
   }
   scene->integrator.max_depth = ip.get_int("maxdepth", 5);
   scene->integrator.mode = mode_override.empty() ? ip.get_string("mode", "spectral") : mode_override;
@@ -312,6 +335,7 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const
                      fmt::format("integrator mode \"{}\": expected \"spectral\" or \"rgb\"", scene->integrator.mode));
   const bool rgb = scene->integrator.mode == "rgb";
   scene->integrator.photon.photons.rgb_mode = rgb;
+  scene->integrator.photon_map.photons.rgb_mode = rgb;
   report_unused(d.integrator, warn);
 
   // Camera.

@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "film/image_io.h"
+#include "integrator/photon_map_integrator.h"
 #include "integrator/photon_tracer.h"
 #include "integrator/sppm_integrator.h"
 #include "scene/parser.h"
@@ -55,6 +56,21 @@ std::string read_text(const std::filesystem::path& p) {
   std::stringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+Errors render_photon_map_with(const std::string& scene_name, const std::string& parameters, int spp) {
+  const std::filesystem::path data = PRISM_TEST_DATA_DIR;
+  std::string text = read_text(data / ("photon-" + scene_name + ".pbrt"));
+  const std::string path_line = "Integrator \"path\" \"integer maxdepth\" [ 8 ]";
+  text.replace(text.find(path_line), path_line.size(), "Integrator \"photonmap\" \"integer maxdepth\" 8 " + parameters);
+  const auto scene = build_render_scene(parse_scene_string(text, data / "photon-test.pbrt"),
+                                        [](const std::string& w) { ADD_FAILURE() << w; });
+  Film film(scene->film.width, scene->film.height);
+  RenderStats stats;
+  PhotonMapStats map_stats;
+  render_photon_map(*scene, scene->integrator.photon_map, spp, 5, film, stats, map_stats);
+  EXPECT_GT(map_stats.stored_photons, 0u);
+  return errors_against(film, read_exr(data / ("photon-" + scene_name + "-reference.exr")));
 }
 
 Errors render_with(const std::string& scene_name, const std::string& integrator, int passes) {
@@ -99,6 +115,31 @@ INSTANTIATE_TEST_SUITE_P(
                                                                            : "sppm";
       return std::get<0>(test_param.param).scene + "_" + name + "_" + std::get<2>(test_param.param);
     });
+
+// Jensen's photon map: biased, but its error falls as the photon counts grow. Measured with
+// 200000 photons, 16 spp: means −0.4%, −0.1%, +4.8% (dispersion: eye paths behind SF11 use a
+// fixed 10 nm spectral kernel), block RMS 0.19, 0.048, 0.18.
+class PhotonMapIntegrator : public ::testing::TestWithParam<Case> {};
+
+TEST_P(PhotonMapIntegrator, ConvergesAsPhotonsGrow) {
+  const Case& c = GetParam();
+  const Errors coarse = render_photon_map_with(c.scene, "\"integer photons\" 5000 \"integer causticphotons\" 5000 \"bool finalgather\" false", 32);
+  const Errors fine = render_photon_map_with(c.scene, "\"integer photons\" 100000 \"integer causticphotons\" 100000 \"bool finalgather\" false", 32);
+  EXPECT_LT(std::abs(fine.mean), 0.07) << c.scene;
+  EXPECT_LT(fine.block_rms, 1.6 * c.block_rms_bound) << c.scene;
+  EXPECT_LT(fine.block_rms, coarse.block_rms) << c.scene;
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, PhotonMapIntegrator,
+                         ::testing::Values(Case{"diffuse", 0.2}, Case{"glass", 0.07}, Case{"dispersion", 0.2}),
+                         [](const auto& test_param) { return test_param.param.scene; });
+
+TEST(PhotonMapIntegrator, FinalGatherAgreesWithTheDirectEstimate) {
+  const Errors e = render_photon_map_with(
+      "diffuse", "\"integer photons\" 50000 \"integer causticphotons\" 20000 \"integer finalgathersamples\" 4", 4);
+  EXPECT_LT(std::abs(e.mean), 0.07);
+  EXPECT_LT(e.block_rms, 0.35);
+}
 
 // Roulette keeps the expected power: E[survivor] = ρ⊙Φ for every rule (DESIGN-NOTES §4).
 TEST(PhotonRoulette, ExpectedSurvivingPowerIsRhoTimesPower) {

@@ -1,0 +1,41 @@
+#include "integrator/eye_chain.h"
+
+#include <cmath>
+
+#include "material/fresnel.h"
+
+namespace prism {
+
+void EyeChain::add(const Material& material, int material_index, const Vector3& wo, const Vector3& wi, float pdf) {
+  ChainVertex& v = vertex[length++];
+  v.material = std::uint16_t(material_index);
+  v.kind = std::holds_alternative<ConductorMaterial>(material) ? ChainKind::conductor
+           : wi.z * wo.z > 0.0f                                ? ChainKind::reflect
+                                                               : ChainKind::transmit;
+  v.cos_o = wo.z;
+  v.lobe_probability = pdf;
+}
+
+float EyeChain::weight(const RenderScene& scene, float lambda) const {
+  float w = 1.0f;
+  for (int i = 0; i < length; ++i) {
+    const ChainVertex& v = vertex[i];
+    const Material& m = scene.materials[v.material];
+    if (v.kind == ChainKind::conductor) {
+      const auto& c = std::get<ConductorMaterial>(m);
+      w *= fresnel_conductor(std::abs(v.cos_o), {c.eta(lambda), c.k(lambda)});
+      continue;
+    }
+    const float eta = std::get<DielectricMaterial>(m).eta(lambda);
+    const float F = fresnel_dielectric(v.cos_o, eta);
+    if (v.kind == ChainKind::reflect) {
+      w *= F / v.lobe_probability;
+    } else {
+      const float eta_rel = v.cos_o > 0.0f ? eta : 1.0f / eta;  // pbrt-v4 Sec. 9.5.2
+      w *= (1.0f - F) / v.lobe_probability / (eta_rel * eta_rel);
+    }
+  }
+  return w;
+}
+
+}  // namespace prism

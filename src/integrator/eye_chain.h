@@ -1,0 +1,34 @@
+#pragma once
+// The specular part of an eye path, kept so that its throughput can be evaluated at any photon
+// wavelength: per vertex the material, the lobe taken and its probability, and cos θ of wo.
+// Fresnel is recomputed per wavelength, so a surface seen in a gold mirror is tinted by gold's
+// Fresnel at each photon's own wavelength.
+#include <cstdint>
+
+#include "material/material.h"
+#include "scene/render_scene.h"
+
+namespace prism {
+
+inline constexpr int kMaxEyeChain = 6;
+
+enum class ChainKind : std::uint8_t { conductor, reflect, transmit };
+
+struct ChainVertex {
+  std::uint16_t material;
+  ChainKind kind;
+  float cos_o;             // cos θ of wo in the local frame (signed: the side of the normal)
+  float lobe_probability;  // the pdf of the lobe chosen (1 for conductors)
+};
+
+struct EyeChain {
+  std::uint8_t length = 0;
+  ChainVertex vertex[kMaxEyeChain];
+  bool full() const { return length == kMaxEyeChain; }
+  // Records a specular sample taken at a surface of `material` (index) with local wo and wi.
+  void add(const Material& material, int material_index, const Vector3& wo, const Vector3& wi, float pdf);
+  // The chain's weight f·|cos|/pdf at wavelength λ (radiance transport: 1/η² on refraction).
+  float weight(const RenderScene& scene, float lambda) const;
+};
+
+}  // namespace prism
