@@ -27,8 +27,13 @@ void Film::add_xyz(int x, int y, const Xyz& xyz) {
   p.weight += 1.0;
 }
 
-void Film::add_to_bucket(int x, int y, float lambda, float value) {
+int Film::bucket_of(float lambda) const {
+  if (bucket_count_ == 0) return -1;
   const int b = int(std::floor((lambda - bucket_min_) / bucket_width_));
+  return b >= 0 && b < bucket_count_ ? b : -1;
+}
+
+void Film::add_spectral(int x, int y, int b, float value) {
   if (b < 0 || b >= bucket_count_) return;
   buckets_[index(x, y) * std::size_t(bucket_count_) + std::size_t(b)] += value;
 }

@@ -29,7 +29,7 @@ class Film {
     add_xyz(x, y, sampled_to_xyz(L, wavelengths));
     if (bucket_count_ == 0) return;
     for (int i = 0; i < N; ++i)
-      if (wavelengths.pdf[i] > 0.0f) add_to_bucket(x, y, wavelengths.lambda[i], L[i] / (wavelengths.pdf[i] * float(N)));
+      if (wavelengths.pdf[i] > 0.0f) add_spectral(x, y, bucket_of(wavelengths.lambda[i]), L[i] / (wavelengths.pdf[i] * float(N)));
   }
   // A sample whose value is already linear RGB in cs (the RGB rendering mode).
   void add_rgb_sample(int x, int y, const Rgb& rgb, const RgbColorSpace& cs) { add_xyz(x, y, cs.xyz_from_rgb(rgb)); }
@@ -39,11 +39,16 @@ class Film {
   // The mean XYZ of each pixel as the colour space's linear RGB, multiplied by scale.
   Image to_image(const RgbColorSpace& cs, float scale = 1.0f) const;
   bool has_buckets() const { return bucket_count_ > 0; }
+  int bucket_count() const { return bucket_count_; }
+  // The bucket holding λ, or −1 outside them.
+  int bucket_of(float lambda) const;
+  // Adds an estimate of ∫ L over bucket b (value = L(λ)/pdf(λ) for a sample in it); the pixel's
+  // sample count advances only with add_xyz, so call this alongside it. b < 0 is ignored.
+  void add_spectral(int x, int y, int b, float value);
   // Mean spectral radiance per bucket (per nm), multiplied by scale, at the buckets' centres.
   SpectralImage to_spectral_image(float scale = 1.0f) const;
 
  private:
-  void add_to_bucket(int x, int y, float lambda, float value);
   struct Pixel {
     double x = 0, y = 0, z = 0;
     double weight = 0;

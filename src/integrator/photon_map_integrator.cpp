@@ -87,7 +87,10 @@ constexpr float kDispersiveBandwidth = 10.0f;  // nm
 bool same_side(const Normal3& a, const Normal3& b) { return dot(a, b) > 0.5f; }
 
 // Σ over the k nearest photons of W(λ)·f(λ)·weight·CMF(λ) / (π r²), r the k-th distance.
-Xyz estimate(const RenderScene& scene, const PhotonMap& map, const ShadingPoint& sp, int k, float max_distance) {
+using SpectralValues = std::vector<std::pair<float, float>>;  // (λ, L/pdf) for Film "spectral"
+
+Xyz estimate(const RenderScene& scene, const PhotonMap& map, const ShadingPoint& sp, int k, float max_distance,
+             SpectralValues* spectral, float scale = 1.0f) {
   if (!map.tree || map.photons.empty()) return {};
   const auto capacity = static_cast<std::size_t>(k);
   std::vector<std::uint32_t> index(capacity);
@@ -132,6 +135,7 @@ Xyz estimate(const RenderScene& scene, const PhotonMap& map, const ShadingPoint&
         value *= sp.after.weight(scene, lambda);
       }
       sum = sum + value * cie_cmf(lambda);
+      if (spectral) spectral->push_back({lambda, value * float(scale / (std::numbers::pi * double(r2) * map.emitted))});
     }
   }
   return float(1.0 / (std::numbers::pi * double(r2) * map.emitted)) * sum;
@@ -226,6 +230,8 @@ void render_photon_map(const RenderScene& scene, const PhotonMapSettings& settin
         Ray ray = scene.camera->generate_ray(float(x) + rng.uniform(), float(y) + rng.uniform(), {rng.uniform(), rng.uniform()});
         SampledSpectrum<kCameraWavelengths> beta(1.0f), L;
         Xyz photon_light;
+        SpectralValues spectral;
+        SpectralValues* sv = film.has_buckets() ? &spectral : nullptr;
         ShadingPoint sp;
         for (int depth = 0; depth <= settings.photons.max_depth; ++depth) {
           const auto hit = scene.geometry.intersect(ray);
@@ -256,9 +262,9 @@ void render_photon_map(const RenderScene& scene, const PhotonMapSettings& settin
             }
             sp.p = hit->p, sp.ns = hit->ns, sp.ng = hit->ng, sp.wo = wo, sp.material = mi;
             if (w.secondaries_terminated()) sp.lambda_e = w.lambda[0], sp.pdf_e = w.pdf[0];
-            photon_light = photon_light + estimate(scene, caustic_map, sp, k, max_distance);
+            photon_light = photon_light + estimate(scene, caustic_map, sp, k, max_distance, sv);
             if (!settings.final_gather) {
-              photon_light = photon_light + estimate(scene, indirect_map, sp, k, max_distance);
+              photon_light = photon_light + estimate(scene, indirect_map, sp, k, max_distance, sv);
             } else {
               const int n = std::max(1, settings.final_gather_samples);
               for (int g = 0; g < n; ++g) {
@@ -275,8 +281,10 @@ void render_photon_map(const RenderScene& scene, const PhotonMapSettings& settin
                 if (!yh) continue;
                 gp.p = yh->p, gp.ns = yh->ns, gp.ng = yh->ng, gp.material = gm;
                 if (gw.secondaries_terminated()) gp.lambda_e = gw.lambda[0], gp.pdf_e = gw.pdf[0];
-                Xyz e = estimate(scene, direct_map, gp, k, max_distance) + estimate(scene, indirect_map, gp, k, max_distance) +
-                        estimate(scene, caustic_map, gp, k, max_distance);
+                const float share = 1.0f / float(n);
+                Xyz e = estimate(scene, direct_map, gp, k, max_distance, sv, share) +
+                        estimate(scene, indirect_map, gp, k, max_distance, sv, share) +
+                        estimate(scene, caustic_map, gp, k, max_distance, sv, share);
                 photon_light = photon_light + (1.0f / float(n)) * e;
               }
             }
@@ -291,6 +299,11 @@ void render_photon_map(const RenderScene& scene, const PhotonMapSettings& settin
           ray = spawn_ray(*hit, frame.from_local(bs->wi));
         }
         film.add_xyz(x, y, sampled_to_xyz(L, w) + photon_light);
+        if (sv) {
+          for (int j = 0; j < kCameraWavelengths; ++j)
+            if (w.pdf[j] > 0.0f) film.add_spectral(x, y, film.bucket_of(w.lambda[j]), L[j] / (w.pdf[j] * kCameraWavelengths));
+          for (const auto& [lambda, value] : spectral) film.add_spectral(x, y, film.bucket_of(lambda), value);
+        }
       }
     });
     stats.camera_rays += std::uint64_t(width) * std::uint64_t(height);

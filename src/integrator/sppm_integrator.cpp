@@ -88,9 +88,19 @@ struct Deposit {
   float x, y, z;
 };
 
+struct SpectralDeposit {
+  std::uint32_t point;
+  std::int32_t bucket;
+  float value;
+};
+
 // XYZ a photon adds to a visible point (before the 1/(π r² N_emitted) of the density estimate).
+// Spectral values (λ, L/pdf) of a contribution, for Film "spectral"; null when not wanted.
+using SpectralValues = std::vector<std::pair<float, float>>;
+
 template <int N>
-Xyz photon_contribution(const RenderScene& scene, const VisiblePoint& vp, const PhotonHit& photon, float bandwidth) {
+Xyz photon_contribution(const RenderScene& scene, const VisiblePoint& vp, const PhotonHit& photon, float bandwidth,
+                        SpectralValues* spectral) {
   const Material& material = scene.materials[std::size_t(vp.material)];
   const ShadingFrame frame = ShadingFrame::from_normal(vp.ns);
   const Vector3 wo = frame.to_local(vp.wo), wi = frame.to_local(photon.wi);
@@ -108,6 +118,7 @@ Xyz photon_contribution(const RenderScene& scene, const VisiblePoint& vp, const 
     if (flux == 0.0) return sum;
     flux /= photon.count * 2.0 * bandwidth;
     const float value = float(vp.beta * f * flux / (double(vp.pdf_e) * kCameraWavelengths));
+    if (spectral) spectral->push_back({vp.lambda_e, value});
     return value * cie_cmf(vp.lambda_e);
   }
   SampledWavelengths<N> w;
@@ -125,26 +136,29 @@ Xyz photon_contribution(const RenderScene& scene, const VisiblePoint& vp, const 
   for (int k = 0; k < N; ++k) {
     if (!(w.pdf[k] > 0.0f)) continue;
     const float value = W[k] * f[k] * photon.power[k] / (w.pdf[k] * float(N));
-    if (value != 0.0f) sum = sum + value * cie_cmf(w.lambda[k]);
+    if (value == 0.0f) continue;
+    sum = sum + value * cie_cmf(w.lambda[k]);
+    if (spectral) spectral->push_back({w.lambda[k], value});
   }
   return sum;
 }
 
-Xyz contribution(const RenderScene& scene, const VisiblePoint& vp, const PhotonHit& photon, float bandwidth) {
+Xyz contribution(const RenderScene& scene, const VisiblePoint& vp, const PhotonHit& photon, float bandwidth,
+                 SpectralValues* spectral) {
   switch (photon.count) {
-    case 1: return photon_contribution<1>(scene, vp, photon, bandwidth);
-    case 3: return photon_contribution<3>(scene, vp, photon, bandwidth);
-    case 4: return photon_contribution<4>(scene, vp, photon, bandwidth);
-    case 8: return photon_contribution<8>(scene, vp, photon, bandwidth);
-    case 16: return photon_contribution<16>(scene, vp, photon, bandwidth);
-    default: return photon_contribution<32>(scene, vp, photon, bandwidth);
+    case 1: return photon_contribution<1>(scene, vp, photon, bandwidth, spectral);
+    case 3: return photon_contribution<3>(scene, vp, photon, bandwidth, spectral);
+    case 4: return photon_contribution<4>(scene, vp, photon, bandwidth, spectral);
+    case 8: return photon_contribution<8>(scene, vp, photon, bandwidth, spectral);
+    case 16: return photon_contribution<16>(scene, vp, photon, bandwidth, spectral);
+    default: return photon_contribution<32>(scene, vp, photon, bandwidth, spectral);
   }
 }
 
 // The camera pass for one pixel: light seen directly along the specular chain (returned as XYZ)
 // and the visible point at the first non-specular surface, if any.
 Xyz trace_eye_path(const RenderScene& scene, int x, int y, std::uint64_t seed, std::uint64_t pass, int max_depth,
-                   VisiblePoint& vp, bool& has_vp) {
+                   VisiblePoint& vp, bool& has_vp, SpectralValues* spectral) {
   has_vp = false;
   Rng rng(hash_indices(seed, std::uint64_t(y) * std::uint64_t(scene.film.width) + std::uint64_t(x), pass));
   const bool rgb = scene.integrator.mode == "rgb";
@@ -192,6 +206,10 @@ Xyz trace_eye_path(const RenderScene& scene, int x, int y, std::uint64_t seed, s
     ray = spawn_ray(*hit, frame.from_local(bs->wi));
   }
   if (rgb) return RgbColorSpace::srgb().xyz_from_rgb({L[0], L[1], L[2]});
+  if (spectral)
+    for (int i = 0; i < kCameraWavelengths; ++i)
+      if (wavelengths.pdf[i] > 0.0f && L[i] != 0.0f)
+        spectral->push_back({wavelengths.lambda[i], L[i] / (wavelengths.pdf[i] * kCameraWavelengths)});
   return sampled_to_xyz(L, wavelengths);
 }
 
@@ -214,6 +232,10 @@ void render_sppm(const RenderScene& scene, const SppmSettings& settings, Film& f
   std::vector<double> stat_n(pixel_count, 0.0), stat_radius(pixel_count, 0.0);
   std::vector<std::array<double, 3>> stat_tau(pixel_count, {0, 0, 0}), direct_sum(pixel_count, {0, 0, 0});
   std::uint64_t emitted_total = 0;
+  // Film "spectral": per pixel and bucket, the direct light (summed over passes) and τ (local).
+  const int buckets = film.bucket_count();
+  const std::size_t bucket_values = pixel_count * static_cast<std::size_t>(buckets);
+  std::vector<double> direct_buckets(bucket_values, 0.0), tau_buckets(bucket_values, 0.0);
   float radius = settings.initial_radius;
   VisiblePointGrid grid;
 
@@ -225,11 +247,15 @@ void render_sppm(const RenderScene& scene, const SppmSettings& settings, Film& f
     const bool new_points = pass == 0 || !settings.single_eye_pass;
     tbb::parallel_for(tbb::blocked_range<int>(0, pixels, 64), [&](const tbb::blocked_range<int>& r) {
       VisiblePoint scratch;
+      SpectralValues spectral;
       for (int i = r.begin(); i < r.end(); ++i) {
         bool has = false;
         VisiblePoint& vp = new_points ? points[std::size_t(i)] : scratch;
+        spectral.clear();
         direct[std::size_t(i)] = trace_eye_path(scene, i % width, i / width, settings.seed, std::uint64_t(pass),
-                                                settings.photons.max_depth, vp, has);
+                                                settings.photons.max_depth, vp, has, buckets ? &spectral : nullptr);
+        for (const auto& [lambda, value] : spectral)
+          if (const int b = film.bucket_of(lambda); b >= 0) direct_buckets[std::size_t(i) * std::size_t(buckets) + std::size_t(b)] += value;
         if (new_points) vp.pixel = i, has_point[std::size_t(i)] = has;
       }
     });
@@ -271,18 +297,23 @@ void render_sppm(const RenderScene& scene, const SppmSettings& settings, Film& f
     const int chunks = (photon_count + kChunk - 1) / kChunk;
     const std::size_t chunk_count = static_cast<std::size_t>(chunks);
     std::vector<std::vector<Deposit>> chunk_deposits(chunk_count);
+    std::vector<std::vector<SpectralDeposit>> chunk_spectral(buckets ? chunk_count : 0);
     std::vector<PhotonTraceStats> chunk_stats(chunk_count);
     tbb::parallel_for(tbb::blocked_range<int>(0, chunks, 1), [&](const tbb::blocked_range<int>& range) {
       for (int c = range.begin(); c < range.end(); ++c) {
         std::vector<Deposit>& out = chunk_deposits[std::size_t(c)];
+        SpectralValues spectral;
         const auto deposit = [&](const PhotonHit& photon) {
           grid.for_each_candidate(photon.hit->p, [&](int i) {
             const VisiblePoint& vp = points[std::size_t(i)];
             const float r = radius_of(i);
             if (length_squared(vp.p - photon.hit->p) > r * r) return;
             if (dot(vp.ng, photon.hit->ng) < 0.5f) return;  // another surface (a thin wall, a corner)
-            const Xyz xyz = contribution(scene, vp, photon, bandwidth_of(i));
+            spectral.clear();
+            const Xyz xyz = contribution(scene, vp, photon, bandwidth_of(i), buckets ? &spectral : nullptr);
             if (xyz.x != 0.0f || xyz.y != 0.0f || xyz.z != 0.0f) out.push_back({std::uint32_t(i), xyz.x, xyz.y, xyz.z});
+            for (const auto& [lambda, value] : spectral)
+              if (const int b = film.bucket_of(lambda); b >= 0) chunk_spectral[std::size_t(c)].push_back({std::uint32_t(i), b, value});
           });
         };
         const int end = std::min(photon_count, (c + 1) * kChunk);
@@ -293,12 +324,16 @@ void render_sppm(const RenderScene& scene, const SppmSettings& settings, Film& f
     });
     std::vector<std::array<double, 3>> flux(pixel_count, {0, 0, 0});
     std::vector<int> photon_hits(pixel_count, 0);
+    std::vector<double> flux_buckets(bucket_values, 0.0);
     for (int c = 0; c < chunks; ++c) {
       for (const Deposit& d : chunk_deposits[std::size_t(c)]) {
         auto& f = flux[d.point];
         f[0] += d.x, f[1] += d.y, f[2] += d.z;
         ++photon_hits[d.point];
       }
+      if (buckets)
+        for (const SpectralDeposit& d : chunk_spectral[std::size_t(c)])
+          flux_buckets[std::size_t(d.point) * std::size_t(buckets) + std::size_t(d.bucket)] += d.value;
       sppm_stats.photon_bounces += chunk_stats[std::size_t(c)].bounces;
       sppm_stats.deposits += chunk_stats[std::size_t(c)].deposits;
       stats.rays += chunk_stats[std::size_t(c)].bounces;
@@ -313,6 +348,11 @@ void render_sppm(const RenderScene& scene, const SppmSettings& settings, Film& f
         const Xyz& d = direct[std::size_t(i)];
         const auto& f = flux[std::size_t(i)];
         film.add_xyz(i % width, i / width, {float(d.x + f[0] * norm), float(d.y + f[1] * norm), float(d.z + f[2] * norm)});
+        for (int b = 0; b < buckets; ++b) {
+          const std::size_t j = std::size_t(i) * std::size_t(buckets) + std::size_t(b);
+          film.add_spectral(i % width, i / width, b, float(direct_buckets[j] + flux_buckets[j] * norm));
+          direct_buckets[j] = 0.0;
+        }
       }
       sppm_stats.final_radius = radius;
       radius *= std::sqrt((float(pass + 1) + settings.alpha) / float(pass + 2));  // Knaus & Zwicker 2011, Eq. 20
@@ -328,6 +368,10 @@ void render_sppm(const RenderScene& scene, const SppmSettings& settings, Film& f
         auto& tau = stat_tau[std::size_t(i)];
         const double shrink = (r_new * r_new) / (r * r);
         for (int k = 0; k < 3; ++k) tau[k] = (tau[k] + flux[std::size_t(i)][std::size_t(k)]) * shrink;
+        for (int b = 0; b < buckets; ++b) {
+          const std::size_t j = std::size_t(i) * std::size_t(buckets) + std::size_t(b);
+          tau_buckets[j] = (tau_buckets[j] + flux_buckets[j]) * shrink;
+        }
         stat_n[std::size_t(i)] = n_new, stat_radius[std::size_t(i)] = r_new;
       }
     }
@@ -355,6 +399,10 @@ void render_sppm(const RenderScene& scene, const SppmSettings& settings, Film& f
       film.add_xyz(i % width, i / width,
                    {float(ds[0] / passes + tau[0] * norm), float(ds[1] / passes + tau[1] * norm),
                     float(ds[2] / passes + tau[2] * norm)});
+      for (int b = 0; b < buckets; ++b) {
+        const std::size_t j = std::size_t(i) * std::size_t(buckets) + std::size_t(b);
+        film.add_spectral(i % width, i / width, b, float(direct_buckets[j] / passes + tau_buckets[j] * norm));
+      }
     }
     sppm_stats.final_radius = float(r_sum / pixels);
   }

@@ -22,6 +22,7 @@
 #include "integrator/sppm_integrator.h"
 #include "scene/parser.h"
 #include "scene/scene_builder.h"
+#include "spectrum/cie.h"
 
 namespace prism {
 namespace {
@@ -139,6 +140,43 @@ TEST(PhotonMapIntegrator, FinalGatherAgreesWithTheDirectEstimate) {
       "diffuse", "\"integer photons\" 50000 \"integer causticphotons\" 20000 \"integer finalgathersamples\" 4", 4);
   EXPECT_LT(std::abs(e.mean), 0.07);
   EXPECT_LT(e.block_rms, 0.35);
+}
+
+// Film "spectral" from the photon integrators: in the furnace (equal-energy emitter normalised
+// to Y = 1 lining a sphere of albedo ½) every bucket holds 2/∫ȳ.
+TEST(PhotonIntegrators, SpectralFilmInTheFurnace) {
+  for (const std::string integrator : {"\"sppm\"", "\"sppm\" \"string radius\" \"local\"", "\"photonmap\" \"bool finalgather\" false \"integer nearest\" 400"}) {
+    const auto scene = build_render_scene(parse_scene_string(R"(
+      LookAt 0 0 0  0 0 1  0 1 0
+      Camera "perspective" "float fov" 60
+      Film "spectral" "integer xresolution" 8 "integer yresolution" 8 "integer nbuckets" 8 "float lambdamin" 400 "float lambdamax" 720
+      Integrator )" + integrator + R"( "integer maxdepth" 60 "integer photonsperiteration" 20000 "integer iterations" 8
+        "integer photons" 1000000 "integer causticphotons" 0 "float initialradius" 0.5 "float maxdist" 2
+      WorldBegin
+      AreaLightSource "diffuse" "spectrum L" "stdillum-E" "bool twosided" true
+      Material "diffuse" "float reflectance" 0.5
+      Shape "sphere" "float radius" 5
+    )", "furnace.pbrt"), [](const std::string&) {});
+    Film film(8, 8, scene->film.spectral);
+    RenderStats stats;
+    if (scene->integrator.type == "photonmap") {
+      PhotonMapStats m;
+      render_photon_map(*scene, scene->integrator.photon_map, 16, 1, film, stats, m);
+    } else {
+      SppmStats sppm;
+      render_sppm(*scene, scene->integrator.photon, film, stats, sppm);
+    }
+    const SpectralImage spectral = film.to_spectral_image();
+    ASSERT_EQ(spectral.channels.size(), 8u);
+    const double expected = 2.0 / spectrum_to_xyz(Spectrum::constant(1.0f)).y;
+    for (std::size_t b = 0; b < 8; ++b) {
+      double sum = 0.0;
+      for (float v : spectral.channels[b]) sum += v;
+      // 10%: the light seen directly is sampled at the camera's visual-importance wavelengths,
+      // few of which fall in the outer buckets (measured errors: ≤ 3.5% sppm, ≤ 8% photonmap).
+      EXPECT_NEAR(sum / 64.0, expected, 0.1 * expected) << integrator << " bucket " << b;
+    }
+  }
 }
 
 // Roulette keeps the expected power: E[survivor] = ρ⊙Φ for every rule (DESIGN-NOTES §4).
