@@ -58,6 +58,15 @@ SpectrumWavelengthSampler::SpectrumWavelengthSampler(const Spectrum& spectrum, c
   continuous_ = cdf_.back();
   if (continuous_ > 0.0)
     for (double& c : cdf_) c /= continuous_;
+  // A guide table over u (Chen and Yi's "cutpoint" method): inversion then searches a few nodes.
+  const std::size_t guide_size = cdf_.size();
+  guide_.resize(guide_size + 1);
+  std::size_t node = 0;
+  for (std::size_t j = 0; j <= guide_size; ++j) {
+    const double u = double(j) / double(guide_size);
+    while (node + 1 < cdf_.size() && cdf_[node + 1] <= u) ++node;
+    guide_[j] = std::uint32_t(node);
+  }
 
   double lines = 0.0;
   for (const SpectralLine& line : spectrum.lines()) {
@@ -85,7 +94,8 @@ WavelengthSample SpectrumWavelengthSampler::sample(float u) const {
   }
   // Reuse u within the continuous part; find the segment, then invert the linear density in it.
   const double v = line_probability_ > 0.0f ? (double(u) - line_probability_) / (1.0 - line_probability_) : double(u);
-  std::size_t i = std::size_t(std::upper_bound(cdf_.begin(), cdf_.end(), v) - cdf_.begin());
+  const std::size_t g = std::min(guide_.size() - 1, std::size_t(v * double(guide_.size() - 1)));
+  std::size_t i = std::size_t(std::upper_bound(cdf_.begin() + guide_[g], cdf_.end(), v) - cdf_.begin());
   i = std::clamp<std::size_t>(i, 1, cdf_.size() - 1) - 1;
   while (i + 1 < cdf_.size() - 1 && cdf_[i + 1] <= cdf_[i]) ++i;  // skip empty segments
   const double width = lambda_[i + 1] - lambda_[i];
@@ -103,8 +113,10 @@ WavelengthSample SpectrumWavelengthSampler::sample(float u) const {
     const double disc = std::max(f0 * f0 + 4.0 * a * target, 0.0);
     x = 2.0 * target / (f0 + std::sqrt(disc));  // stable root of a x² + f0 x − target = 0
   }
-  const float lambda = float(lambda_[i] + std::clamp(x, 0.0, width));
-  return {lambda, pdf(lambda), false};
+  const double t = std::clamp(x, 0.0, width);
+  const float lambda = float(lambda_[i] + t);
+  // The density at λ from this segment's linear interpolation (no second search).
+  return {lambda, float((f0 + (f1 - f0) * (t / width)) / total_), false};
 }
 
 float SpectrumWavelengthSampler::pdf(float lambda_nm) const {

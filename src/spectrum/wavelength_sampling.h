@@ -3,6 +3,7 @@
 // drawn from a spectral line returns the line's probability mass instead and says so. These are
 // what the integrators use to choose photon and camera wavelengths (the paper's Eq. 1:
 // p(λ) = I(λ) / ∫ I(λ) dλ).
+#include <cstdint>
 #include <vector>
 
 #include "spectrum/sampled_spectrum.h"
@@ -47,6 +48,7 @@ class SpectrumWavelengthSampler {
   std::vector<float> lambda_;  // tabulation nodes
   std::vector<float> value_;   // spectrum at the nodes (≥ 0)
   std::vector<double> cdf_;    // continuous part's integral up to each node, normalised to 1
+  std::vector<std::uint32_t> guide_;  // guide_[j]: the last node whose cdf ≤ j/guide size (faster inversion)
   double continuous_ = 0.0;    // ∫ continuous part
   std::vector<SpectralLine> lines_;
   std::vector<double> line_cdf_;
