@@ -17,6 +17,7 @@
 #include <sstream>
 
 #include "film/image_io.h"
+#include "integrator/path_integrator.h"
 #include "integrator/photon_map_integrator.h"
 #include "integrator/photon_tracer.h"
 #include "integrator/sppm_integrator.h"
@@ -177,6 +178,54 @@ TEST(PhotonIntegrators, SpectralFilmInTheFurnace) {
       EXPECT_NEAR(sum / 64.0, expected, 0.1 * expected) << integrator << " bucket " << b;
     }
   }
+}
+
+// DESIGN-NOTES §2: a visible point seen in a gold mirror is tinted, photon by photon, by gold's
+// Fresnel at each photon's wavelength — so the colour seen in the mirror matches the path tracer's.
+TEST(PhotonIntegrators, GoldMirrorTintsEveryPhotonWavelength) {
+  const std::string scene_text = R"(
+    LookAt 0 0 0  0 0 1  0 1 0
+    Camera "perspective" "float fov" 10
+    Film "rgb" "integer xresolution" 4 "integer yresolution" 4
+    Integrator INTEGRATOR "integer maxdepth" 8
+    WorldBegin
+    # A gold mirror facing the camera, tilted 45° towards a white wall lit from the front.
+    AttributeBegin
+      Material "conductor" "spectrum eta" "metal-Au-eta" "spectrum k" "metal-Au-k"
+      Translate 0 0 3 Rotate 45 0 1 0
+      Shape "trianglemesh" "integer indices" [0 1 2 0 2 3] "point3 P" [-1 -1 0  -1 1 0  1 1 0  1 -1 0]
+    AttributeEnd
+    Material "diffuse" "float reflectance" 0.8
+    Shape "trianglemesh" "integer indices" [0 1 2 0 2 3] "point3 P" [-3 -3 -3  -3 3 -3  -3 3 9  -3 -3 9]
+    # A one-sided area light facing the wall, away from the mirror: no caustic via the mirror
+    # (which a path tracer could not find from a point light).
+    AttributeBegin
+      AreaLightSource "diffuse" "spectrum L" "stdillum-E" "float scale" 10
+      Shape "trianglemesh" "integer indices" [0 1 2 0 2 3] "point3 P" [-1 -0.5 2.5  -1 -0.5 3.5  -1 0.5 3.5  -1 0.5 2.5]
+    AttributeEnd
+  )";
+  auto with = [&](const std::string& integrator) {
+    std::string text = scene_text;
+    text.replace(text.find("INTEGRATOR"), 10, integrator);
+    return build_render_scene(parse_scene_string(text, "gold.pbrt"), [](const std::string&) {});
+  };
+  const auto path = with("\"path\"");
+  Film reference(4, 4);
+  RenderStats stats;
+  render_path(*path, {.samples_per_pixel = 4096, .seed = 1, .max_depth = 8}, reference, stats);
+  const auto sppm = with("\"sppm\" \"integer photonsperiteration\" 200000 \"integer iterations\" 16 \"string wavelengths\" \"multi\"");
+  Film film(4, 4);
+  SppmStats sppm_stats;
+  render_sppm(*sppm, sppm->integrator.photon, film, stats, sppm_stats);
+  Xyz a, b;
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 4; ++x) a = a + film.mean(x, y), b = b + reference.mean(x, y);
+  const Chromaticity ca = chromaticity(a), cb = chromaticity(b);
+  // Gold tints the white wall (E is at (1/3, 1/3)); photons agree with the path tracer on it.
+  EXPECT_GT(cb.x, 0.36);
+  EXPECT_NEAR(ca.x, cb.x, 0.004);
+  EXPECT_NEAR(ca.y, cb.y, 0.004);
+  EXPECT_NEAR(a.y / b.y, 1.0, 0.05);
 }
 
 // Roulette keeps the expected power: E[survivor] = ρ⊙Φ for every rule (DESIGN-NOTES §4).
