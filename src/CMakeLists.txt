@@ -44,6 +44,7 @@ add_executable(prism
   cli/color_command.cpp
   cli/demo_command.cpp
   cli/render_command.cpp
+  cli/compare_command.cpp
 )
 target_link_libraries(prism PRIVATE prism_core CLI11::CLI11)
 # The binary lands at build/prism, where scripts/demo and the CLI tests look for it.

@@ -40,3 +40,9 @@ prism_test(light_test stat light/light_test.cpp)
 prism_test(photon_integrator_test render integrator/photon_integrator_test.cpp)
 prism_test(example_scenes_test unit scene/example_scenes_test.cpp)
 target_compile_definitions(example_scenes_test PRIVATE PRISM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The paper experiments' pipeline in its quick mode (scripts/paper --quick): every file written,
+# every number finite. Needs Debian's python3-matplotlib (installed by scripts/install-deps).
+add_test(NAME paper_quick
+  COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/paper --quick --out ${CMAKE_BINARY_DIR}/paper-quick
+          --prism $<TARGET_FILE:prism>)
+set_tests_properties(paper_quick PROPERTIES LABELS experiment TIMEOUT 900)

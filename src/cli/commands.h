@@ -12,5 +12,6 @@ using Command = std::pair<CLI::App*, std::function<void()>>;
 Command add_color_command(CLI::App& app);
 Command add_demo_command(CLI::App& app);
 Command add_render_command(CLI::App& app);
+Command add_compare_command(CLI::App& app);
 
 }  // namespace prism::cli

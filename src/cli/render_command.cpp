@@ -18,6 +18,7 @@
 #include "film/image_io.h"
 #include "integrator/path_integrator.h"
 #include "integrator/photon_map_integrator.h"
+#include "integrator/photon_tracer.h"
 #include "integrator/sppm_integrator.h"
 #include "scene/parser.h"
 #include "scene/scene_builder.h"
@@ -59,7 +60,9 @@ std::function<void(int, int, double)> progress_printer(bool quiet) {
 
 Command add_render_command(CLI::App& app) {
   struct Options {
-    std::string scene, output, stats, mode;
+    std::string scene, output, stats, mode, wavelengths, wavelength_sampling, roulette;
+    std::vector<int> resolution;
+    int photons_per_pass = 0, wavelength_count = 0;
     int threads = 0, spp = 0, passes = 0;
     double time = 0.0;
     std::uint64_t seed = 0;
@@ -78,6 +81,14 @@ Command add_render_command(CLI::App& app) {
   cmd->add_option("--mode", o->mode, "Transport in spectral or rgb components (overrides the Integrator's mode)")
       ->check(CLI::IsMember({"spectral", "rgb"}));
   cmd->add_option("--stats", o->stats, "Write statistics as JSON to this file");
+  cmd->add_option("--resolution", o->resolution, "Film resolution, WIDTH HEIGHT")->expected(2)->type_name("W H");
+  // The photon integrators' wavelength models (the Integrator parameters of the same names).
+  cmd->add_option("--wavelengths", o->wavelengths, "Photon wavelength model: single, multi, hero, hybrid");
+  cmd->add_option("--wavelength-sampling", o->wavelength_sampling, "Photon wavelength sampling: uniform, light, lightvisual");
+  cmd->add_option("--roulette", o->roulette, "Photon roulette: reflectance, relative, jensen");
+  cmd->add_option("--wavelength-count", o->wavelength_count, "Wavelengths per photon for multi, hero, hybrid: 4, 8, 16, 32");
+  cmd->add_option("--photons", o->photons_per_pass, "Photons per pass (sppm, ppm) or in the global map (photonmap)")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--quiet", o->quiet, "Print no warnings or progress");
   return {cmd, [o] {
             const auto start = std::chrono::steady_clock::now();
@@ -89,7 +100,26 @@ Command add_render_command(CLI::App& app) {
             const auto warn = [&](const std::string& w) {
               if (!o->quiet) fmt::print(stderr, "prism: warning: {}\n", w);
             };
-            const std::unique_ptr<RenderScene> scene = build_render_scene(description, warn, o->mode);
+            SceneOverrides overrides{o->mode, 0, 0};
+            if (o->resolution.size() == 2) {
+              if (o->resolution[0] <= 0 || o->resolution[1] <= 0) throw InputError("--resolution: expected two positive numbers");
+              overrides.width = o->resolution[0], overrides.height = o->resolution[1];
+            }
+            const std::unique_ptr<RenderScene> scene = build_render_scene(description, warn, overrides);
+            for (PhotonSettings* ps : {&scene->integrator.photon.photons, &scene->integrator.photon_map.photons}) {
+              if (!o->wavelengths.empty()) ps->model = parse_wavelength_model(o->wavelengths);
+              if (!o->wavelength_sampling.empty()) ps->sampling = parse_wavelength_sampling(o->wavelength_sampling);
+              if (!o->roulette.empty()) ps->roulette = parse_roulette(o->roulette);
+              if (o->wavelength_count > 0) {
+                if (o->wavelength_count != 4 && o->wavelength_count != 8 && o->wavelength_count != 16 && o->wavelength_count != 32)
+                  throw InputError("--wavelength-count: expected 4, 8, 16 or 32");
+                ps->wavelength_count = o->wavelength_count;
+              }
+            }
+            if (o->photons_per_pass > 0) {
+              scene->integrator.photon.photons_per_iteration = o->photons_per_pass;
+              scene->integrator.photon_map.photons_global = o->photons_per_pass;
+            }
             std::filesystem::path output = o->output;
             if (output.empty()) {
               output = scene->film.filename;

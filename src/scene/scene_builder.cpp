@@ -233,7 +233,8 @@ Light make_light(const LightEntity& l, bool rgb, const Warn& warn) {
 }  // namespace
 
 std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const Warn& warn,
-                                                const std::string& mode_override) {
+                                                const SceneOverrides& overrides) {
+  const std::string& mode_override = overrides.mode;
   for (const std::string& w : d.warnings) warn(w);
   auto scene = std::make_unique<RenderScene>();
 
@@ -251,6 +252,8 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const
     b.lambda_max = d.film.params.get_float("lambdamax", 830.0f);
     scene->film.spectral = b;
   }
+  if (overrides.width > 0) scene->film.width = overrides.width;
+  if (overrides.height > 0) scene->film.height = overrides.height;
   if (scene->film.width <= 0 || scene->film.height <= 0)
     throw InputError(d.film.where, "film: expected positive xresolution and yresolution");
   report_unused(d.film, warn);

@@ -11,10 +11,20 @@
 
 namespace prism {
 
-// warn receives "file:line: message" lines (the description's own warnings first). A non-empty
-// mode_override ("spectral" or "rgb") replaces the Integrator's "string mode".
+// What the command line may override in a scene (empty or zero: the scene's own value).
+struct SceneOverrides {
+  std::string mode;        // "spectral" or "rgb": replaces the Integrator's "string mode"
+  int width = 0, height = 0;  // the Film's resolution
+};
+
+// warn receives "file:line: message" lines (the description's own warnings first).
 std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& description,
                                                 const std::function<void(const std::string&)>& warn,
-                                                const std::string& mode_override = "");
+                                                const SceneOverrides& overrides);
+inline std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& description,
+                                                       const std::function<void(const std::string&)>& warn,
+                                                       const std::string& mode_override = "") {
+  return build_render_scene(description, warn, SceneOverrides{mode_override, 0, 0});
+}
 
 }  // namespace prism
