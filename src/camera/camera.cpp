@@ -1,5 +1,7 @@
 #include "camera/camera.h"
 
+#include "geometry/sampling.h"
+
 #include <cmath>
 #include <numbers>
 
@@ -27,14 +29,8 @@ Ray PerspectiveCamera::generate_ray(float raster_x, float raster_y, std::array<f
   Point3 origin(0, 0, 0);
   if (settings_.lens_radius > 0.0f) {
     // Thin lens: a concentric-disk point on the lens, refocused at focal_distance.
-    const float a = 2.0f * u_lens[0] - 1.0f, b = 2.0f * u_lens[1] - 1.0f;
-    float r = 0.0f, theta = 0.0f;
-    if (a != 0.0f || b != 0.0f) {
-      const float quarter = std::numbers::pi_v<float> / 4.0f;
-      if (std::abs(a) > std::abs(b)) r = a, theta = quarter * (b / a);
-      else r = b, theta = 2.0f * quarter - quarter * (a / b);
-    }
-    const Point3 lens(settings_.lens_radius * r * std::cos(theta), settings_.lens_radius * r * std::sin(theta), 0.0f);
+    const auto d = sample_uniform_disk_concentric(u_lens);
+    const Point3 lens(settings_.lens_radius * d[0], settings_.lens_radius * d[1], 0.0f);
     const Point3 focus = Point3(0, 0, 0) + (settings_.focal_distance / direction.z) * direction;
     origin = lens;
     direction = normalize(focus - lens);

@@ -32,6 +32,7 @@ struct StoredPhoton {
 struct PhotonMap {
   std::vector<StoredPhoton> photons;
   std::vector<float> lambda, weight;  // pool
+  std::vector<std::uint8_t> line;     // pool: the wavelength came from a spectral line
   double emitted = 1.0;
 
   // nanoflann's dataset interface.
@@ -50,6 +51,7 @@ struct PhotonMap {
     photons.push_back({h.hit->p, h.hit->ng, h.wi, std::uint32_t(lambda.size()), std::uint8_t(h.count)});
     for (int k = 0; k < h.count; ++k) {
       lambda.push_back(h.lambda[k]);
+      line.push_back(h.is_line[k] ? 1 : 0);
       weight.push_back(h.pdf[k] > 0.0f ? h.power[k] / (h.pdf[k] * float(h.count)) : 0.0f);
     }
   }
@@ -58,6 +60,7 @@ struct PhotonMap {
     for (StoredPhoton p : other.photons) p.first += offset, photons.push_back(p);
     lambda.insert(lambda.end(), other.lambda.begin(), other.lambda.end());
     weight.insert(weight.end(), other.weight.begin(), other.weight.end());
+    line.insert(line.end(), other.line.begin(), other.line.end());
   }
 };
 
@@ -80,6 +83,7 @@ struct ShadingPoint {
   // Behind dispersion the eye path holds for its hero wavelength λₑ only (pdf in the camera's
   // convention): photons within ±bandwidth of it count, with a box kernel (cf. sppm).
   float lambda_e = 0.0f, pdf_e = 1.0f;
+  bool line_e = false;  // λₑ from a line: matched by photons of that line only, without kernel
 };
 
 constexpr float kDispersiveBandwidth = 10.0f;  // nm
@@ -118,9 +122,15 @@ Xyz estimate(const RenderScene& scene, const PhotonMap& map, const ShadingPoint&
       float lambda = map.lambda[ph.first + std::uint32_t(j)];
       float kernel = 1.0f;
       if (sp.lambda_e > 0.0f) {
-        if (std::abs(lambda - sp.lambda_e) >= kDispersiveBandwidth) continue;
+        const bool photon_line = map.line[ph.first + std::uint32_t(j)] != 0;
+        if (sp.line_e) {  // masses: the very line, no kernel
+          if (!photon_line || lambda != sp.lambda_e) continue;
+          kernel = 1.0f / (sp.pdf_e * float(kCameraWavelengths));
+        } else {  // densities: continuous photons through the kernel
+          if (photon_line || std::abs(lambda - sp.lambda_e) >= kDispersiveBandwidth) continue;
+          kernel = 1.0f / (2.0f * kDispersiveBandwidth * sp.pdf_e * float(kCameraWavelengths));
+        }
         lambda = sp.lambda_e;
-        kernel = 1.0f / (2.0f * kDispersiveBandwidth * sp.pdf_e * float(kCameraWavelengths));
       }
       SampledWavelengths<1> w;
       w.lambda[0] = lambda, w.pdf[0] = 1.0f;
@@ -261,7 +271,7 @@ void render_photon_map(const RenderScene& scene, const PhotonMapSettings& settin
               }
             }
             sp.p = hit->p, sp.ns = hit->ns, sp.ng = hit->ng, sp.wo = wo, sp.material = mi;
-            if (w.secondaries_terminated()) sp.lambda_e = w.lambda[0], sp.pdf_e = w.pdf[0];
+            if (w.secondaries_terminated()) sp.lambda_e = w.lambda[0], sp.pdf_e = w.pdf[0], sp.line_e = w.is_line[0];
             photon_light = photon_light + estimate(scene, caustic_map, sp, k, max_distance, sv);
             if (!settings.final_gather) {
               photon_light = photon_light + estimate(scene, indirect_map, sp, k, max_distance, sv);
@@ -280,7 +290,7 @@ void render_photon_map(const RenderScene& scene, const PhotonMapSettings& settin
                 const auto yh = to_diffuse(scene, spawn_ray(*hit, gp.x_wi), gp.after, gw, rng, settings.photons.max_depth, &gm, &gp.wo);
                 if (!yh) continue;
                 gp.p = yh->p, gp.ns = yh->ns, gp.ng = yh->ng, gp.material = gm;
-                if (gw.secondaries_terminated()) gp.lambda_e = gw.lambda[0], gp.pdf_e = gw.pdf[0];
+                if (gw.secondaries_terminated()) gp.lambda_e = gw.lambda[0], gp.pdf_e = gw.pdf[0], gp.line_e = gw.is_line[0];
                 const float share = 1.0f / float(n);
                 Xyz e = estimate(scene, direct_map, gp, k, max_distance, sv, share) +
                         estimate(scene, indirect_map, gp, k, max_distance, sv, share) +

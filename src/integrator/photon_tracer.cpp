@@ -77,18 +77,23 @@ PhotonWavelengths::PhotonWavelengths(const RenderScene& scene, const PhotonSetti
         for (float l = band.min_nm; l <= band.max_nm; l += 1.0f) v.push_back(visible_wavelength_pdf(l, band));
         target = s.multiplied_by(Spectrum::tabulated(band.min_nm, 1.0f, std::move(v)));
       }
-      p.spectrum.emplace(target, band);
+      // A light with nothing in the band is never chosen (zero power): leave it without a sampler.
+      try {
+        p.spectrum.emplace(target, band);
+      } catch (const InputError&) {
+      }
     }
     lights_.push_back(std::move(p));
   }
 }
 
 WavelengthSample PhotonWavelengths::sample(std::size_t light, float u) const {
+  u = std::min(u, 0x1.fffffep-1f);  // (k + u)/N can round up to 1
   const PerLight& p = lights_[light];
   if (p.spectrum) return p.spectrum->sample(u);
   const float q = p.line_probability;
-  if (u < q) {
-    const double v = double(u) / q;
+  if (q >= 1.0f || (q > 0.0f && u < q)) {
+    const double v = std::min(double(u) / q, 1.0);
     const std::size_t i = std::min<std::size_t>(
         std::size_t(std::upper_bound(p.line_cdf.begin(), p.line_cdf.end(), v) - p.line_cdf.begin()), p.lines.size() - 1);
     const double previous = i == 0 ? 0.0 : p.line_cdf[i - 1];
@@ -102,6 +107,7 @@ WavelengthSample PhotonWavelengths::sample(std::size_t light, float u) const {
 float PhotonWavelengths::continuous_pdf(std::size_t light, float lambda) const {
   const PerLight& p = lights_[light];
   if (p.spectrum) return p.spectrum->pdf(lambda);
+  if (p.line_probability >= 1.0f) return 0.0f;
   return (1.0f - p.line_probability) * uniform_wavelength_pdf(lambda, settings_.band);
 }
 
@@ -189,8 +195,8 @@ void trace(Photon<N> photon, Context& c) {
     if (!is_specular(material)) {
       std::array<float, N> lambda, pdf, power;
       for (int k = 0; k < N; ++k) lambda[k] = photon.wavelengths.lambda[k], pdf[k] = photon.wavelengths.pdf[k], power[k] = photon.power[k];
-      c.deposit(PhotonHit{&*hit, wi_world, N, lambda.data(), pdf.data(), power.data(), photon.depth,
-                          photon.depth > 0 && photon.only_specular});
+      c.deposit(PhotonHit{&*hit, wi_world, N, lambda.data(), pdf.data(), power.data(), photon.wavelengths.is_line.data(),
+                          photon.depth, photon.depth > 0 && photon.only_specular});
       ++c.stats.deposits;
     }
     if (photon.depth == c.settings.max_depth) return;
@@ -257,7 +263,10 @@ void emit(const RenderScene& scene, const PhotonWavelengths& wavelengths, std::s
     photon.hero_pdf = hero.pdf;
     w.lambda[0] = hero.lambda_nm, w.is_line[0] = hero.from_line;
     if (hero.from_line || N == 1) {
-      w.pdf[0] = hero.pdf / float(N);  // a line: the hero alone (its rotations would not be lines)
+      // A line: the hero alone (its rotations would not be lines). The idle lanes repeat it with
+      // pdf 0, so that they neither count nor bend the roulette's mean.
+      w.pdf[0] = hero.pdf / float(N);
+      for (int k = 1; k < N; ++k) w.lambda[k] = hero.lambda_nm, w.is_line[k] = true;
     } else {
       const float width = band.width();
       for (int k = 0; k < N; ++k) {

@@ -48,6 +48,7 @@ struct PhotonHit {
   const float* lambda;
   const float* pdf;
   const float* power;
+  const bool* is_line;  // wavelengths drawn from a spectral line (pdf is then a probability)
   int depth;    // bounces since the light (0: direct)
   bool caustic;  // every bounce so far specular, and at least one (L S+ D paths)
 };

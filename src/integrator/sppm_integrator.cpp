@@ -27,6 +27,7 @@ struct VisiblePoint {
   float beta;      // the λ-independent part of the eye throughput
   float lambda_e;  // > 0: behind dispersion, valid at this wavelength only
   float pdf_e;     // its pdf (camera convention: already divided by the camera's N)
+  bool line_e;     // λₑ was drawn from a spectral line: pdf_e is a probability, matched by line photons only
   EyeChain chain;
 };
 
@@ -111,12 +112,19 @@ Xyz photon_contribution(const RenderScene& scene, const VisiblePoint& vp, const 
     we.lambda[0] = vp.lambda_e, we.pdf[0] = 1.0f;
     const float f = evaluate(material, wo, wi, we, TransportMode::radiance)[0];
     if (!(f > 0.0f)) return sum;
+    // Measures kept apart: a line λₑ meets photons of that very line (masses, no kernel); a
+    // continuous λₑ meets continuous photons through the kernel (densities).
     double flux = 0.0;
-    for (int k = 0; k < photon.count; ++k)
-      if (photon.pdf[k] > 0.0f && std::abs(photon.lambda[k] - vp.lambda_e) < bandwidth)
-        flux += double(photon.power[k]) / photon.pdf[k];
+    for (int k = 0; k < photon.count; ++k) {
+      if (!(photon.pdf[k] > 0.0f)) continue;
+      if (vp.line_e) {
+        if (photon.is_line[k] && photon.lambda[k] == vp.lambda_e) flux += double(photon.power[k]) / photon.pdf[k];
+      } else if (!photon.is_line[k] && std::abs(photon.lambda[k] - vp.lambda_e) < bandwidth) {
+        flux += double(photon.power[k]) / (photon.pdf[k] * 2.0 * bandwidth);
+      }
+    }
     if (flux == 0.0) return sum;
-    flux /= photon.count * 2.0 * bandwidth;
+    flux /= photon.count;
     const float value = float(vp.beta * f * flux / (double(vp.pdf_e) * kCameraWavelengths));
     if (spectral) spectral->push_back({vp.lambda_e, value});
     return value * cie_cmf(vp.lambda_e);
@@ -189,8 +197,9 @@ Xyz trace_eye_path(const RenderScene& scene, int x, int y, std::uint64_t seed, s
       vp.p = hit->p, vp.ns = hit->ns, vp.ng = hit->ng, vp.wo = wo, vp.material = material_index;
       if (wavelengths.secondaries_terminated()) {  // behind dispersion: valid at the hero only
         vp.lambda_e = wavelengths.lambda[0], vp.pdf_e = wavelengths.pdf[0], vp.beta = beta[0];
+        vp.line_e = wavelengths.is_line[0];
       } else {
-        vp.lambda_e = 0.0f, vp.pdf_e = 0.0f, vp.beta = 1.0f;
+        vp.lambda_e = 0.0f, vp.pdf_e = 0.0f, vp.beta = 1.0f, vp.line_e = false;
       }
       has_vp = true;
       break;

@@ -52,8 +52,10 @@ DiffuseAreaLight make_area_light(Spectrum radiance, bool two_sided, unsigned geo
 
 AreaPoint sample_area(const DiffuseAreaLight& light, std::array<float, 2> u, float u_triangle) {
   if (light.sphere) {
-    const Vector3 n = uniform_sphere(u);
-    return {light.sphere->centre + light.sphere->radius * n, Normal3(n), 1.0f / light.area};
+    const Vector3 n = sample_uniform_sphere(u);
+    // The same side as EmbreeScene::intersect reports (ReverseOrientation: inward).
+    const Normal3 facing = light.sphere->inward_normals ? -Normal3(n) : Normal3(n);
+    return {light.sphere->centre + light.sphere->radius * n, facing, 1.0f / light.area};
   }
   const TriangleMesh& m = *light.mesh;
   const std::size_t t = std::min<std::size_t>(
@@ -64,8 +66,16 @@ AreaPoint sample_area(const DiffuseAreaLight& light, std::array<float, 2> u, flo
                &p2 = m.positions[m.indices[3 * t + 2]];
   // Uniform barycentrics (Osada et al. 2002).
   const float su = std::sqrt(u[0]), b0 = 1.0f - su, b1 = u[1] * su;
-  const Point3 p = p0 + b1 * (p1 - p0) + (1.0f - b0 - b1) * (p2 - p0);
-  return {p, normalize(Normal3(cross(p1 - p0, p2 - p0))), 1.0f / light.area};
+  const float b2 = 1.0f - b0 - b1;
+  const Point3 p = p0 + b1 * (p1 - p0) + b2 * (p2 - p0);
+  Normal3 n = normalize(Normal3(cross(p1 - p0, p2 - p0)));
+  if (!m.normals.empty()) {
+    // As EmbreeScene::intersect: the geometric normal faces the interpolated shading normal.
+    const Normal3 ns = b0 * m.normals[m.indices[3 * t]] + b1 * m.normals[m.indices[3 * t + 1]] +
+                       b2 * m.normals[m.indices[3 * t + 2]];
+    if (dot(ns, ns) > 0.0f) n = face_forward(n, to_vector(ns));
+  }
+  return {p, n, 1.0f / light.area};
 }
 
 const Spectrum& light_spectrum(const Light& light) {
@@ -97,19 +107,6 @@ float light_power(const Light& light, bool rgb_mode) {
 
 namespace {
 
-// Cosine-weighted direction about +z (Malley's method on a concentric-mapped disk).
-Vector3 cosine_hemisphere(std::array<float, 2> u) {
-  const float a = 2.0f * u[0] - 1.0f, b = 2.0f * u[1] - 1.0f;
-  float r = 0.0f, theta = 0.0f;
-  if (a != 0.0f || b != 0.0f) {
-    const float quarter = std::numbers::pi_v<float> / 4.0f;
-    if (std::abs(a) > std::abs(b)) r = a, theta = quarter * (b / a);
-    else r = b, theta = 2.0f * quarter - quarter * (a / b);
-  }
-  const float x = r * std::cos(theta), y = r * std::sin(theta);
-  return {x, y, std::sqrt(std::max(0.0f, 1.0f - x * x - y * y))};
-}
-
 Vector3 from_frame(const Vector3& n, const Vector3& local) {
   Vector3 s, t;
   coordinate_system(n, s, t);
@@ -128,7 +125,7 @@ LightEmission sample_le(const Light& light, std::array<float, 2> u_position, std
                         float u_extra) {
   constexpr float pi = std::numbers::pi_v<float>;
   if (const auto* point = std::get_if<PointLight>(&light))
-    return {{point->position, uniform_sphere(u_direction)}, 4.0f * pi};  // 1 / (1 · 1/4π)
+    return {{point->position, sample_uniform_sphere(u_direction)}, 4.0f * pi};  // 1 / (1 · 1/4π)
   if (const auto* spot = std::get_if<SpotLight>(&light)) {
     // Uniform in the cone of cos θ_end, the falloff as a weight.
     const float cos_theta = 1.0f - u_direction[0] * (1.0f - spot->cos_falloff_end);
@@ -146,7 +143,7 @@ LightEmission sample_le(const Light& light, std::array<float, 2> u_position, std
   }
   if (const auto* infinite = std::get_if<UniformInfiniteLight>(&light)) {
     const float r = infinite->scene_radius;
-    const Vector3 w = uniform_sphere(u_direction);  // towards the light
+    const Vector3 w = sample_uniform_sphere(u_direction);  // towards the light
     const Point3 o = disk_point(infinite->scene_centre, w, r, u_position) + r * w;
     return {{o, -w}, 4.0f * pi * pi * r * r};  // 1 / (1/(πr²) · 1/(4π))
   }
@@ -161,7 +158,7 @@ LightEmission sample_le(const Light& light, std::array<float, 2> u_position, std
     else u_dir[0] = 2.0f * u_dir[0] - 1.0f;
     u_dir[0] = std::min(u_dir[0], 0.99999994f);
   }
-  const Vector3 local = cosine_hemisphere(u_dir);
+  const Vector3 local = sample_cosine_hemisphere(u_dir);
   const Vector3 w = from_frame(n, local);
   // |cos θ| / (pdf_area · side_pdf · cos θ / π) = π · area / side_pdf.
   if (!(local.z > 0.0f)) return {};

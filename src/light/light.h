@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "geometry/embree_scene.h"
+#include "geometry/sampling.h"
 #include "spectrum/sampled_spectrum.h"
 #include "spectrum/spectrum.h"
 
@@ -108,14 +109,6 @@ inline float area_light_pdf(const DiffuseAreaLight& light, const Point3& ref, co
   return cos_light > 0.0f ? dist2 / (cos_light * light.area) : 0.0f;
 }
 
-inline constexpr float kUniformSpherePdf = 1.0f / (4.0f * 3.14159265358979f);
-
-inline Vector3 uniform_sphere(std::array<float, 2> u) {
-  const float z = 1.0f - 2.0f * u[0], r = std::sqrt(std::max(0.0f, 1.0f - z * z));
-  const float phi = 2.0f * 3.14159265358979f * u[1];
-  return {r * std::cos(phi), r * std::sin(phi), z};
-}
-
 template <int N>
 std::optional<LightSample<N>> sample_li(const Light& light, const Point3& ref, std::array<float, 2> u, float u_extra,
                                         const SampledWavelengths<N>& wavelengths) {
@@ -139,7 +132,7 @@ std::optional<LightSample<N>> sample_li(const Light& light, const Point3& ref, s
     return LightSample<N>{distant->radiance.sample_emission(wavelengths), wi, 1.0f, ref + (2.0f * distant->scene_radius) * wi, true};
   }
   if (const auto* infinite = std::get_if<UniformInfiniteLight>(&light)) {
-    const Vector3 wi = uniform_sphere(u);
+    const Vector3 wi = sample_uniform_sphere(u);
     return LightSample<N>{infinite->radiance.sample_emission(wavelengths), wi, kUniformSpherePdf,
                           ref + (2.0f * infinite->scene_radius) * wi, false};
   }

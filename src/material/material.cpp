@@ -1,5 +1,7 @@
 #include "material/material.h"
 
+#include "geometry/sampling.h"
+
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -15,31 +17,6 @@ constexpr float kInvPi = std::numbers::inv_pi_v<float>;
 
 float abs_cos_theta(const Vector3& w) { return std::abs(w.z); }
 bool same_hemisphere(const Vector3& a, const Vector3& b) { return a.z * b.z > 0.0f; }
-
-// Shirley & Chiu 1997, "A Low Distortion Map Between Disk and Square": the concentric map of
-// [0,1)² onto the unit disk, area preserving.
-std::array<float, 2> sample_uniform_disk_concentric(std::array<float, 2> u) {
-  const float ux = 2.0f * u[0] - 1.0f, uy = 2.0f * u[1] - 1.0f;
-  if (ux == 0.0f && uy == 0.0f) return {0.0f, 0.0f};
-  constexpr float kPiOver4 = std::numbers::pi_v<float> / 4.0f;
-  float r, theta;
-  if (std::abs(ux) > std::abs(uy)) {
-    r = ux;
-    theta = kPiOver4 * (uy / ux);
-  } else {
-    r = uy;
-    theta = 2.0f * kPiOver4 - kPiOver4 * (ux / uy);
-  }
-  return {r * std::cos(theta), r * std::sin(theta)};
-}
-
-// Malley's method: a uniform disk point lifted to the hemisphere is cosine distributed,
-// pdf = cos θ / π (pbrt-v4 Sec. A.5.3).
-Vector3 sample_cosine_hemisphere(std::array<float, 2> u) {
-  const auto d = sample_uniform_disk_concentric(u);
-  const float z = std::sqrt(std::max(0.0f, 1.0f - d[0] * d[0] - d[1] * d[1]));
-  return {d[0], d[1], z};
-}
 
 // --- Lambertian -----------------------------------------------------------------------------
 

@@ -363,6 +363,8 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const
     material_index.push_back(int(scene->materials.size()));
     scene->materials.push_back(make_material(m, rgb, warn));
   }
+  if (scene->materials.size() > 65535)  // eye chains store material indices in 16 bits
+    throw InputError(d.materials.back().where, "more than 65535 materials");
   for (const ShapeEntity& shape : d.shapes) add_shape(*scene, d, shape, shape.render_from_object, material_index, -1, warn);
   // Each instanced object becomes one Embree prototype, placed by every use.
   for (const InstanceDefinition& def : d.instances) {

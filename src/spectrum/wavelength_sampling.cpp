@@ -85,6 +85,7 @@ SpectrumWavelengthSampler::SpectrumWavelengthSampler(const Spectrum& spectrum, c
 }
 
 WavelengthSample SpectrumWavelengthSampler::sample(float u) const {
+  u = std::min(u, 0x1.fffffep-1f);  // stratified callers can round up to 1
   if (u < line_probability_) {
     const double v = double(u) / line_probability_;
     const std::size_t i = std::min<std::size_t>(
@@ -93,7 +94,8 @@ WavelengthSample SpectrumWavelengthSampler::sample(float u) const {
     return {lines_[i].lambda_nm, float((line_cdf_[i] - previous) * line_probability_), true};
   }
   // Reuse u within the continuous part; find the segment, then invert the linear density in it.
-  const double v = line_probability_ > 0.0f ? (double(u) - line_probability_) / (1.0 - line_probability_) : double(u);
+  const double v = line_probability_ > 0.0f ? std::min((double(u) - line_probability_) / (1.0 - line_probability_), 1.0)
+                                            : double(u);
   const std::size_t g = std::min(guide_.size() - 1, std::size_t(v * double(guide_.size() - 1)));
   std::size_t i = std::size_t(std::upper_bound(cdf_.begin() + guide_[g], cdf_.end(), v) - cdf_.begin());
   i = std::clamp<std::size_t>(i, 1, cdf_.size() - 1) - 1;
@@ -144,6 +146,7 @@ CameraWavelengthSampler::CameraWavelengthSampler(std::vector<WeightedLine> lines
 }
 
 WavelengthSample CameraWavelengthSampler::sample(float u) const {
+  u = std::min(u, 0x1.fffffep-1f);
   const float q = line_probability_;
   if (u < q) {
     const double v = double(u) / q;

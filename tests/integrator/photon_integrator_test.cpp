@@ -228,6 +228,46 @@ TEST(PhotonIntegrators, GoldMirrorTintsEveryPhotonWavelength) {
   EXPECT_NEAR(a.y / b.y, 1.0, 0.05);
 }
 
+// Behind dispersion under a line lamp (low-pressure sodium seen through SF11): the hero
+// wavelength is a line, so a visible point there is matched by photons of that very line, as a
+// probability mass — not through the spectral kernel, which would scale it by 1/(2h).
+TEST(PhotonIntegrators, LineLampSeenThroughDispersiveGlass) {
+  const std::string text = R"(
+    LookAt 0 1.2 2.2  0 0.3 0  0 1 0
+    Camera "perspective" "float fov" 25
+    Film "rgb" "integer xresolution" 8 "integer yresolution" 8
+    Integrator INTEGRATOR "integer maxdepth" 6
+    WorldBegin
+    AttributeBegin
+      AreaLightSource "diffuse" "spectrum L" "lamp-sodium-lp" "float scale" 4
+      Shape "trianglemesh" "integer indices" [0 1 2 0 2 3] "point3 P" [-1 3 -1  1 3 -1  1 3 1  -1 3 1]
+    AttributeEnd
+    Material "diffuse" "float reflectance" 0.7
+    Shape "trianglemesh" "integer indices" [0 1 2 0 2 3] "point3 P" [-4 0 -4  -4 0 4  4 0 4  4 0 -4]
+    Material "dielectric" "spectrum eta" "glass-SF11"
+    Translate 0 0.45 0
+    Shape "sphere" "float radius" 0.45
+  )";
+  auto with = [&](const std::string& integrator) {
+    std::string t = text;
+    t.replace(t.find("INTEGRATOR"), 10, integrator);
+    return build_render_scene(parse_scene_string(t, "sodium-glass.pbrt"), [](const std::string&) {});
+  };
+  const auto path = with("\"path\"");
+  Film reference(8, 8);
+  RenderStats stats;
+  render_path(*path, {.samples_per_pixel = 2048, .seed = 1, .max_depth = 6}, reference, stats);
+  const auto sppm = with("\"sppm\" \"integer photonsperiteration\" 100000 \"integer iterations\" 16");
+  Film film(8, 8);
+  SppmStats sppm_stats;
+  render_sppm(*sppm, sppm->integrator.photon, film, stats, sppm_stats);
+  double a = 0.0, b = 0.0;
+  for (int y = 2; y < 6; ++y)  // the sphere
+    for (int x = 2; x < 6; ++x) a += film.mean(x, y).y, b += reference.mean(x, y).y;
+  ASSERT_GT(b, 0.0);
+  EXPECT_NEAR(a / b, 1.0, 0.1);
+}
+
 // Roulette keeps the expected power: E[survivor] = ρ⊙Φ for every rule (DESIGN-NOTES §4).
 TEST(PhotonRoulette, ExpectedSurvivingPowerIsRhoTimesPower) {
   const std::array<float, 4> rho{0.9f, 0.2f, 0.5f, 0.05f}, phi{2.0f, 0.5f, 1.0f, 3.0f}, phi_light{4.0f, 4.0f, 1.0f, 6.0f};
