@@ -274,16 +274,11 @@ void emit(const RenderScene& scene, const PhotonWavelengths& wavelengths, std::s
         if (t >= 1.0f) t -= 1.0f;
         w.lambda[k] = band.min_nm + t * width;
       }
-      // Balance heuristic over the N rotations: pdfₖ = (1/N) Σⱼ p(λₖ − jΔ).
-      for (int k = 0; k < N; ++k) {
-        float sum = 0.0f;
-        for (int j = 0; j < N; ++j) {
-          float t = (w.lambda[k] - band.min_nm) / width - float(j) / float(N);
-          if (t < 0.0f) t += 1.0f;
-          sum += wavelengths.continuous_pdf(light, band.min_nm + t * width);
-        }
-        w.pdf[k] = sum / float(N);
-      }
+      // Balance heuristic over the N rotations: pdfₖ = (1/N) Σⱼ p(λₖ − jΔ). The points λₖ − jΔ
+      // are the rotation orbit {λ₀ + mΔ} itself, whatever k, so every pdfₖ is the orbit's mean pdf.
+      float orbit = 0.0f;
+      for (int k = 0; k < N; ++k) orbit += wavelengths.continuous_pdf(light, w.lambda[k]);
+      for (int k = 0; k < N; ++k) w.pdf[k] = orbit / float(N);
     }
   } else {
     const WavelengthSample s = wavelengths.sample(light, rng.uniform());
