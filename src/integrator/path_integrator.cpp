@@ -140,16 +140,7 @@ void render_path(const RenderScene& scene, const PathRenderOptions& options, Fil
           }
         }
     });
-    stats.passes = s + 1;
-    const double seconds = elapsed();
-    if (control.progress) control.progress(s + 1, options.samples_per_pixel, seconds);
-    const bool interrupted = control.interrupted && control.interrupted->load();
-    // Stop when the next pass, at the mean pass time so far, would overrun the budget.
-    const bool out_of_time = control.time_budget_seconds > 0.0 && seconds * (s + 2) / (s + 1) > control.time_budget_seconds;
-    if (s + 1 < options.samples_per_pixel && (interrupted || out_of_time)) {
-      stats.stopped_early = true;
-      break;
-    }
+    if (control.finish_pass(s + 1, options.samples_per_pixel, elapsed(), stats)) break;
   }
 }
 

@@ -317,15 +317,8 @@ void render_photon_map(const RenderScene& scene, const PhotonMapSettings& settin
       }
     });
     stats.camera_rays += std::uint64_t(width) * std::uint64_t(height);
-    stats.passes = s + 1;
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (control.progress) control.progress(s + 1, samples_per_pixel, seconds);
-    const bool interrupted = control.interrupted && control.interrupted->load();
-    const bool out_of_time = control.time_budget_seconds > 0.0 && seconds * (s + 2) / (s + 1) > control.time_budget_seconds;
-    if (s + 1 < samples_per_pixel && (interrupted || out_of_time)) {
-      stats.stopped_early = true;
-      break;
-    }
+    if (control.finish_pass(s + 1, samples_per_pixel, seconds, stats)) break;
   }
 }
 

@@ -61,14 +61,11 @@ PhotonWavelengths::PhotonWavelengths(const RenderScene& scene, const PhotonSetti
     PerLight p;
     if (settings.sampling == WavelengthSampling::uniform && settings.model != WavelengthModel::hybrid) {
       // Uniform for the continuous part; lines mixed in by their share of the light's power.
-      double continuous = 0.0, lines = 0.0;
+      double continuous = 0.0;
       for (float l = band.min_nm; l < band.max_nm; l += 1.0f) continuous += 0.5 * (s(l) + s(std::min(l + 1.0f, band.max_nm)));
       for (const SpectralLine& line : s.lines())
-        if (band.contains(line.lambda_nm) && line.power > 0.0f) {
-          p.lines.push_back(line);
-          p.line_cdf.push_back(lines += line.power);
-        }
-      for (double& c : p.line_cdf) c /= lines;
+        if (band.contains(line.lambda_nm) && line.power > 0.0f) p.lines.add(line.lambda_nm, line.power);
+      const double lines = p.lines.total();
       p.line_probability = lines > 0.0 ? float(lines / (lines + continuous)) : 0.0f;
     } else {
       Spectrum target = s;
@@ -92,13 +89,7 @@ WavelengthSample PhotonWavelengths::sample(std::size_t light, float u) const {
   const PerLight& p = lights_[light];
   if (p.spectrum) return p.spectrum->sample(u);
   const float q = p.line_probability;
-  if (q >= 1.0f || (q > 0.0f && u < q)) {
-    const double v = std::min(double(u) / q, 1.0);
-    const std::size_t i = std::min<std::size_t>(
-        std::size_t(std::upper_bound(p.line_cdf.begin(), p.line_cdf.end(), v) - p.line_cdf.begin()), p.lines.size() - 1);
-    const double previous = i == 0 ? 0.0 : p.line_cdf[i - 1];
-    return {p.lines[i].lambda_nm, float((p.line_cdf[i] - previous) * q), true};
-  }
+  if (q >= 1.0f || (q > 0.0f && u < q)) return p.lines.sample(double(u) / q, q);
   WavelengthSample s = sample_uniform_wavelength(q > 0.0f ? (u - q) / (1.0f - q) : u, settings_.band);
   s.pdf *= 1.0f - q;
   return s;

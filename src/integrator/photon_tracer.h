@@ -65,8 +65,7 @@ class PhotonWavelengths {
  private:
   struct PerLight {
     std::optional<SpectrumWavelengthSampler> spectrum;  // light / lightvisual
-    std::vector<SpectralLine> lines;                    // uniform: the lines mixed in
-    std::vector<double> line_cdf;
+    LineChoice lines;                                   // uniform: the lines mixed in
     float line_probability = 0.0f;
   };
   PhotonSettings settings_;

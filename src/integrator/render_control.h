@@ -8,17 +8,30 @@
 
 namespace prism {
 
+struct RenderStats {
+  std::atomic<std::uint64_t> camera_rays{0}, rays{0};
+  int passes = 0;           // samples per pixel actually rendered
+  bool stopped_early = false;
+};
+
 struct RenderControl {
   double time_budget_seconds = 0.0;                // 0: no budget
   const std::atomic<bool>* interrupted = nullptr;  // set asynchronously (SIGINT)
   // Called after each pass with (passes done, passes planned, seconds elapsed).
   std::function<void(int, int, double)> progress;
-};
 
-struct RenderStats {
-  std::atomic<std::uint64_t> camera_rays{0}, rays{0};
-  int passes = 0;           // samples per pixel actually rendered
-  bool stopped_early = false;
+  // The end of a pass, for every integrator's loop: records it, reports progress, and says
+  // whether to stop before the next one — when interrupted, or when the next pass, at the mean
+  // pass time so far, would overrun the budget.
+  bool finish_pass(int done, int planned, double seconds, RenderStats& stats) const {
+    stats.passes = done;
+    if (progress) progress(done, planned, seconds);
+    if (done >= planned) return false;
+    const bool stop = (interrupted && interrupted->load()) ||
+                      (time_budget_seconds > 0.0 && seconds * (done + 1) / done > time_budget_seconds);
+    stats.stopped_early = stop;
+    return stop;
+  }
 };
 
 }  // namespace prism

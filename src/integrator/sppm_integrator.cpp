@@ -248,8 +248,7 @@ void render_sppm(const RenderScene& scene, const SppmSettings& settings, Film& f
   float radius = settings.initial_radius;
   VisiblePointGrid grid;
 
-  int pass = 0;
-  for (; pass < settings.iterations; ++pass) {
+  for (int pass = 0; pass < settings.iterations; ++pass) {
     // Eye pass. PPM keeps the hit points of its first pass, but light seen directly is
     // re-sampled every pass (new camera position in the pixel and new wavelengths), so that its
     // noise averages out as the photon estimate's does.
@@ -384,17 +383,7 @@ void render_sppm(const RenderScene& scene, const SppmSettings& settings, Film& f
         stat_n[std::size_t(i)] = n_new, stat_radius[std::size_t(i)] = r_new;
       }
     }
-    stats.passes = pass + 1;
-    const double seconds = elapsed();
-    if (control.progress) control.progress(pass + 1, settings.iterations, seconds);
-    const bool interrupted = control.interrupted && control.interrupted->load();
-    const bool out_of_time =
-        control.time_budget_seconds > 0.0 && seconds * (pass + 2) / (pass + 1) > control.time_budget_seconds;
-    if (pass + 1 < settings.iterations && (interrupted || out_of_time)) {
-      stats.stopped_early = true;
-      ++pass;
-      break;
-    }
+    if (control.finish_pass(pass + 1, settings.iterations, elapsed(), stats)) break;
   }
   if (local) {
     const int passes = std::max(stats.passes, 1);

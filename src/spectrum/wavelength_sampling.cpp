@@ -8,6 +8,19 @@
 
 namespace prism {
 
+void LineChoice::add(float lambda_nm, double weight) {
+  lambda_.push_back(lambda_nm);
+  cumulative_.push_back(total() + weight);
+}
+
+WavelengthSample LineChoice::sample(double v, float share) const {
+  const double t = std::min(v, 1.0) * total();
+  const std::size_t i = std::min<std::size_t>(
+      std::size_t(std::upper_bound(cumulative_.begin(), cumulative_.end(), t) - cumulative_.begin()), lambda_.size() - 1);
+  const double weight = cumulative_[i] - (i == 0 ? 0.0 : cumulative_[i - 1]);
+  return {lambda_[i], float(weight / total() * share), true};
+}
+
 WavelengthSample sample_uniform_wavelength(float u, const WavelengthRange& range) {
   const float lambda = std::min(range.min_nm + u * range.width(), range.max_nm);
   return {lambda, 1.0f / range.width(), false};
@@ -68,15 +81,12 @@ SpectrumWavelengthSampler::SpectrumWavelengthSampler(const Spectrum& spectrum, c
     guide_[j] = std::uint32_t(node);
   }
 
-  double lines = 0.0;
   for (const SpectralLine& line : spectrum.lines()) {
     if (!range.contains(line.lambda_nm) || line.power == 0.0f) continue;
     if (line.power < 0.0f) throw InputError(fmt::format("spectral line at {} nm has negative power", line.lambda_nm));
-    lines_.push_back(line);
-    lines += line.power;
-    line_cdf_.push_back(lines);
+    lines_.add(line.lambda_nm, line.power);
   }
-  for (double& c : line_cdf_) c /= lines;
+  const double lines = lines_.total();
   total_ = continuous_ + lines;
   if (!(total_ > 0.0))
     throw InputError(fmt::format("cannot sample wavelengths ∝ a spectrum that is zero over {}–{} nm", range.min_nm,
@@ -86,13 +96,7 @@ SpectrumWavelengthSampler::SpectrumWavelengthSampler(const Spectrum& spectrum, c
 
 WavelengthSample SpectrumWavelengthSampler::sample(float u) const {
   u = std::min(u, 0x1.fffffep-1f);  // stratified callers can round up to 1
-  if (u < line_probability_) {
-    const double v = double(u) / line_probability_;
-    const std::size_t i = std::min<std::size_t>(
-        std::size_t(std::upper_bound(line_cdf_.begin(), line_cdf_.end(), v) - line_cdf_.begin()), lines_.size() - 1);
-    const double previous = i == 0 ? 0.0 : line_cdf_[i - 1];
-    return {lines_[i].lambda_nm, float((line_cdf_[i] - previous) * line_probability_), true};
-  }
+  if (u < line_probability_) return lines_.sample(double(u) / line_probability_, line_probability_);
   // Reuse u within the continuous part; find the segment, then invert the linear density in it.
   const double v = line_probability_ > 0.0f ? std::min((double(u) - line_probability_) / (1.0 - line_probability_), 1.0)
                                             : double(u);
@@ -134,27 +138,20 @@ CameraWavelengthSampler::CameraWavelengthSampler(std::vector<WeightedLine> lines
                                                  const WavelengthRange& range)
     : range_(range) {
   std::sort(lines.begin(), lines.end(), [](const WeightedLine& a, const WeightedLine& b) { return a.lambda_nm < b.lambda_nm; });
+  std::vector<WeightedLine> merged;
   for (const WeightedLine& l : lines) {
     if (!range.contains(l.lambda_nm) || !(l.weight > 0.0f)) continue;
-    if (!lines_.empty() && lines_.back().lambda_nm == l.lambda_nm) lines_.back().weight += l.weight;
-    else lines_.push_back(l);
+    if (!merged.empty() && merged.back().lambda_nm == l.lambda_nm) merged.back().weight += l.weight;
+    else merged.push_back(l);
   }
-  double total = 0.0;
-  for (const WeightedLine& l : lines_) line_cdf_.push_back(total += l.weight);
-  for (double& c : line_cdf_) c /= total;
+  for (const WeightedLine& l : merged) lines_.add(l.lambda_nm, l.weight);
   line_probability_ = lines_.empty() ? 0.0f : std::clamp(line_probability, 0.0f, 1.0f);
 }
 
 WavelengthSample CameraWavelengthSampler::sample(float u) const {
   u = std::min(u, 0x1.fffffep-1f);
   const float q = line_probability_;
-  if (u < q) {
-    const double v = double(u) / q;
-    const std::size_t i = std::min<std::size_t>(
-        std::size_t(std::upper_bound(line_cdf_.begin(), line_cdf_.end(), v) - line_cdf_.begin()), lines_.size() - 1);
-    const double previous = i == 0 ? 0.0 : line_cdf_[i - 1];
-    return {lines_[i].lambda_nm, float((line_cdf_[i] - previous) * q), true};
-  }
+  if (u < q) return lines_.sample(double(u) / q, q);
   WavelengthSample s = sample_visible_wavelength(q > 0.0f ? (u - q) / (1.0f - q) : u, range_);
   s.pdf *= 1.0f - q;
   return s;

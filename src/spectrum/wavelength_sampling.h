@@ -18,6 +18,22 @@ struct WavelengthSample {
   bool from_line = false;
 };
 
+// The discrete part of a wavelength distribution: spectral lines chosen in proportion to their
+// weights, each returned with its probability mass (from_line set).
+class LineChoice {
+ public:
+  void add(float lambda_nm, double weight);  // weight > 0
+  bool empty() const { return lambda_.empty(); }
+  double total() const { return cumulative_.empty() ? 0.0 : cumulative_.back(); }
+  // The line chosen by v ∈ [0, 1); its pdf is its share of the weights times `share`, the
+  // probability of choosing a line at all.
+  WavelengthSample sample(double v, float share) const;
+
+ private:
+  std::vector<float> lambda_;
+  std::vector<double> cumulative_;  // running sum of the weights
+};
+
 // Uniform over [range.min_nm, range.max_nm].
 WavelengthSample sample_uniform_wavelength(float u, const WavelengthRange& range);
 float uniform_wavelength_pdf(float lambda_nm, const WavelengthRange& range);
@@ -50,8 +66,7 @@ class SpectrumWavelengthSampler {
   std::vector<double> cdf_;    // continuous part's integral up to each node, normalised to 1
   std::vector<std::uint32_t> guide_;  // guide_[j]: the last node whose cdf ≤ j/guide size (faster inversion)
   double continuous_ = 0.0;    // ∫ continuous part
-  std::vector<SpectralLine> lines_;
-  std::vector<double> line_cdf_;
+  LineChoice lines_;
   double total_ = 0.0;
   float line_probability_ = 0.0f;
 };
@@ -88,8 +103,7 @@ class CameraWavelengthSampler {
 
  private:
   WavelengthRange range_;
-  std::vector<WeightedLine> lines_;  // sorted, merged
-  std::vector<double> line_cdf_;
+  LineChoice lines_;  // sorted, equal wavelengths merged
   float line_probability_ = 0.0f;
 };
 
