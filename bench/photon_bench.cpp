@@ -1,10 +1,8 @@
-// Photon mapping throughput on the demo Cornell box (glass and gold spheres): photon tracing per
-// wavelength model, bare Embree rtcIntersect1 on the very rays those photons traced, and a whole
-// sppm pass (tracing + gathering into visible points), on one and on all threads.
-//
-// Figures: photons_per_second, bounces_per_second; BM_BareEmbree's rays_per_second is the
-// baseline for bounces_per_second (the ratio the issue asks for).
+// Photon mapping throughput on the Cornell box (glass and gold spheres), on one and two threads:
+// photon tracing per wavelength model against bare Embree on the same rays, and an sppm pass split
+// into its phases against tracing alone.
 #include <benchmark/benchmark.h>
+#include <chrono>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
@@ -31,74 +29,106 @@ PhotonSettings settings_for(WavelengthModel model) {
 }
 
 constexpr int kPhotons = 20000;
+constexpr int kChunk = 1000;
 
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Traces photons 0..kPhotons−1 of one pass, without deposits, in parallel chunks.
+PhotonTraceStats trace_photons(const RenderScene& scene, const PhotonSettings& settings,
+                               const PhotonWavelengths& wavelengths, std::uint64_t seed) {
+  const std::function<void(const PhotonHit&)> no_deposit = [](const PhotonHit&) {};
+  std::vector<PhotonTraceStats> stats(kPhotons / kChunk);
+  tbb::parallel_for(0, kPhotons / kChunk, [&](int chunk) {
+    for (int i = chunk * kChunk; i < (chunk + 1) * kChunk; ++i)
+      trace_photon(scene, settings, wavelengths, seed, 0, std::uint64_t(i), no_deposit, stats[std::size_t(chunk)]);
+  });
+  PhotonTraceStats total;
+  for (const auto& s : stats) total.rays += s.rays, total.bounces += s.bounces;
+  return total;
+}
+
+// Photon tracing per wavelength model, and in the same iterations bare Embree rtcIntersect1 on
+// exactly the rays those photons traced (recorded once: tracing is deterministic). ratio is
+// photon rays/s over bare rays/s: the share of Embree's speed that photon tracing keeps.
 void BM_PhotonTrace(benchmark::State& state) {
   const RenderScene& scene = cornell_box();
   const PhotonSettings settings = settings_for(WavelengthModel(state.range(0)));
-  const PhotonWavelengths wavelengths(scene, settings);
-  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, std::size_t(state.range(1)));
-  std::uint64_t pass = 0, bounces = 0;
-  const std::function<void(const PhotonHit&)> no_deposit = [](const PhotonHit&) {};
-  for (auto _ : state) {
-    std::vector<PhotonTraceStats> stats(kPhotons / 1000);
-    tbb::parallel_for(0, kPhotons / 1000, [&](int chunk) {
-      for (int i = chunk * 1000; i < (chunk + 1) * 1000; ++i)
-        trace_photon(scene, settings, wavelengths, 1, pass, std::uint64_t(i), no_deposit, stats[std::size_t(chunk)]);
-    });
-    for (const auto& s : stats) bounces += s.bounces;
-    ++pass;
-  }
-  state.counters["photons_per_second"] = benchmark::Counter(double(kPhotons) * double(state.iterations()), benchmark::Counter::kIsRate);
-  state.counters["bounces_per_second"] = benchmark::Counter(double(bounces), benchmark::Counter::kIsRate);
-}
-// (model, threads): single, multi, hero, hybrid
-BENCHMARK(BM_PhotonTrace)->ArgsProduct({{0, 1, 2, 3}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
-
-void BM_BareEmbree(benchmark::State& state) {
-  const RenderScene& scene = cornell_box();
-  const PhotonSettings settings = settings_for(WavelengthModel::single);
   const PhotonWavelengths wavelengths(scene, settings);
   std::vector<Ray> rays;
   PhotonTraceStats record;
   record.recorded_rays = &rays;
   for (int i = 0; i < kPhotons; ++i)
     trace_photon(scene, settings, wavelengths, 1, 0, std::uint64_t(i), [](const PhotonHit&) {}, record);
-  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, std::size_t(state.range(0)));
-  std::uint64_t hits = 0;
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, std::size_t(state.range(1)));
+  double trace_seconds = 0.0, bare_seconds = 0.0;
+  std::uint64_t traced_rays = 0, bounces = 0, hits = 0;
   for (auto _ : state) {
+    auto start = std::chrono::steady_clock::now();
+    const PhotonTraceStats traced = trace_photons(scene, settings, wavelengths, 1);
+    const double t = seconds_since(start);
+    state.SetIterationTime(t);
+    trace_seconds += t, traced_rays += traced.rays, bounces += traced.bounces;
+
+    start = std::chrono::steady_clock::now();
     std::atomic<std::uint64_t> h{0};
     tbb::parallel_for(std::size_t(0), rays.size(), std::size_t(1024), [&](std::size_t begin) {
       std::uint64_t local = 0;
       for (std::size_t i = begin; i < std::min(rays.size(), begin + 1024); ++i) local += scene.geometry.intersect_bare(rays[i]);
       h += local;
     });
+    bare_seconds += seconds_since(start);
     hits += h;
   }
   benchmark::DoNotOptimize(hits);
-  state.counters["rays_per_second"] = benchmark::Counter(double(rays.size()) * double(state.iterations()), benchmark::Counter::kIsRate);
+  const double iterations = double(state.iterations());
+  state.counters["photons_per_s"] = double(kPhotons) * iterations / trace_seconds;
+  state.counters["bounces_per_s"] = double(bounces) / trace_seconds;
+  state.counters["rays_per_s"] = double(traced_rays) / trace_seconds;
+  state.counters["bare_rays_per_s"] = double(rays.size()) * iterations / bare_seconds;
+  state.counters["ratio"] = (double(traced_rays) / trace_seconds) / (double(rays.size()) * iterations / bare_seconds);
 }
-BENCHMARK(BM_BareEmbree)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+// (model, threads): single, multi, hero, hybrid
+BENCHMARK(BM_PhotonTrace)->ArgsProduct({{0, 1, 2, 3}, {1, 2}})->Unit(benchmark::kMillisecond)->UseManualTime();
 
-// A whole sppm pass at 128×128: eye pass, grid, photons with their deposits.
+// A whole sppm pass at 128×128 and its phases, and in the same iterations the same photons traced
+// without deposits: gather_over_trace = (photon phase − tracing alone + grid + estimate) / tracing
+// alone, the cost of finding and updating visible points relative to tracing the photons.
 void BM_SppmPass(benchmark::State& state) {
   const RenderScene& scene = cornell_box();
   SppmSettings settings;
   settings.photons = settings_for(WavelengthModel(state.range(0)));
   settings.photons_per_iteration = kPhotons;
   settings.iterations = 1;
+  const PhotonWavelengths wavelengths(scene, settings.photons);
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, std::size_t(state.range(1)));
-  std::uint64_t bounces = 0;
+  SppmStats total;
+  double trace_seconds = 0.0;
   for (auto _ : state) {
     Film film(scene.film.width, scene.film.height);
     RenderStats stats;
     SppmStats sppm;
+    const auto start = std::chrono::steady_clock::now();
     render_sppm(scene, settings, film, stats, sppm);
-    bounces += sppm.photon_bounces;
+    state.SetIterationTime(seconds_since(start));
+    total.eye_seconds += sppm.eye_seconds, total.grid_seconds += sppm.grid_seconds;
+    total.photon_seconds += sppm.photon_seconds, total.estimate_seconds += sppm.estimate_seconds;
+
+    const auto trace_start = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(trace_photons(scene, settings.photons, wavelengths, settings.seed));
+    trace_seconds += seconds_since(trace_start);
   }
-  state.counters["photons_per_second"] = benchmark::Counter(double(kPhotons) * double(state.iterations()), benchmark::Counter::kIsRate);
-  state.counters["bounces_per_second"] = benchmark::Counter(double(bounces), benchmark::Counter::kIsRate);
+  const double n = double(state.iterations());
+  state.counters["eye_ms"] = 1e3 * total.eye_seconds / n;
+  state.counters["grid_ms"] = 1e3 * total.grid_seconds / n;
+  state.counters["photons_ms"] = 1e3 * total.photon_seconds / n;
+  state.counters["estimate_ms"] = 1e3 * total.estimate_seconds / n;
+  state.counters["trace_alone_ms"] = 1e3 * trace_seconds / n;
+  state.counters["gather_over_trace"] =
+      (total.photon_seconds - trace_seconds + total.grid_seconds + total.estimate_seconds) / trace_seconds;
 }
-BENCHMARK(BM_SppmPass)->ArgsProduct({{0, 1, 2, 3}, {1, 2}})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_SppmPass)->ArgsProduct({{0, 1, 2, 3}, {1, 2}})->Unit(benchmark::kMillisecond)->UseManualTime();
 
 }  // namespace
 }  // namespace prism

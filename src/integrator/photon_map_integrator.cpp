@@ -212,6 +212,7 @@ void render_photon_map(const RenderScene& scene, const PhotonMapSettings& settin
       indirect_map.append(std::move(maps[1]));
       caustic_map.append(std::move(maps[2]));
       map_stats.photon_bounces += part_stats[std::size_t(c)].bounces;
+      stats.rays += part_stats[std::size_t(c)].rays;
     }
   };
   shoot(settings.photons_global, 0, false);
@@ -223,7 +224,6 @@ void render_photon_map(const RenderScene& scene, const PhotonMapSettings& settin
   map_stats.stored_caustic_photons = caustic_map.photons.size();
   map_stats.photon_bytes = (map_stats.stored_photons + map_stats.stored_caustic_photons) * sizeof(StoredPhoton) +
                            (direct_map.lambda.size() + indirect_map.lambda.size() + caustic_map.lambda.size()) * 2 * sizeof(float);
-  stats.rays += map_stats.photon_bounces;
 
   const Bounds3 b = scene.geometry.bounds();
   const float max_distance = settings.max_distance > 0.0f ? settings.max_distance : 0.05f * 0.5f * length(b.diagonal());

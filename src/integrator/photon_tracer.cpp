@@ -177,6 +177,7 @@ void trace(Photon<N> photon, Context& c) {
   const RenderScene& scene = c.scene;
   for (;;) {
     if (photon.depth > c.settings.max_depth) return;
+    ++c.stats.rays;
     if (c.stats.recorded_rays) c.stats.recorded_rays->push_back(photon.ray);
     const std::optional<SurfaceHit> hit = scene.geometry.intersect(photon.ray);
     if (!hit) return;

@@ -73,7 +73,7 @@ class PhotonWavelengths {
 };
 
 struct PhotonTraceStats {
-  std::uint64_t bounces = 0, deposits = 0, splits = 0;
+  std::uint64_t rays = 0, bounces = 0, deposits = 0, splits = 0;  // rays traced; bounces: those that hit
   std::vector<Ray>* recorded_rays = nullptr;  // benchmarks: every ray traced, when set
 };
 

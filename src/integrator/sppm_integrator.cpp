@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <type_traits>
 
 #include "integrator/eye_chain.h"
 #include "material/frame.h"
@@ -32,44 +33,61 @@ struct VisiblePoint {
 };
 
 // A hash grid over visible points, rebuilt per eye pass in O(points): every point is listed in
-// each cell its sphere of radius r overlaps (cells are 2·r_max wide, so at most 8).
+// each cell its sphere of radius r overlaps (cells are 2·r_max wide, so at most 8). The distance
+// test reads a compact copy of the points' positions and r² (16 bytes each, cache-resident), so
+// that only the points within their radius are loaded whole.
 class VisiblePointGrid {
  public:
   template <typename RadiusOf>
   void build(const std::vector<VisiblePoint>& points, const std::vector<int>& alive, RadiusOf&& radius_of) {
     bounds_ = Bounds3{};
     float r_max = 0.0f;
-    for (int i : alive) bounds_.extend(points[std::size_t(i)].p), r_max = std::max(r_max, radius_of(i));
+    spheres_.resize(points.size());
+    for (int i : alive) {
+      const Point3& p = points[std::size_t(i)].p;
+      const float r = radius_of(i);
+      bounds_.extend(p), r_max = std::max(r_max, r);
+      spheres_[std::size_t(i)] = {p.x, p.y, p.z, r * r};
+    }
     cell_ = 2.0f * std::max(r_max, 1e-6f);
     const std::size_t table = std::max<std::size_t>(64, std::bit_ceil(2 * alive.size() + 1));
     mask_ = table - 1;
     start_.assign(table + 1, 0);
-    std::vector<std::pair<std::size_t, int>> entries;
-    for (int i : alive) {
-      const VisiblePoint& vp = points[std::size_t(i)];
-      const float r = radius_of(i);
-      const auto lo = cell_of(vp.p - Vector3(r, r, r)), hi = cell_of(vp.p + Vector3(r, r, r));
-      for (int z = lo[2]; z <= hi[2]; ++z)
-        for (int y = lo[1]; y <= hi[1]; ++y)
-          for (int x = lo[0]; x <= hi[0]; ++x) entries.push_back({hash(x, y, z), i});
-    }
-    for (const auto& e : entries) ++start_[e.first + 1];
+    // Two sweeps over the points' cells: count per slot, then fill.
+    const auto for_each_cell = [&](auto&& f) {
+      for (int i : alive) {
+        const Sphere& s = spheres_[std::size_t(i)];
+        const float r = std::sqrt(s.radius_squared);
+        const auto lo = cell_of({s.x - r, s.y - r, s.z - r}), hi = cell_of({s.x + r, s.y + r, s.z + r});
+        for (int z = lo[2]; z <= hi[2]; ++z)
+          for (int y = lo[1]; y <= hi[1]; ++y)
+            for (int x = lo[0]; x <= hi[0]; ++x) f(hash(x, y, z), i);
+      }
+    };
+    for_each_cell([&](std::size_t slot, int) { ++start_[slot + 1]; });
     for (std::size_t s = 1; s <= table; ++s) start_[s] += start_[s - 1];
-    items_.assign(entries.size(), 0);
-    std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
-    for (const auto& e : entries) items_[fill[e.first]++] = e.second;
+    items_.resize(start_[table]);
+    fill_.assign(start_.begin(), start_.end() - 1);
+    for_each_cell([&](std::size_t slot, int i) { items_[fill_[slot]++] = std::uint32_t(i); });
   }
 
-  // Calls f(index) for the points listed in p's cell (a superset of those within their radius).
+  // Calls f(index) for the points within their radius of p.
   template <typename F>
-  void for_each_candidate(const Point3& p, F&& f) const {
+  void for_each_within(const Point3& p, F&& f) const {
     if (items_.empty()) return;
     const auto c = cell_of(p);
     const std::size_t h = hash(c[0], c[1], c[2]);
-    for (std::uint32_t k = start_[h]; k < start_[h + 1]; ++k) f(items_[k]);
+    for (std::uint32_t k = start_[h]; k < start_[h + 1]; ++k) {
+      const Sphere& s = spheres_[items_[k]];
+      const float dx = s.x - p.x, dy = s.y - p.y, dz = s.z - p.z;
+      if (dx * dx + dy * dy + dz * dz <= s.radius_squared) f(int(items_[k]));
+    }
   }
 
  private:
+  struct Sphere {
+    float x, y, z, radius_squared;
+  };
   std::array<int, 3> cell_of(const Point3& p) const {
     return {int(std::floor((p.x - bounds_.min.x) / cell_)), int(std::floor((p.y - bounds_.min.y) / cell_)),
             int(std::floor((p.z - bounds_.min.z) / cell_))};
@@ -80,8 +98,8 @@ class VisiblePointGrid {
   Bounds3 bounds_;
   float cell_ = 1.0f;
   std::size_t mask_ = 0;
-  std::vector<std::uint32_t> start_;
-  std::vector<int> items_;
+  std::vector<std::uint32_t> start_, fill_, items_;
+  std::vector<Sphere> spheres_;  // by visible point index
 };
 
 struct Deposit {
@@ -95,71 +113,105 @@ struct SpectralDeposit {
   float value;
 };
 
-// XYZ a photon adds to a visible point (before the 1/(π r² N_emitted) of the density estimate).
 // Spectral values (λ, L/pdf) of a contribution, for Film "spectral"; null when not wanted.
 using SpectralValues = std::vector<std::pair<float, float>>;
 
+// One photon hit gathered into the visible points around it. What those points share is computed
+// once per photon: per wavelength Φₖ/(pdfₖ·N) and CMF(λₖ), and the Lambertian f of the last
+// diffuse material met, which depends on the wavelengths alone.
 template <int N>
-Xyz photon_contribution(const RenderScene& scene, const VisiblePoint& vp, const PhotonHit& photon, float bandwidth,
-                        SpectralValues* spectral) {
-  const Material& material = scene.materials[std::size_t(vp.material)];
-  const ShadingFrame frame = ShadingFrame::from_normal(vp.ns);
-  const Vector3 wo = frame.to_local(vp.wo), wi = frame.to_local(photon.wi);
-  Xyz sum;
-  if (vp.lambda_e > 0.0f) {
-    // Behind dispersion: photons near λₑ, box kernel 1/(2h).
+class PhotonGather {
+ public:
+  PhotonGather(const RenderScene& scene, const PhotonHit& photon) : scene_(scene), photon_(photon) {
+    rgb_ = N == 3 && scene.integrator.mode == "rgb";  // channels, not wavelengths: linear sRGB
+    for (int k = 0; k < N; ++k) {
+      w_.lambda[k] = photon.lambda[k], w_.pdf[k] = photon.pdf[k];
+      weight_[k] = photon.pdf[k] > 0.0f ? photon.power[k] / (photon.pdf[k] * float(N)) : 0.0f;
+      if (!rgb_ && weight_[k] != 0.0f) cmf_[k] = cie_cmf(photon.lambda[k]);
+    }
+  }
+
+  // XYZ the photon adds to vp (before the 1/(π r² N_emitted) of the density estimate).
+  Xyz contribution(const VisiblePoint& vp, float bandwidth, SpectralValues* spectral) {
+    if (vp.lambda_e > 0.0f) return behind_dispersion(vp, bandwidth, spectral);
+    SampledSpectrum<N> W = f(vp) * vp.beta;
+    if (vp.chain.length > 0)
+      for (int k = 0; k < N; ++k) W[k] *= vp.chain.weight(scene_, w_.lambda[k]);
+    if constexpr (N == 3)
+      if (rgb_) return RgbColorSpace::srgb().xyz_from_rgb({W[0] * weight_[0], W[1] * weight_[1], W[2] * weight_[2]});
+    Xyz sum;
+    for (int k = 0; k < N; ++k) {
+      const float value = W[k] * weight_[k];
+      if (value == 0.0f) continue;
+      sum = sum + value * cmf_[k];
+      if (spectral) spectral->push_back({w_.lambda[k], value});
+    }
+    return sum;
+  }
+
+ private:
+  SampledSpectrum<N> f(const VisiblePoint& vp) {
+    const Material& material = scene_.materials[std::size_t(vp.material)];
+    if (std::holds_alternative<DiffuseMaterial>(material)) {
+      // Lambertian: the same f for any two directions on one side of the surface.
+      if (!(dot(vp.wo, vp.ns) * dot(photon_.wi, vp.ns) > 0.0f)) return SampledSpectrum<N>(0.0f);
+      if (vp.material != diffuse_material_) {
+        const Vector3 up(0.0f, 0.0f, 1.0f);
+        diffuse_f_ = evaluate(material, up, up, w_, TransportMode::radiance);
+        diffuse_material_ = vp.material;
+      }
+      return diffuse_f_;
+    }
+    const ShadingFrame frame = ShadingFrame::from_normal(vp.ns);
+    return evaluate(material, frame.to_local(vp.wo), frame.to_local(photon_.wi), w_, TransportMode::radiance);
+  }
+
+  // Behind dispersion: photons near λₑ, box kernel 1/(2h).
+  Xyz behind_dispersion(const VisiblePoint& vp, float bandwidth, SpectralValues* spectral) const {
+    const Material& material = scene_.materials[std::size_t(vp.material)];
+    const ShadingFrame frame = ShadingFrame::from_normal(vp.ns);
     SampledWavelengths<1> we;
     we.lambda[0] = vp.lambda_e, we.pdf[0] = 1.0f;
-    const float f = evaluate(material, wo, wi, we, TransportMode::radiance)[0];
-    if (!(f > 0.0f)) return sum;
+    const float f = evaluate(material, frame.to_local(vp.wo), frame.to_local(photon_.wi), we, TransportMode::radiance)[0];
+    if (!(f > 0.0f)) return {};
     // Measures kept apart: a line λₑ meets photons of that very line (masses, no kernel); a
     // continuous λₑ meets continuous photons through the kernel (densities).
     double flux = 0.0;
-    for (int k = 0; k < photon.count; ++k) {
-      if (!(photon.pdf[k] > 0.0f)) continue;
+    for (int k = 0; k < N; ++k) {
+      if (!(photon_.pdf[k] > 0.0f)) continue;
       if (vp.line_e) {
-        if (photon.is_line[k] && photon.lambda[k] == vp.lambda_e) flux += double(photon.power[k]) / photon.pdf[k];
-      } else if (!photon.is_line[k] && std::abs(photon.lambda[k] - vp.lambda_e) < bandwidth) {
-        flux += double(photon.power[k]) / (photon.pdf[k] * 2.0 * bandwidth);
+        if (photon_.is_line[k] && photon_.lambda[k] == vp.lambda_e) flux += double(photon_.power[k]) / photon_.pdf[k];
+      } else if (!photon_.is_line[k] && std::abs(photon_.lambda[k] - vp.lambda_e) < bandwidth) {
+        flux += double(photon_.power[k]) / (photon_.pdf[k] * 2.0 * bandwidth);
       }
     }
-    if (flux == 0.0) return sum;
-    flux /= photon.count;
+    if (flux == 0.0) return {};
+    flux /= N;
     const float value = float(vp.beta * f * flux / (double(vp.pdf_e) * kCameraWavelengths));
     if (spectral) spectral->push_back({vp.lambda_e, value});
     return value * cie_cmf(vp.lambda_e);
   }
-  SampledWavelengths<N> w;
-  for (int k = 0; k < N; ++k) w.lambda[k] = photon.lambda[k], w.pdf[k] = photon.pdf[k];
-  SampledSpectrum<N> W(vp.beta);
-  for (int k = 0; k < N; ++k) W[k] *= vp.chain.weight(scene, w.lambda[k]);
-  const SampledSpectrum<N> f = evaluate(material, wo, wi, w, TransportMode::radiance);
-  if constexpr (N == 3) {
-    if (scene.integrator.mode == "rgb") {  // channels, not wavelengths: linear sRGB
-      float c[3];
-      for (int k = 0; k < 3; ++k) c[k] = W[k] * f[k] * photon.power[k] / (w.pdf[k] * 3.0f);
-      return RgbColorSpace::srgb().xyz_from_rgb({c[0], c[1], c[2]});
-    }
-  }
-  for (int k = 0; k < N; ++k) {
-    if (!(w.pdf[k] > 0.0f)) continue;
-    const float value = W[k] * f[k] * photon.power[k] / (w.pdf[k] * float(N));
-    if (value == 0.0f) continue;
-    sum = sum + value * cie_cmf(w.lambda[k]);
-    if (spectral) spectral->push_back({w.lambda[k], value});
-  }
-  return sum;
-}
 
-Xyz contribution(const RenderScene& scene, const VisiblePoint& vp, const PhotonHit& photon, float bandwidth,
-                 SpectralValues* spectral) {
-  switch (photon.count) {
-    case 1: return photon_contribution<1>(scene, vp, photon, bandwidth, spectral);
-    case 3: return photon_contribution<3>(scene, vp, photon, bandwidth, spectral);
-    case 4: return photon_contribution<4>(scene, vp, photon, bandwidth, spectral);
-    case 8: return photon_contribution<8>(scene, vp, photon, bandwidth, spectral);
-    case 16: return photon_contribution<16>(scene, vp, photon, bandwidth, spectral);
-    default: return photon_contribution<32>(scene, vp, photon, bandwidth, spectral);
+  const RenderScene& scene_;
+  const PhotonHit& photon_;
+  bool rgb_ = false;
+  SampledWavelengths<N> w_;
+  std::array<float, N> weight_{};
+  std::array<Xyz, N> cmf_{};
+  int diffuse_material_ = -1;
+  SampledSpectrum<N> diffuse_f_;
+};
+
+// Calls f(std::integral_constant<int, N>) for the photon's wavelength count N.
+template <typename F>
+void dispatch_count(int count, F&& f) {
+  switch (count) {
+    case 1: return f(std::integral_constant<int, 1>());
+    case 3: return f(std::integral_constant<int, 3>());
+    case 4: return f(std::integral_constant<int, 4>());
+    case 8: return f(std::integral_constant<int, 8>());
+    case 16: return f(std::integral_constant<int, 16>());
+    default: return f(std::integral_constant<int, 32>());
   }
 }
 
@@ -248,7 +300,14 @@ void render_sppm(const RenderScene& scene, const SppmSettings& settings, Film& f
   float radius = settings.initial_radius;
   VisiblePointGrid grid;
 
+  double phase_start = 0.0;
+  const auto phase_seconds = [&] {
+    const double now = elapsed(), d = now - phase_start;
+    phase_start = now;
+    return d;
+  };
   for (int pass = 0; pass < settings.iterations; ++pass) {
+    phase_seconds();
     // Eye pass. PPM keeps the hit points of its first pass, but light seen directly is
     // re-sampled every pass (new camera position in the pixel and new wavelengths), so that its
     // noise averages out as the photon estimate's does.
@@ -297,7 +356,9 @@ void render_sppm(const RenderScene& scene, const SppmSettings& settings, Film& f
     const auto bandwidth_of = [&](int i) {
       return settings.spectral_bandwidth * radius_of(i) / sppm_stats.initial_radius;
     };
+    sppm_stats.eye_seconds += phase_seconds();
     grid.build(points, alive, radius_of);
+    sppm_stats.grid_seconds += phase_seconds();
 
     // Photon pass, in fixed chunks merged in order.
     constexpr int kChunk = 1024;
@@ -312,16 +373,17 @@ void render_sppm(const RenderScene& scene, const SppmSettings& settings, Film& f
         std::vector<Deposit>& out = chunk_deposits[std::size_t(c)];
         SpectralValues spectral;
         const auto deposit = [&](const PhotonHit& photon) {
-          grid.for_each_candidate(photon.hit->p, [&](int i) {
-            const VisiblePoint& vp = points[std::size_t(i)];
-            const float r = radius_of(i);
-            if (length_squared(vp.p - photon.hit->p) > r * r) return;
-            if (dot(vp.ng, photon.hit->ng) < 0.5f) return;  // another surface (a thin wall, a corner)
-            spectral.clear();
-            const Xyz xyz = contribution(scene, vp, photon, bandwidth_of(i), buckets ? &spectral : nullptr);
-            if (xyz.x != 0.0f || xyz.y != 0.0f || xyz.z != 0.0f) out.push_back({std::uint32_t(i), xyz.x, xyz.y, xyz.z});
-            for (const auto& [lambda, value] : spectral)
-              if (const int b = film.bucket_of(lambda); b >= 0) chunk_spectral[std::size_t(c)].push_back({std::uint32_t(i), b, value});
+          dispatch_count(photon.count, [&](auto n) {
+            PhotonGather<decltype(n)::value> gather(scene, photon);
+            grid.for_each_within(photon.hit->p, [&](int i) {
+              const VisiblePoint& vp = points[std::size_t(i)];
+              if (dot(vp.ng, photon.hit->ng) < 0.5f) return;  // another surface (a thin wall, a corner)
+              spectral.clear();
+              const Xyz xyz = gather.contribution(vp, bandwidth_of(i), buckets ? &spectral : nullptr);
+              if (xyz.x != 0.0f || xyz.y != 0.0f || xyz.z != 0.0f) out.push_back({std::uint32_t(i), xyz.x, xyz.y, xyz.z});
+              for (const auto& [lambda, value] : spectral)
+                if (const int b = film.bucket_of(lambda); b >= 0) chunk_spectral[std::size_t(c)].push_back({std::uint32_t(i), b, value});
+            });
           });
         };
         const int end = std::min(photon_count, (c + 1) * kChunk);
@@ -330,6 +392,7 @@ void render_sppm(const RenderScene& scene, const SppmSettings& settings, Film& f
                        deposit, chunk_stats[std::size_t(c)]);
       }
     });
+    sppm_stats.photon_seconds += phase_seconds();
     std::vector<std::array<double, 3>> flux(pixel_count, {0, 0, 0});
     std::vector<int> photon_hits(pixel_count, 0);
     std::vector<double> flux_buckets(bucket_values, 0.0);
@@ -344,7 +407,7 @@ void render_sppm(const RenderScene& scene, const SppmSettings& settings, Film& f
           flux_buckets[std::size_t(d.point) * std::size_t(buckets) + std::size_t(d.bucket)] += d.value;
       sppm_stats.photon_bounces += chunk_stats[std::size_t(c)].bounces;
       sppm_stats.deposits += chunk_stats[std::size_t(c)].deposits;
-      stats.rays += chunk_stats[std::size_t(c)].bounces;
+      stats.rays += chunk_stats[std::size_t(c)].rays;
     }
     sppm_stats.photons += std::uint64_t(photon_count);
     emitted_total += std::uint64_t(photon_count);
@@ -383,6 +446,7 @@ void render_sppm(const RenderScene& scene, const SppmSettings& settings, Film& f
         stat_n[std::size_t(i)] = n_new, stat_radius[std::size_t(i)] = r_new;
       }
     }
+    sppm_stats.estimate_seconds += phase_seconds();
     if (control.finish_pass(pass + 1, settings.iterations, elapsed(), stats)) break;
   }
   if (local) {

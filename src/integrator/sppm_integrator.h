@@ -37,6 +37,10 @@ struct SppmStats {
   std::uint64_t photons = 0, photon_bounces = 0, deposits = 0, visible_points = 0;
   std::size_t bytes_per_visible_point = 0;
   float initial_radius = 0.0f, final_radius = 0.0f;
+  // Wall time of each phase, summed over passes: eye pass, visible-point grid, photon tracing with
+  // the gather into visible points (one loop: a photon deposits as it goes), and the merge of the
+  // deposits with the pass's estimate.
+  double eye_seconds = 0.0, grid_seconds = 0.0, photon_seconds = 0.0, estimate_seconds = 0.0;
 };
 
 // Renders into film; progress and stopping as RenderControl says.

@@ -92,6 +92,12 @@ SpectrumWavelengthSampler::SpectrumWavelengthSampler(const Spectrum& spectrum, c
     throw InputError(fmt::format("cannot sample wavelengths ∝ a spectrum that is zero over {}–{} nm", range.min_nm,
                                  range.max_nm));
   line_probability_ = float(lines / total_);
+  continuous_probability_ = continuous_ / total_;
+  for (std::size_t i = 0; i + 1 < lambda_.size(); ++i) {
+    const float width = lambda_[i + 1] - lambda_[i];
+    const float pdf0 = float(value_[i] / total_), pdf1 = float(value_[i + 1] / total_);
+    segments_.push_back({pdf0, (pdf1 - pdf0) / (2.0f * width), width});
+  }
 }
 
 WavelengthSample SpectrumWavelengthSampler::sample(float u) const {
@@ -100,29 +106,21 @@ WavelengthSample SpectrumWavelengthSampler::sample(float u) const {
   // Reuse u within the continuous part; find the segment, then invert the linear density in it.
   const double v = line_probability_ > 0.0f ? std::min((double(u) - line_probability_) / (1.0 - line_probability_), 1.0)
                                             : double(u);
-  const std::size_t g = std::min(guide_.size() - 1, std::size_t(v * double(guide_.size() - 1)));
-  std::size_t i = std::size_t(std::upper_bound(cdf_.begin() + guide_[g], cdf_.end(), v) - cdf_.begin());
+  const std::size_t g = std::min(guide_.size() - 2, std::size_t(v * double(guide_.size() - 1)));
+  // The guide brackets the answer: search only between this cell's first node and the next cell's.
+  const auto first = cdf_.begin() + guide_[g], last = cdf_.begin() + std::min<std::size_t>(guide_[g + 1] + 2, cdf_.size());
+  std::size_t i = std::size_t(std::upper_bound(first, last, v) - cdf_.begin());
   i = std::clamp<std::size_t>(i, 1, cdf_.size() - 1) - 1;
   while (i + 1 < cdf_.size() - 1 && cdf_[i + 1] <= cdf_[i]) ++i;  // skip empty segments
-  const double width = lambda_[i + 1] - lambda_[i];
-  const double f0 = value_[i], f1 = value_[i + 1];
-  const double area = (cdf_[i + 1] - cdf_[i]) * continuous_;  // segment integral
-  const double target = std::clamp(v - cdf_[i], 0.0, cdf_[i + 1] - cdf_[i]) * continuous_;
-  // Solve f0·x + (f1 − f0)·x²/(2w) = target for x in [0, w].
-  double x;
-  if (!(target > 0.0)) {
-    x = 0.0;
-  } else if (std::abs(f1 - f0) < 1e-9 * std::max(f0, f1)) {
-    x = f0 > 0.0 ? target / f0 : width * (area > 0.0 ? target / area : 0.0);
-  } else {
-    const double a = (f1 - f0) / (2.0 * width);
-    const double disc = std::max(f0 * f0 + 4.0 * a * target, 0.0);
-    x = 2.0 * target / (f0 + std::sqrt(disc));  // stable root of a x² + f0 x − target = 0
-  }
-  const double t = std::clamp(x, 0.0, width);
-  const float lambda = float(lambda_[i] + t);
+  // Solve p0·x + s·x² = T for x in [0, w], with p0 the density at the segment's start, s half its
+  // slope and T the probability to cover: the stable root 2T / (p0 + √(p0² + 4sT)).
+  const Segment& seg = segments_[i];
+  const float target = float(std::clamp(v - cdf_[i], 0.0, cdf_[i + 1] - cdf_[i]) * continuous_probability_);
+  float x = 0.0f;
+  if (target > 0.0f) x = 2.0f * target / (seg.pdf0 + std::sqrt(std::max(seg.pdf0 * seg.pdf0 + 4.0f * seg.half_slope * target, 0.0f)));
+  x = std::clamp(x, 0.0f, seg.width);
   // The density at λ from this segment's linear interpolation (no second search).
-  return {lambda, float((f0 + (f1 - f0) * (t / width)) / total_), false};
+  return {lambda_[i] + x, std::max(seg.pdf0 + 2.0f * seg.half_slope * x, 0.0f), false};
 }
 
 float SpectrumWavelengthSampler::pdf(float lambda_nm) const {

@@ -65,7 +65,14 @@ class SpectrumWavelengthSampler {
   std::vector<float> value_;   // spectrum at the nodes (≥ 0)
   std::vector<double> cdf_;    // continuous part's integral up to each node, normalised to 1
   std::vector<std::uint32_t> guide_;  // guide_[j]: the last node whose cdf ≤ j/guide size (faster inversion)
+  struct Segment {
+    float pdf0;        // density at the segment's first node
+    float half_slope;  // half the density's slope over the segment
+    float width;       // nm
+  };
+  std::vector<Segment> segments_;  // between consecutive nodes, for the inversion
   double continuous_ = 0.0;    // ∫ continuous part
+  double continuous_probability_ = 0.0;  // continuous_ / total_
   LineChoice lines_;
   double total_ = 0.0;
   float line_probability_ = 0.0f;
