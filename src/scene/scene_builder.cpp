@@ -127,7 +127,12 @@ std::shared_ptr<TriangleMesh> make_mesh(const ShapeEntity& shape, const Transfor
     throw InputError(shape.where, fmt::format("{}: expected one normal per vertex", shape.type));
   auto mesh = std::make_shared<TriangleMesh>();
   for (const Point3& p : data.p) mesh->positions.push_back(render_from_object(p));
-  for (const Normal3& n : data.n) mesh->normals.push_back(normalize(render_from_object(n)));
+  for (const Normal3& n : data.n) {
+    // A zero normal (scanned meshes have some) stays zero rather than NaN: the interpolated
+    // normal of its triangles then leans on the other vertices, or falls back to the face's.
+    const Normal3 m = render_from_object(n);
+    mesh->normals.push_back(dot(m, m) > 0.0f ? normalize(m) : m);
+  }
   const bool flip = shape.reverse_orientation != render_from_object.swaps_handedness();
   for (std::size_t i = 0; i < data.indices.size(); i += 3) {
     for (std::size_t k = 0; k < 3; ++k)

@@ -98,6 +98,9 @@ SpectrumWavelengthSampler::SpectrumWavelengthSampler(const Spectrum& spectrum, c
     const float pdf0 = float(value_[i] / total_), pdf1 = float(value_[i + 1] / total_);
     segments_.push_back({pdf0, (pdf1 - pdf0) / (2.0f * width), width});
   }
+  for (std::size_t i = 0; i + 1 < lambda_.size(); ++i)
+    while (float(node_at_nm_.size()) + lambda_.front() < lambda_[i + 1]) node_at_nm_.push_back(std::uint32_t(i));
+  node_at_nm_.push_back(std::uint32_t(lambda_.size() - 2));
 }
 
 WavelengthSample SpectrumWavelengthSampler::sample(float u) const {
@@ -125,11 +128,11 @@ WavelengthSample SpectrumWavelengthSampler::sample(float u) const {
 
 float SpectrumWavelengthSampler::pdf(float lambda_nm) const {
   if (!(continuous_ > 0.0) || lambda_nm < lambda_.front() || lambda_nm > lambda_.back()) return 0.0f;
-  const std::size_t i = std::min<std::size_t>(
-      std::size_t(std::upper_bound(lambda_.begin(), lambda_.end(), lambda_nm) - lambda_.begin()), lambda_.size() - 1) - 1;
-  const double f = (lambda_nm - lambda_[i]) / (lambda_[i + 1] - lambda_[i]);
-  const double value = value_[i] + f * (value_[i + 1] - value_[i]);
-  return float(value / total_);
+  // Nodes are at least 1 nm dense: start from the last node at or below ⌊λ⌋ and step forward.
+  std::size_t i = node_at_nm_[std::min(node_at_nm_.size() - 1, std::size_t(lambda_nm - lambda_.front()))];
+  while (i + 2 < lambda_.size() && lambda_[i + 1] <= lambda_nm) ++i;
+  const Segment& seg = segments_[i];
+  return std::max(seg.pdf0 + 2.0f * seg.half_slope * (lambda_nm - lambda_[i]), 0.0f);
 }
 
 CameraWavelengthSampler::CameraWavelengthSampler(std::vector<WeightedLine> lines, float line_probability,

@@ -71,6 +71,7 @@ class SpectrumWavelengthSampler {
     float width;       // nm
   };
   std::vector<Segment> segments_;  // between consecutive nodes, for the inversion
+  std::vector<std::uint32_t> node_at_nm_;  // [j]: the last node at or below lambda_.front() + j nm
   double continuous_ = 0.0;    // ∫ continuous part
   double continuous_probability_ = 0.0;  // continuous_ / total_
   LineChoice lines_;
