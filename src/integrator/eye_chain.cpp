@@ -3,8 +3,25 @@
 #include <cmath>
 
 #include "material/fresnel.h"
+#include "spectrum/cie.h"
+#include "spectrum/color_space.h"
 
 namespace prism {
+
+SampledWavelengths<kCameraWavelengths> sample_camera_wavelengths(const RenderScene& scene, float u) {
+  auto w = scene.camera_wavelengths.sample_stratified<kCameraWavelengths>(u);
+  if (scene.integrator.mode == "rgb") {
+    w.lambda = {0.0f, 1.0f, 2.0f, 0.0f}, w.pdf = {1.0f, 1.0f, 1.0f, 0.0f};
+    w.is_line = {};
+  }
+  return w;
+}
+
+Xyz camera_radiance_to_xyz(const RenderScene& scene, const SampledSpectrum<kCameraWavelengths>& L,
+                           const SampledWavelengths<kCameraWavelengths>& w) {
+  if (scene.integrator.mode == "rgb") return RgbColorSpace::srgb().xyz_from_rgb({L[0], L[1], L[2]});
+  return sampled_to_xyz(L, w);
+}
 
 void EyeChain::add(const Material& material, int material_index, const Vector3& wo, const Vector3& wi, float pdf) {
   ChainVertex& v = vertex[length++];

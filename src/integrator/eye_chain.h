@@ -7,10 +7,20 @@
 
 #include "material/material.h"
 #include "scene/render_scene.h"
+#include "spectrum/cie.h"
 
 namespace prism {
 
 inline constexpr int kMaxEyeChain = 6;
+inline constexpr int kCameraWavelengths = 4;  // per camera sample, in every photon integrator's eye pass
+
+// The wavelengths of one camera sample: stratified by the scene's camera sampler, or in RGB mode
+// the channels R, G, B in the first three slots (pdf 1; RGB mode has no dispersion), the fourth
+// unused.
+SampledWavelengths<kCameraWavelengths> sample_camera_wavelengths(const RenderScene& scene, float u);
+// Radiance carried at those wavelengths, as XYZ (RGB mode: the channels are linear sRGB).
+Xyz camera_radiance_to_xyz(const RenderScene& scene, const SampledSpectrum<kCameraWavelengths>& L,
+                           const SampledWavelengths<kCameraWavelengths>& w);
 
 enum class ChainKind : std::uint8_t { conductor, reflect, transmit };
 

@@ -12,12 +12,11 @@
 #include "integrator/eye_chain.h"
 #include "integrator/photon_tracer.h"
 #include "material/frame.h"
+#include "spectrum/color_space.h"
 #include "util/error.h"
 
 namespace prism {
 namespace {
-
-constexpr int kCameraWavelengths = 4;
 
 // Stored photons: position, surface normal, incident direction, and their wavelengths with the
 // weight (1/N)·Φₖ/pdfₖ of each, in a shared pool.
@@ -90,7 +89,8 @@ constexpr float kDispersiveBandwidth = 10.0f;  // nm
 
 bool same_side(const Normal3& a, const Normal3& b) { return dot(a, b) > 0.5f; }
 
-// Σ over the k nearest photons of W(λ)·f(λ)·weight·CMF(λ) / (π r²), r the k-th distance.
+// Σ over the k nearest photons of W(λ)·f(λ)·weight·CMF(λ) / (π r²), r the k-th distance (RGB
+// mode: the photons' "wavelengths" are the channels, summed as linear sRGB).
 using SpectralValues = std::vector<std::pair<float, float>>;  // (λ, L/pdf) for Film "spectral"
 
 Xyz estimate(const RenderScene& scene, const PhotonMap& map, const ShadingPoint& sp, int k, float max_distance,
@@ -112,7 +112,9 @@ Xyz estimate(const RenderScene& scene, const PhotonMap& map, const ShadingPoint&
   const Material& material = scene.materials[std::size_t(sp.material)];
   const ShadingFrame frame = ShadingFrame::from_normal(sp.ns);
   const Vector3 wo = frame.to_local(sp.wo);
+  const bool rgb = scene.integrator.mode == "rgb";
   Xyz sum;
+  std::array<float, 3> rgb_sum{};
   for (std::size_t i = 0; i < found; ++i) {
     if (dist2[i] > r2) continue;
     const StoredPhoton& ph = map.photons[index[i]];
@@ -144,10 +146,15 @@ Xyz estimate(const RenderScene& scene, const PhotonMap& map, const ShadingPoint&
         value *= evaluate(xm, xf.to_local(sp.x_wo), xi, w, TransportMode::radiance)[0] * std::abs(xi.z) / sp.x_pdf;
         value *= sp.after.weight(scene, lambda);
       }
+      if (rgb) {
+        rgb_sum[std::size_t(lambda)] += value;
+        continue;
+      }
       sum = sum + value * cie_cmf(lambda);
       if (spectral) spectral->push_back({lambda, value * float(scale / (std::numbers::pi * double(r2) * map.emitted))});
     }
   }
+  if (rgb) sum = RgbColorSpace::srgb().xyz_from_rgb({rgb_sum[0], rgb_sum[1], rgb_sum[2]});
   return float(1.0 / (std::numbers::pi * double(r2) * map.emitted)) * sum;
 }
 
@@ -181,7 +188,6 @@ std::optional<SurfaceHit> to_diffuse(const RenderScene& scene, Ray ray, EyeChain
 void render_photon_map(const RenderScene& scene, const PhotonMapSettings& settings, int samples_per_pixel,
                        std::uint64_t seed, Film& film, RenderStats& stats, PhotonMapStats& map_stats,
                        const RenderControl& control) {
-  if (scene.integrator.mode == "rgb") throw InputError("integrator \"photonmap\" does not run in RGB mode yet");
   const auto start = std::chrono::steady_clock::now();
   const PhotonWavelengths wavelengths(scene, settings.photons);
   PhotonMap direct_map, indirect_map, caustic_map;
@@ -236,12 +242,12 @@ void render_photon_map(const RenderScene& scene, const PhotonMapSettings& settin
       for (int i = range.begin(); i < range.end(); ++i) {
         const int x = i % width, y = i / width;
         Rng rng(hash_indices(seed, std::uint64_t(i), std::uint64_t(s) + 1000003));
-        auto w = scene.camera_wavelengths.sample_stratified<kCameraWavelengths>(rng.uniform());
+        auto w = sample_camera_wavelengths(scene, rng.uniform());
         Ray ray = scene.camera->generate_ray(float(x) + rng.uniform(), float(y) + rng.uniform(), {rng.uniform(), rng.uniform()});
         SampledSpectrum<kCameraWavelengths> beta(1.0f), L;
         Xyz photon_light;
         SpectralValues spectral;
-        SpectralValues* sv = film.has_buckets() ? &spectral : nullptr;
+        SpectralValues* sv = film.has_buckets() && scene.integrator.mode != "rgb" ? &spectral : nullptr;
         ShadingPoint sp;
         for (int depth = 0; depth <= settings.photons.max_depth; ++depth) {
           const auto hit = scene.geometry.intersect(ray);
@@ -308,7 +314,7 @@ void render_photon_map(const RenderScene& scene, const PhotonMapSettings& settin
           sp.before.add(material, mi, wo_local, bs->wi, bs->pdf);
           ray = spawn_ray(*hit, frame.from_local(bs->wi));
         }
-        film.add_xyz(x, y, sampled_to_xyz(L, w) + photon_light);
+        film.add_xyz(x, y, camera_radiance_to_xyz(scene, L, w) + photon_light);
         if (sv) {
           for (int j = 0; j < kCameraWavelengths; ++j)
             if (w.pdf[j] > 0.0f) film.add_spectral(x, y, film.bucket_of(w.lambda[j]), L[j] / (w.pdf[j] * kCameraWavelengths));

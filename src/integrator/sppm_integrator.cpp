@@ -17,8 +17,6 @@
 namespace prism {
 namespace {
 
-constexpr int kCameraWavelengths = 4;
-
 struct VisiblePoint {
   Point3 p;
   Normal3 ns, ng;
@@ -222,11 +220,7 @@ Xyz trace_eye_path(const RenderScene& scene, int x, int y, std::uint64_t seed, s
   has_vp = false;
   Rng rng(hash_indices(seed, std::uint64_t(y) * std::uint64_t(scene.film.width) + std::uint64_t(x), pass));
   const bool rgb = scene.integrator.mode == "rgb";
-  auto wavelengths = scene.camera_wavelengths.sample_stratified<kCameraWavelengths>(rng.uniform());
-  if (rgb) {  // R, G, B in the first three slots (RGB mode has no dispersion); the fourth unused
-    wavelengths.lambda = {0.0f, 1.0f, 2.0f, 0.0f}, wavelengths.pdf = {1.0f, 1.0f, 1.0f, 0.0f};
-    wavelengths.is_line = {};
-  }
+  auto wavelengths = sample_camera_wavelengths(scene, rng.uniform());
   const float px = float(x) + rng.uniform(), py = float(y) + rng.uniform();
   Ray ray = scene.camera->generate_ray(px, py, {rng.uniform(), rng.uniform()});
   SampledSpectrum<kCameraWavelengths> beta(1.0f), L;
@@ -266,12 +260,11 @@ Xyz trace_eye_path(const RenderScene& scene, int x, int y, std::uint64_t seed, s
     vp.chain.add(material, material_index, wo_local, bs->wi, bs->pdf);
     ray = spawn_ray(*hit, frame.from_local(bs->wi));
   }
-  if (rgb) return RgbColorSpace::srgb().xyz_from_rgb({L[0], L[1], L[2]});
-  if (spectral)
+  if (spectral && !rgb)
     for (int i = 0; i < kCameraWavelengths; ++i)
       if (wavelengths.pdf[i] > 0.0f && L[i] != 0.0f)
         spectral->push_back({wavelengths.lambda[i], L[i] / (wavelengths.pdf[i] * kCameraWavelengths)});
-  return sampled_to_xyz(L, wavelengths);
+  return camera_radiance_to_xyz(scene, L, wavelengths);
 }
 
 }  // namespace

@@ -316,6 +316,26 @@ TEST(PhotonIntegrators, RgbModeMatchesTheRgbPathTracer) {
   EXPECT_LT(e.block_rms, 0.4);
 }
 
+// The photon map in RGB mode: the same kd-tree estimates on three channels, against the same
+// RGB-mode path-traced reference.
+TEST(PhotonIntegrators, PhotonMapRgbModeMatchesTheRgbPathTracer) {
+  const std::filesystem::path data = PRISM_TEST_DATA_DIR;
+  std::string text = read_text(data / "cornell-box-32.pbrt");
+  const std::string path_line = "Integrator \"path\" \"integer maxdepth\" [ 8 ]";
+  text.replace(text.find(path_line), path_line.size(),
+               "Integrator \"photonmap\" \"integer maxdepth\" 8 \"integer photons\" 200000 "
+               "\"integer causticphotons\" 200000 \"integer nearest\" 100 \"bool finalgather\" false");
+  const auto scene = build_render_scene(parse_scene_string(text, data / "cornell-rgb.pbrt"), [](const std::string&) {}, "rgb");
+  Film film(32, 32);
+  RenderStats stats;
+  PhotonMapStats map_stats;
+  render_photon_map(*scene, scene->integrator.photon_map, 16, 5, film, stats, map_stats);
+  const Errors e = errors_against(film, read_exr(data / "cornell-box-32-rgb-reference.exr"));
+  // Measured: mean +1.0%, block RMS 0.15.
+  EXPECT_LT(std::abs(e.mean), 0.05);
+  EXPECT_LT(e.block_rms, 0.4);
+}
+
 // The paper's sodium experiment through photons: the notched sphere is black under
 // low-pressure sodium for every wavelength model (the lamp's lines are sampled exactly).
 TEST(PhotonIntegrators, SodiumLampBlackensANotchedReflectance) {
