@@ -85,7 +85,7 @@ Command add_render_command(CLI::App& app) {
   // The photon integrators' wavelength models (the Integrator parameters of the same names).
   cmd->add_option("--wavelengths", o->wavelengths, "Photon wavelength model: single, multi, hero, hybrid");
   cmd->add_option("--wavelength-sampling", o->wavelength_sampling, "Photon wavelength sampling: uniform, light, lightvisual");
-  cmd->add_option("--roulette", o->roulette, "Photon roulette: reflectance, relative, jensen");
+  cmd->add_option("--roulette", o->roulette, "Photon roulette: reflectance, maxreflectance, relative, jensen");
   cmd->add_option("--wavelength-count", o->wavelength_count, "Wavelengths per photon for multi, hero, hybrid: 4, 8, 16, 32");
   cmd->add_option("--photons", o->photons_per_pass, "Photons per pass (sppm, ppm) or in the global map (photonmap)")
       ->check(CLI::PositiveNumber);

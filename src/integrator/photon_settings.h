@@ -10,7 +10,7 @@ namespace prism {
 
 enum class WavelengthModel { single, multi, hero, hybrid };
 enum class WavelengthSampling { uniform, light, lightvisual };
-enum class Roulette { reflectance, relative, jensen };
+enum class Roulette { reflectance, max_reflectance, relative, jensen };
 
 struct PhotonSettings {
   WavelengthModel model = WavelengthModel::single;

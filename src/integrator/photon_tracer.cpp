@@ -26,9 +26,10 @@ WavelengthSampling parse_wavelength_sampling(const std::string& s) {
 
 Roulette parse_roulette(const std::string& s) {
   if (s == "reflectance") return Roulette::reflectance;
+  if (s == "maxreflectance") return Roulette::max_reflectance;
   if (s == "relative") return Roulette::relative;
   if (s == "jensen") return Roulette::jensen;
-  throw InputError(fmt::format("roulette \"{}\": expected reflectance, relative or jensen", s));
+  throw InputError(fmt::format("roulette \"{}\": expected reflectance, maxreflectance, relative or jensen", s));
 }
 
 float continuation_probability(Roulette roulette, int count, const float* rho, const float* phi, const float* phi_light) {
@@ -39,6 +40,9 @@ float continuation_probability(Roulette roulette, int count, const float* rho, c
       p /= float(count);
       break;
     }
+    case Roulette::max_reflectance:  // the surface alone, its largest component
+      for (int k = 0; k < count; ++k) p = std::max(p, rho[k]);
+      break;
     case Roulette::relative:  // Eq. 2: p = maxₖ ρₖ · Φₖ/Φ_Lₖ
       for (int k = 0; k < count; ++k)
         if (phi_light[k] > 0.0f) p = std::max(p, rho[k] * phi[k] / phi_light[k]);

@@ -271,7 +271,7 @@ TEST(PhotonIntegrators, LineLampSeenThroughDispersiveGlass) {
 // Roulette keeps the expected power: E[survivor] = ρ⊙Φ for every rule (DESIGN-NOTES §4).
 TEST(PhotonRoulette, ExpectedSurvivingPowerIsRhoTimesPower) {
   const std::array<float, 4> rho{0.9f, 0.2f, 0.5f, 0.05f}, phi{2.0f, 0.5f, 1.0f, 3.0f}, phi_light{4.0f, 4.0f, 1.0f, 6.0f};
-  for (Roulette r : {Roulette::reflectance, Roulette::relative, Roulette::jensen}) {
+  for (Roulette r : {Roulette::reflectance, Roulette::max_reflectance, Roulette::relative, Roulette::jensen}) {
     const float p = continuation_probability(r, 4, rho.data(), phi.data(), phi_light.data());
     ASSERT_GT(p, 0.0f);
     ASSERT_LE(p, 1.0f);
@@ -287,9 +287,10 @@ TEST(PhotonRoulette, ExpectedSurvivingPowerIsRhoTimesPower) {
       EXPECT_NEAR(sum[std::size_t(k)] / n, expected, 5.0 * sigma + 1e-12) << int(r) << " " << k;
     }
   }
-  // Eq. 2 is max ρₖ·Φₖ/Φ_Lₖ; the traditional rule the mean of ρ; Jensen's max(ρΦ)/max(Φ).
+  // Eq. 2 is max ρₖ·Φₖ/Φ_Lₖ; the traditional rules the mean and the max of ρ; Jensen's max(ρΦ)/max(Φ).
   EXPECT_FLOAT_EQ(continuation_probability(Roulette::relative, 4, rho.data(), phi.data(), phi_light.data()), 0.5f);
   EXPECT_FLOAT_EQ(continuation_probability(Roulette::reflectance, 4, rho.data(), phi.data(), phi_light.data()), 0.4125f);
+  EXPECT_FLOAT_EQ(continuation_probability(Roulette::max_reflectance, 4, rho.data(), phi.data(), phi_light.data()), 0.9f);
   EXPECT_FLOAT_EQ(continuation_probability(Roulette::jensen, 4, rho.data(), phi.data(), phi_light.data()), 1.8f / 3.0f);
   // Clamped to one.
   const std::array<float, 1> big{3.0f}, one{1.0f};
