@@ -175,11 +175,13 @@ Command add_render_command(CLI::App& app) {
                   "{{\"integrator\": \"{}\", \"mode\": \"{}\", \"resolution\": [{}, {}], \"samples_per_pixel\": {}, "
                   "\"stopped_early\": {}, \"seed\": {}, \"camera_rays\": {}, \"rays\": {}, \"wall_seconds\": {:.6f}, "
                   "\"peak_memory_bytes\": {}, \"photons\": {}, \"photon_bounces\": {}, \"visible_points\": {}, "
-                  "\"bytes_per_visible_point\": {}, \"initial_radius\": {}, \"final_radius\": {}}}\n",
+                  "\"bytes_per_visible_point\": {}, \"initial_radius\": {}, \"final_radius\": {}, "
+                  "\"phase_seconds\": {{\"eye\": {:.6f}, \"grid\": {:.6f}, \"photons\": {:.6f}, \"estimate\": {:.6f}}}}}\n",
                   scene->integrator.type, scene->integrator.mode, film.width(), film.height(), stats.passes,
                   stats.stopped_early, options.seed, stats.camera_rays.load(), stats.rays.load(), seconds,
                   std::int64_t(usage.ru_maxrss) * 1024, sppm.photons, sppm.photon_bounces, sppm.visible_points,
-                  sppm.bytes_per_visible_point, sppm.initial_radius, sppm.final_radius);
+                  sppm.bytes_per_visible_point, sppm.initial_radius, sppm.final_radius, sppm.eye_seconds,
+                  sppm.grid_seconds, sppm.photon_seconds, sppm.estimate_seconds);
               std::ofstream(o->stats) << json;
             }
           }};

@@ -24,9 +24,9 @@
 // Roulette ("string roulette") at every non-specular bounce, p clamped to 1 and the survivor
 // divided by p: reflectance — the mean of the BSDF weight ρₖ = f·|cos|/pdf over the wavelengths
 // (the traditional choice, surface only); maxreflectance — their maximum (the other surface-only
-// rule: with it, Eq. 2's p is never larger, as Ir ≤ 1 after every survival); relative — the paper's Eq. 2, p = maxₖ ρₖ·Irₖ with
-// Ir = Φ/Φ_L the photon's power relative to its power when it left the light; jensen — maxₖ(ρₖΦₖ) /
-// maxₖ Φₖ (Jensen 2001).
+// rule; Eq. 2's p never exceeds it, since Eq. 2 keeps Ir ≤ 1); relative — the paper's Eq. 2,
+// p = maxₖ ρₖ·Irₖ with Ir = Φ/Φ_L the photon's power relative to its power when it left the
+// light; jensen — maxₖ(ρₖΦₖ) / maxₖ Φₖ (Jensen 2001).
 #include <array>
 #include <cstdint>
 #include <functional>

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 #include <type_traits>
 
 #include "integrator/eye_chain.h"
@@ -48,18 +49,27 @@ class VisiblePointGrid {
       spheres_[std::size_t(i)] = {p.x, p.y, p.z, r * r};
     }
     cell_ = 2.0f * std::max(r_max, 1e-6f);
+    reach_min_ = bounds_.min - Vector3(r_max, r_max, r_max), reach_max_ = bounds_.max + Vector3(r_max, r_max, r_max);
     const std::size_t table = std::max<std::size_t>(64, std::bit_ceil(2 * alive.size() + 1));
     mask_ = table - 1;
     start_.assign(table + 1, 0);
-    // Two sweeps over the points' cells: count per slot, then fill.
+    // Two sweeps over the points' cells: count per slot, then fill. A point whose cells share a
+    // slot (a hash collision) is listed there once, or photons would count it twice.
     const auto for_each_cell = [&](auto&& f) {
       for (int i : alive) {
         const Sphere& s = spheres_[std::size_t(i)];
         const float r = std::sqrt(s.radius_squared);
         const auto lo = cell_of({s.x - r, s.y - r, s.z - r}), hi = cell_of({s.x + r, s.y + r, s.z + r});
+        std::array<std::size_t, 27> slots;  // 8, or up to 27 when rounding widens the span
+        int used = 0;
         for (int z = lo[2]; z <= hi[2]; ++z)
           for (int y = lo[1]; y <= hi[1]; ++y)
-            for (int x = lo[0]; x <= hi[0]; ++x) f(hash(x, y, z), i);
+            for (int x = lo[0]; x <= hi[0]; ++x) {
+              const std::size_t slot = hash(x, y, z);
+              if (std::find(slots.begin(), slots.begin() + used, slot) != slots.begin() + used) continue;
+              slots[std::size_t(used++)] = slot;
+              f(slot, i);
+            }
       }
     };
     for_each_cell([&](std::size_t slot, int) { ++start_[slot + 1]; });
@@ -73,6 +83,10 @@ class VisiblePointGrid {
   template <typename F>
   void for_each_within(const Point3& p, F&& f) const {
     if (items_.empty()) return;
+    // Away from every point (and so outside the cells' integer range): nothing to find.
+    if (!(p.x >= reach_min_.x && p.y >= reach_min_.y && p.z >= reach_min_.z && p.x <= reach_max_.x &&
+          p.y <= reach_max_.y && p.z <= reach_max_.z))
+      return;
     const auto c = cell_of(p);
     const std::size_t h = hash(c[0], c[1], c[2]);
     for (std::uint32_t k = start_[h]; k < start_[h + 1]; ++k) {
@@ -94,9 +108,11 @@ class VisiblePointGrid {
     return (std::size_t(std::uint32_t(x) * 73856093u ^ std::uint32_t(y) * 19349663u ^ std::uint32_t(z) * 83492791u)) & mask_;
   }
   Bounds3 bounds_;
+  Point3 reach_min_, reach_max_;  // the bounds grown by the largest radius
   float cell_ = 1.0f;
   std::size_t mask_ = 0;
-  std::vector<std::uint32_t> start_, fill_, items_;
+  std::vector<std::uint32_t> start_, items_;
+  std::vector<std::uint32_t> fill_;  // scratch of build(), a member to keep its memory across passes
   std::vector<Sphere> spheres_;  // by visible point index
 };
 
@@ -120,19 +136,13 @@ using SpectralValues = std::vector<std::pair<float, float>>;
 template <int N>
 class PhotonGather {
  public:
-  PhotonGather(const RenderScene& scene, const PhotonHit& photon) : scene_(scene), photon_(photon) {
-    rgb_ = N == 3 && scene.integrator.mode == "rgb";  // channels, not wavelengths: linear sRGB
-    for (int k = 0; k < N; ++k) {
-      w_.lambda[k] = photon.lambda[k], w_.pdf[k] = photon.pdf[k];
-      weight_[k] = photon.pdf[k] > 0.0f ? photon.power[k] / (photon.pdf[k] * float(N)) : 0.0f;
-      if (!rgb_ && weight_[k] != 0.0f) cmf_[k] = cie_cmf(photon.lambda[k]);
-    }
-  }
+  PhotonGather(const RenderScene& scene, const PhotonHit& photon) : scene_(scene), photon_(photon) {}
 
   // XYZ the photon adds to vp (before the 1/(π r² N_emitted) of the density estimate).
   Xyz contribution(const VisiblePoint& vp, float bandwidth, SpectralValues* spectral) {
     if (vp.lambda_e > 0.0f) return behind_dispersion(vp, bandwidth, spectral);
-    SampledSpectrum<N> W = f(vp) * vp.beta;
+    if (!prepared_) prepare();
+    SampledSpectrum<N> W = bsdf(vp) * vp.beta;
     if (vp.chain.length > 0)
       for (int k = 0; k < N; ++k) W[k] *= vp.chain.weight(scene_, w_.lambda[k]);
     if constexpr (N == 3)
@@ -148,7 +158,18 @@ class PhotonGather {
   }
 
  private:
-  SampledSpectrum<N> f(const VisiblePoint& vp) {
+  // The per-photon terms, at the first point that needs them (most photon hits reach none).
+  void prepare() {
+    rgb_ = N == 3 && scene_.integrator.mode == "rgb";  // channels, not wavelengths: linear sRGB
+    for (int k = 0; k < N; ++k) {
+      w_.lambda[k] = photon_.lambda[k], w_.pdf[k] = photon_.pdf[k];
+      weight_[k] = photon_.pdf[k] > 0.0f ? photon_.power[k] / (photon_.pdf[k] * float(N)) : 0.0f;
+      if (!rgb_ && weight_[k] != 0.0f) cmf_[k] = cie_cmf(photon_.lambda[k]);
+    }
+    prepared_ = true;
+  }
+
+  SampledSpectrum<N> bsdf(const VisiblePoint& vp) {
     const Material& material = scene_.materials[std::size_t(vp.material)];
     if (std::holds_alternative<DiffuseMaterial>(material)) {
       // Lambertian: the same f for any two directions on one side of the surface.
@@ -192,7 +213,7 @@ class PhotonGather {
 
   const RenderScene& scene_;
   const PhotonHit& photon_;
-  bool rgb_ = false;
+  bool prepared_ = false, rgb_ = false;
   SampledWavelengths<N> w_;
   std::array<float, N> weight_{};
   std::array<Xyz, N> cmf_{};
@@ -209,7 +230,8 @@ void dispatch_count(int count, F&& f) {
     case 4: return f(std::integral_constant<int, 4>());
     case 8: return f(std::integral_constant<int, 8>());
     case 16: return f(std::integral_constant<int, 16>());
-    default: return f(std::integral_constant<int, 32>());
+    case 32: return f(std::integral_constant<int, 32>());
+    default: throw std::logic_error("photon with an unsupported wavelength count");
   }
 }
 

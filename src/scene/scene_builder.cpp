@@ -344,6 +344,9 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const
   const bool rgb = scene->integrator.mode == "rgb";
   scene->integrator.photon.photons.rgb_mode = rgb;
   scene->integrator.photon_map.photons.rgb_mode = rgb;
+  if (rgb && scene->film.spectral)
+    warn(fmt::format("{}: Film \"spectral\" in RGB mode: its spectral channels stay empty (RGB mode has no wavelengths)",
+                     d.film.where.to_string()));
   report_unused(d.integrator, warn);
 
   // Camera.

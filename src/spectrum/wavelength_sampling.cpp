@@ -127,8 +127,9 @@ WavelengthSample SpectrumWavelengthSampler::sample(float u) const {
 }
 
 float SpectrumWavelengthSampler::pdf(float lambda_nm) const {
-  if (!(continuous_ > 0.0) || lambda_nm < lambda_.front() || lambda_nm > lambda_.back()) return 0.0f;
-  // Nodes are at least 1 nm dense: start from the last node at or below ⌊λ⌋ and step forward.
+  if (!(continuous_ > 0.0) || !(lambda_nm >= lambda_.front() && lambda_nm <= lambda_.back())) return 0.0f;
+  // Nodes are at least 1 nm dense: start from the last node at or below front + ⌊λ − front⌋ and
+  // step forward.
   std::size_t i = node_at_nm_[std::min(node_at_nm_.size() - 1, std::size_t(lambda_nm - lambda_.front()))];
   while (i + 2 < lambda_.size() && lambda_[i + 1] <= lambda_nm) ++i;
   const Segment& seg = segments_[i];

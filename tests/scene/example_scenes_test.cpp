@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <iterator>
 #include <regex>
 
 #include "scene/parser.h"
@@ -16,11 +17,13 @@ namespace {
 // here: such scenes are optional extras.
 std::vector<std::string> missing_shared_files(const std::filesystem::path& scene) {
   std::ifstream in(scene);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   std::vector<std::string> missing;
   const std::regex quoted("\"([^\"]*\\.\\./shared/[^\"]*)\"");
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), quoted); it != std::sregex_iterator(); ++it)
-    if (!std::filesystem::exists(scene.parent_path() / (*it)[1].str())) missing.push_back((*it)[1].str());
+  for (std::string line; std::getline(in, line);) {
+    line = line.substr(0, line.find('#'));  // comments may hold anything
+    for (auto it = std::sregex_iterator(line.begin(), line.end(), quoted); it != std::sregex_iterator(); ++it)
+      if (!std::filesystem::exists(scene.parent_path() / (*it)[1].str())) missing.push_back((*it)[1].str());
+  }
   return missing;
 }
 
