@@ -34,9 +34,6 @@ add_library(prism_core STATIC
   integrator/sppm_integrator.cpp
   integrator/photon_map_integrator.cpp
 )
-# The conductor Fresnel's complex arithmetic needs no C99 Annex G inf/NaN recovery (its operands
-# are finite indices and cosines): the plain formulas, inlined, instead of calls to __divsc3.
-set_source_files_properties(material/fresnel.cpp PROPERTIES COMPILE_OPTIONS $<$<CXX_COMPILER_ID:GNU>:-fcx-limited-range>)
 target_include_directories(prism_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(prism_core
   PUBLIC prism_options fmt::fmt embree TBB::tbb

@@ -28,16 +28,20 @@ float fresnel_dielectric(float cos_theta_i, float eta) {
 }
 
 float fresnel_conductor(float cos_theta_i, std::complex<float> eta) {
-  using complex = std::complex<float>;
-  cos_theta_i = std::min(std::abs(cos_theta_i), 1.0f);
-  const float sin2_theta_i = 1.0f - cos_theta_i * cos_theta_i;
-  // Complex Snell: sin²θt = sin²θi / η²; the principal square root picks the wave that decays
-  // into the metal (Im cos θt > 0 for k > 0).
-  const complex sin2_theta_t = sin2_theta_i / (eta * eta);
-  const complex cos_theta_t = std::sqrt(complex(1.0f) - sin2_theta_t);
-  const complex r_s = (cos_theta_i - eta * cos_theta_t) / (cos_theta_i + eta * cos_theta_t);
-  const complex r_p = (eta * cos_theta_i - cos_theta_t) / (eta * cos_theta_i + cos_theta_t);
-  return 0.5f * (std::norm(r_s) + std::norm(r_p));  // |r|² per polarisation, averaged
+  // The complex amplitude equations |r_s|², |r_p|² worked out in real arithmetic (no complex
+  // square root or division on the hot path): with η cos θt = a + ib, a² + b² = |η² − sin²θi| and
+  // a = √((a² + b² + Re(η² − sin²θi)) / 2) (Born & Wolf Sec. 14.2; the form of pbrt-v3's
+  // FrConductor with the incident medium's index 1).
+  const float n = eta.real(), k = eta.imag();
+  const float c = std::min(std::abs(cos_theta_i), 1.0f), c2 = c * c, s2 = 1.0f - c2;
+  const float t0 = n * n - k * k - s2;
+  const float a2_plus_b2 = std::sqrt(t0 * t0 + 4.0f * n * n * k * k);
+  const float a = std::sqrt(std::max(0.5f * (a2_plus_b2 + t0), 0.0f));
+  const float t1 = a2_plus_b2 + c2, t2 = 2.0f * a * c;
+  const float r_s = (t1 - t2) / (t1 + t2);
+  const float t3 = c2 * a2_plus_b2 + s2 * s2, t4 = t2 * s2;
+  const float r_p = r_s * (t3 - t4) / (t3 + t4);
+  return 0.5f * (r_s + r_p);  // unpolarised: the mean of the two polarisations
 }
 
 std::optional<Vector3> refract(const Vector3& wi, const Vector3& n, float eta, float* eta_out) {

@@ -26,9 +26,9 @@ PolarisedReflectance fresnel_dielectric_polarised(float cos_theta_i, float eta);
 float fresnel_dielectric(float cos_theta_i, float eta);
 
 // Dielectric–conductor interface with complex relative index η = n + ik, exact (Born & Wolf
-// Sec. 14.2; pbrt-v4 Sec. 9.5, "FrComplex"): the same amplitude equations as for a dielectric,
-// evaluated in complex arithmetic with cos θt = √(1 − sin²θi / η²). Conductors are opaque, so
-// only |cos θi| matters.
+// Sec. 14.2; pbrt-v4 Sec. 9.5): the amplitude equations of a dielectric with the complex
+// cos θt = √(1 − sin²θi / η²), worked out in real arithmetic. Conductors are opaque, so only
+// |cos θi| matters.
 float fresnel_conductor(float cos_theta_i, std::complex<float> eta);
 
 // Mirror reflection of wo about n: −wo + 2 (wo·n) n (pbrt-v4 Eq. 9.1).
