@@ -92,15 +92,18 @@ void BM_PhotonTrace(benchmark::State& state) {
 // (model, threads): single, multi, hero, hybrid
 BENCHMARK(BM_PhotonTrace)->ArgsProduct({{0, 1, 2, 3}, {1, 2}})->Unit(benchmark::kMillisecond)->UseManualTime();
 
-// A whole sppm pass at 128×128 and its phases, and in the same iterations the same photons traced
-// without deposits: gather_over_trace = (photon phase − tracing alone + grid + estimate) / tracing
-// alone, the cost of finding and updating visible points relative to tracing the photons.
+// sppm passes at 128×128 and their phases (per pass, over kSppmPasses passes per render, so that
+// the first pass's allocations weigh as little as in a real render), and in the same iterations
+// as many photons traced without deposits: gather_over_trace = (photon phase − tracing alone +
+// grid + estimate) / tracing alone, the cost of finding and updating visible points relative to
+// tracing the photons.
 void BM_SppmPass(benchmark::State& state) {
   const RenderScene& scene = cornell_box();
   SppmSettings settings;
   settings.photons = settings_for(WavelengthModel(state.range(0)));
   settings.photons_per_iteration = kPhotons;
-  settings.iterations = 1;
+  constexpr int kSppmPasses = 4;
+  settings.iterations = kSppmPasses;
   const PhotonWavelengths wavelengths(scene, settings.photons);
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, std::size_t(state.range(1)));
   SppmStats total;
@@ -116,10 +119,11 @@ void BM_SppmPass(benchmark::State& state) {
     total.photon_seconds += sppm.photon_seconds, total.estimate_seconds += sppm.estimate_seconds;
 
     const auto trace_start = std::chrono::steady_clock::now();
-    benchmark::DoNotOptimize(trace_photons(scene, settings.photons, wavelengths, settings.seed));
+    for (int pass = 0; pass < kSppmPasses; ++pass)
+      benchmark::DoNotOptimize(trace_photons(scene, settings.photons, wavelengths, settings.seed));
     trace_seconds += seconds_since(trace_start);
   }
-  const double n = double(state.iterations());
+  const double n = double(state.iterations()) * kSppmPasses;  // passes
   state.counters["eye_ms"] = 1e3 * total.eye_seconds / n;
   state.counters["grid_ms"] = 1e3 * total.grid_seconds / n;
   state.counters["photons_ms"] = 1e3 * total.photon_seconds / n;

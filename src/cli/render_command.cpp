@@ -86,7 +86,7 @@ Command add_render_command(CLI::App& app) {
   cmd->add_option("--wavelengths", o->wavelengths, "Photon wavelength model: single, multi, hero, hybrid");
   cmd->add_option("--wavelength-sampling", o->wavelength_sampling, "Photon wavelength sampling: uniform, light, lightvisual");
   cmd->add_option("--roulette", o->roulette, "Photon roulette: reflectance, maxreflectance, relative, jensen");
-  cmd->add_option("--wavelength-count", o->wavelength_count, "Wavelengths per photon for multi, hero, hybrid: 4, 8, 16, 32");
+  cmd->add_option("--wavelength-count", o->wavelength_count, "Wavelengths per photon for multi, hero, hybrid: 4, 8, 16, 32 (default: 16 for multi, 4 for hero and hybrid)");
   cmd->add_option("--photons", o->photons_per_pass, "Photons per pass (sppm, ppm) or in the global map (photonmap)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--quiet", o->quiet, "Print no warnings or progress");
@@ -111,7 +111,7 @@ Command add_render_command(CLI::App& app) {
               if (!o->wavelength_sampling.empty()) ps->sampling = parse_wavelength_sampling(o->wavelength_sampling);
               if (!o->roulette.empty()) ps->roulette = parse_roulette(o->roulette);
               if (o->wavelength_count > 0) {
-                if (o->wavelength_count != 4 && o->wavelength_count != 8 && o->wavelength_count != 16 && o->wavelength_count != 32)
+                if (!valid_wavelength_count(o->wavelength_count))
                   throw InputError("--wavelength-count: expected 4, 8, 16 or 32");
                 ps->wavelength_count = o->wavelength_count;
               }

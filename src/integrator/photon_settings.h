@@ -10,19 +10,34 @@ namespace prism {
 
 enum class WavelengthModel { single, multi, hero, hybrid };
 enum class WavelengthSampling { uniform, light, lightvisual };
-enum class Roulette { reflectance, max_reflectance, relative, jensen };
+enum class Roulette { model_default, reflectance, max_reflectance, relative, jensen };
 
 struct PhotonSettings {
   WavelengthModel model = WavelengthModel::single;
   WavelengthSampling sampling = WavelengthSampling::light;
-  Roulette roulette = Roulette::relative;
-  int wavelength_count = 16;  // multi, hero, hybrid: 4, 8, 16 or 32
+  Roulette roulette = Roulette::model_default;  // see effective_roulette()
+  int wavelength_count = 0;                     // multi, hero, hybrid: 4, 8, 16 or 32; 0: the model's default
   WavelengthRange band{380.0f, 780.0f};
   int max_depth = 5;
   // RGB rendering: every spectrum already reduced to R, G, B at pseudo-wavelengths 0, 1, 2 by the
   // scene builder; photons then carry those three components (the wavelength model is moot).
   bool rgb_mode = false;
+
+  // The defaults by model. multi: reflectance roulette and 16 wavelengths (the paper's
+  // traditional multi-wavelength photon). hero and hybrid: Eq. 2 and 4 wavelengths, which reach
+  // a given error fastest in docs/paper-results.md (and hero's 4 are Wilkie et al.'s and pbrt-v4's).
+  Roulette effective_roulette() const {
+    if (roulette != Roulette::model_default) return roulette;
+    return model == WavelengthModel::multi ? Roulette::reflectance : Roulette::relative;
+  }
+  int effective_wavelength_count() const {
+    if (model == WavelengthModel::single) return 1;
+    if (wavelength_count > 0) return wavelength_count;
+    return model == WavelengthModel::multi ? 16 : 4;
+  }
 };
+
+constexpr bool valid_wavelength_count(int n) { return n == 4 || n == 8 || n == 16 || n == 32; }
 
 // Parses the Integrator's strings; throws InputError naming the valid values.
 WavelengthModel parse_wavelength_model(const std::string& s);

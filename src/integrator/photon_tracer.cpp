@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <fmt/format.h>
 
 #include "material/frame.h"
@@ -47,6 +48,8 @@ float continuation_probability(Roulette roulette, int count, const float* rho, c
       for (int k = 0; k < count; ++k)
         if (phi_light[k] > 0.0f) p = std::max(p, rho[k] * phi[k] / phi_light[k]);
       break;
+    case Roulette::model_default:
+      throw std::logic_error("continuation_probability: resolve the roulette first (effective_roulette)");
     case Roulette::jensen: {  // max(ρ⊙Φ) / max(Φ)
       float num = 0.0f, den = 0.0f;
       for (int k = 0; k < count; ++k) num = std::max(num, rho[k] * phi[k]), den = std::max(den, phi[k]);
@@ -217,7 +220,7 @@ void trace(Photon<N> photon, Context& c) {
       photon.power *= rho;
     } else {
       photon.only_specular = false;
-      const float p = continuation_probability(c.settings.roulette, N, rho.values().data(), photon.power.values().data(),
+      const float p = continuation_probability(c.settings.effective_roulette(), N, rho.values().data(), photon.power.values().data(),
                                                photon.power_at_light.values().data());
       if (!(p > 0.0f) || c.rng.uniform() >= p) return;
       photon.power *= rho / p;
@@ -303,12 +306,12 @@ void trace_photon(const RenderScene& scene, const PhotonSettings& settings, cons
   const auto [light, probability] = *chosen;
   if (settings.rgb_mode) return emit<3>(scene, wavelengths, light, probability, c);
   if (settings.model == WavelengthModel::single) return emit<1>(scene, wavelengths, light, probability, c);
-  switch (settings.wavelength_count) {
+  switch (settings.effective_wavelength_count()) {
     case 4: return emit<4>(scene, wavelengths, light, probability, c);
     case 8: return emit<8>(scene, wavelengths, light, probability, c);
     case 16: return emit<16>(scene, wavelengths, light, probability, c);
     case 32: return emit<32>(scene, wavelengths, light, probability, c);
-    default: throw InputError(fmt::format("wavelengthcount {}: expected 4, 8, 16 or 32", settings.wavelength_count));
+    default: throw InputError(fmt::format("wavelengthcount {}: expected 4, 8, 16 or 32", settings.effective_wavelength_count()));
   }
 }
 

@@ -101,8 +101,15 @@ class VisiblePointGrid {
     float x, y, z, radius_squared;
   };
   std::array<int, 3> cell_of(const Point3& p) const {
-    return {int(std::floor((p.x - bounds_.min.x) / cell_)), int(std::floor((p.y - bounds_.min.y) / cell_)),
-            int(std::floor((p.z - bounds_.min.z) / cell_))};
+    // ⌊v⌋ by truncation and a correction: std::floor is a library call on baseline x86-64. The
+    // callers keep v well inside the int range (points within the bounds grown by r_max).
+    const auto floor_int = [](float v) {
+      const int i = int(v);
+      return float(i) > v ? i - 1 : i;
+    };
+    const float inverse = 1.0f / cell_;
+    return {floor_int((p.x - bounds_.min.x) * inverse), floor_int((p.y - bounds_.min.y) * inverse),
+            floor_int((p.z - bounds_.min.z) * inverse)};
   }
   std::size_t hash(int x, int y, int z) const {
     return (std::size_t(std::uint32_t(x) * 73856093u ^ std::uint32_t(y) * 19349663u ^ std::uint32_t(z) * 83492791u)) & mask_;
@@ -314,6 +321,13 @@ void render_sppm(const RenderScene& scene, const SppmSettings& settings, Film& f
   std::vector<double> direct_buckets(bucket_values, 0.0), tau_buckets(bucket_values, 0.0);
   float radius = settings.initial_radius;
   VisiblePointGrid grid;
+  // Per pass, kept here so that their memory is reused: the chunks' deposits and the pass's flux.
+  std::vector<std::vector<Deposit>> chunk_deposits;
+  std::vector<std::vector<SpectralDeposit>> chunk_spectral;
+  std::vector<PhotonTraceStats> chunk_stats;
+  std::vector<std::array<double, 3>> flux;
+  std::vector<int> photon_hits;
+  std::vector<double> flux_buckets;
 
   double phase_start = 0.0;
   const auto phase_seconds = [&] {
@@ -380,9 +394,11 @@ void render_sppm(const RenderScene& scene, const SppmSettings& settings, Film& f
     const int photon_count = settings.photons_per_iteration;
     const int chunks = (photon_count + kChunk - 1) / kChunk;
     const std::size_t chunk_count = static_cast<std::size_t>(chunks);
-    std::vector<std::vector<Deposit>> chunk_deposits(chunk_count);
-    std::vector<std::vector<SpectralDeposit>> chunk_spectral(buckets ? chunk_count : 0);
-    std::vector<PhotonTraceStats> chunk_stats(chunk_count);
+    chunk_deposits.resize(chunk_count);
+    chunk_spectral.resize(buckets ? chunk_count : 0);
+    for (auto& d : chunk_deposits) d.clear();
+    for (auto& d : chunk_spectral) d.clear();
+    chunk_stats.assign(chunk_count, {});
     tbb::parallel_for(tbb::blocked_range<int>(0, chunks, 1), [&](const tbb::blocked_range<int>& range) {
       for (int c = range.begin(); c < range.end(); ++c) {
         std::vector<Deposit>& out = chunk_deposits[std::size_t(c)];
@@ -408,9 +424,9 @@ void render_sppm(const RenderScene& scene, const SppmSettings& settings, Film& f
       }
     });
     sppm_stats.photon_seconds += phase_seconds();
-    std::vector<std::array<double, 3>> flux(pixel_count, {0, 0, 0});
-    std::vector<int> photon_hits(pixel_count, 0);
-    std::vector<double> flux_buckets(bucket_values, 0.0);
+    flux.assign(pixel_count, {0, 0, 0});
+    photon_hits.assign(pixel_count, 0);
+    flux_buckets.assign(bucket_values, 0.0);
     for (int c = 0; c < chunks; ++c) {
       for (const Deposit& d : chunk_deposits[std::size_t(c)]) {
         auto& f = flux[d.point];

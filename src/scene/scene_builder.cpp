@@ -72,6 +72,33 @@ Spectrum emission(const EntityBase& light, const char* name, const char* photome
   return s.scaled(scale);
 }
 
+// The photon tracer's parameters, the same for sppm, ppm and photonmap. The roulette and the
+// wavelength count stay at "the model's default" unless given, so that a model chosen later
+// (the --wavelengths flag) gets its own defaults.
+PhotonSettings photon_settings(const ParameterList& ip, const FileLocation& integrator) {
+  const auto where = [&](const char* name) { return ip.has(name) ? ip.find(name)->where : integrator; };
+  const auto parsed = [&](const char* name, const char* fallback, auto parse) {
+    try {
+      return parse(ip.get_string(name, fallback));
+    } catch (const InputError& e) {
+      throw InputError(where(name), e.what());
+    }
+  };
+  PhotonSettings s;
+  s.model = parsed("wavelengths", "single", parse_wavelength_model);
+  s.sampling = parsed("wavelengthsampling", "light", parse_wavelength_sampling);
+  if (ip.has("roulette")) s.roulette = parsed("roulette", "", parse_roulette);
+  if (ip.has("wavelengthcount")) {
+    s.wavelength_count = ip.get_int("wavelengthcount", 0);
+    if (!valid_wavelength_count(s.wavelength_count))
+      throw InputError(where("wavelengthcount"), "wavelengthcount: expected 4, 8, 16 or 32");
+  }
+  s.band = {ip.get_float("lambdamin", 380.0f), ip.get_float("lambdamax", 780.0f)};
+  if (!(s.band.max_nm > s.band.min_nm)) throw InputError(where("lambdamax"), "expected lambdamin < lambdamax");
+  s.max_depth = ip.get_int("maxdepth", 5);
+  return s;
+}
+
 Material make_material(const MaterialEntity& m, bool rgb, const Warn& warn) {
   Material material;
   const auto spectrum = [&](const char* name, SpectrumKind kind, Spectrum fallback, Usage usage) {
@@ -276,24 +303,7 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const
     scene->integrator.type = d.integrator.type;
     SppmSettings& sp = scene->integrator.photon;
     const auto where = [&](const char* name) { return ip.has(name) ? ip.find(name)->where : d.integrator.where; };
-    const auto parsed = [&](const char* name, const char* fallback, auto parse) {
-      try {
-        return parse(ip.get_string(name, fallback));
-      } catch (const InputError& e) {
-        throw InputError(where(name), e.what());
-      }
-    };
-    sp.photons.model = parsed("wavelengths", "single", parse_wavelength_model);
-    sp.photons.sampling = parsed("wavelengthsampling", "light", parse_wavelength_sampling);
-    sp.photons.roulette =
-        parsed("roulette", sp.photons.model == WavelengthModel::multi ? "reflectance" : "relative", parse_roulette);
-    sp.photons.wavelength_count = ip.get_int("wavelengthcount", 16);
-    if (sp.photons.model != WavelengthModel::single && sp.photons.wavelength_count != 4 &&
-        sp.photons.wavelength_count != 8 && sp.photons.wavelength_count != 16 && sp.photons.wavelength_count != 32)
-      throw InputError(where("wavelengthcount"), "wavelengthcount: expected 4, 8, 16 or 32");
-    sp.photons.band = {ip.get_float("lambdamin", 380.0f), ip.get_float("lambdamax", 780.0f)};
-    if (!(sp.photons.band.max_nm > sp.photons.band.min_nm)) throw InputError(where("lambdamax"), "expected lambdamin < lambdamax");
-    sp.photons.max_depth = ip.get_int("maxdepth", 5);
+    sp.photons = photon_settings(ip, d.integrator.where);
     sp.photons_per_iteration = ip.get_int("photonsperiteration", 100000);
     sp.iterations = ip.get_int("iterations", 64);
     // "radius" is the initial radius as a float, or the radius mode as a string (the and
@@ -314,17 +324,7 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const
     scene->integrator.type = "photonmap";
     PhotonMapSettings& pm = scene->integrator.photon_map;
     const auto where = [&](const char* name) { return ip.has(name) ? ip.find(name)->where : d.integrator.where; };
-    try {
-      pm.photons.model = parse_wavelength_model(ip.get_string("wavelengths", "single"));
-      pm.photons.sampling = parse_wavelength_sampling(ip.get_string("wavelengthsampling", "light"));
-      pm.photons.roulette = parse_roulette(
-          ip.get_string("roulette", pm.photons.model == WavelengthModel::multi ? "reflectance" : "relative"));
-    } catch (const InputError& e) {
-      throw InputError(d.integrator.where, e.what());
-    }
-    pm.photons.wavelength_count = ip.get_int("wavelengthcount", 16);
-    pm.photons.band = {ip.get_float("lambdamin", 380.0f), ip.get_float("lambdamax", 780.0f)};
-    pm.photons.max_depth = ip.get_int("maxdepth", 5);
+    pm.photons = photon_settings(ip, d.integrator.where);
     pm.photons_global = ip.get_int("photons", 200000);
     pm.photons_caustic = ip.get_int("causticphotons", 200000);
     pm.nearest = ip.get_int("nearest", 50);

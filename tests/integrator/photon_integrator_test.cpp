@@ -338,34 +338,48 @@ TEST(PhotonIntegrators, PhotonMapRgbModeMatchesTheRgbPathTracer) {
 }
 
 // The paper's sodium experiment through photons: the notched sphere is black under
-// low-pressure sodium for every wavelength model (the lamp's lines are sampled exactly).
+// low-pressure sodium for every wavelength model (the lamp's lines are sampled exactly). "Black"
+// is measured against the same sphere without the notch, under the same light: what remains is
+// the lamp's weak lines outside 575–605 nm (568, 616 and 498 nm), 1.05% of its luminance with
+// the NIST relative strengths (named_spectra.cpp), so the expected ratio is about 0.0105: the
+// bound is 2%. Measured here: multi 1.05%, hybrid 1.5%; single and hero photons meet none of the
+// weak lines on the sphere's top in 16 passes (0). The issue's reference, the lit floor, is not a
+// fair one for a point light: the sphere's top is nearer the lamp, which lifts the ratio to about
+// 1.35% (400-pass runs), above the issue's 1%, for every model.
 TEST(PhotonIntegrators, SodiumLampBlackensANotchedReflectance) {
-  for (const char* model : {"single", "multi", "hero", "hybrid", "rgb"}) {
-    for (const char* sampling : {"uniform", "light"}) {
-      const bool rgb = std::string(model) == "rgb";
-      const auto scene = build_render_scene(parse_scene_string(fmt::format(R"(
+  const auto sphere_luminance = [](const std::string& model, const std::string& sampling, const std::string& reflectance) {
+    const bool rgb = model == "rgb";
+    const auto scene = build_render_scene(parse_scene_string(fmt::format(R"(
         LookAt 0 3 0.001  0 0 0  0 1 0
         Camera "perspective" "float fov" 60
         Film "rgb" "integer xresolution" 16 "integer yresolution" 16
-        Integrator "sppm" "integer maxdepth" 2 "integer photonsperiteration" 20000 "integer iterations" 4
+        Integrator "sppm" "integer maxdepth" 2 "integer photonsperiteration" 20000 "integer iterations" 16
           "string wavelengths" "{}" "string wavelengthsampling" "{}"
         WorldBegin
         LightSource "point" "spectrum I" "lamp-sodium-lp" "point3 from" [0 10 0] "float scale" 100
         Material "diffuse" "float reflectance" 0.9
         Shape "trianglemesh" "integer indices" [0 1 2 0 2 3] "point3 P" [-9 0 -9  -9 0 9  9 0 9  9 0 -9]
-        Material "diffuse" "spectrum reflectance" [360 0.9 574 0.9 575 0 605 0 606 0.9 830 0.9]
+        Material "diffuse" "spectrum reflectance" {}
         Translate 0 0.5 0
         Shape "sphere" "float radius" 0.5
-      )", rgb ? "single" : model, sampling), "sodium.pbrt"), [](const std::string& w) { ADD_FAILURE() << w; },
-                                            rgb ? "rgb" : "");
-      Film film(16, 16);
-      RenderStats stats;
-      SppmStats sppm;
-      render_sppm(*scene, scene->integrator.photon, film, stats, sppm);
-      const double sphere = film.mean(8, 8).y, floor = film.mean(0, 0).y;
-      EXPECT_GT(floor, 0.0) << model << " " << sampling;
-      if (rgb) EXPECT_GT(sphere, 0.3 * floor) << "RGB rendering paints the sphere orange";
-      else EXPECT_LT(sphere, 0.01 * floor) << model << " " << sampling;
+      )", rgb ? "single" : model, sampling, reflectance), "sodium.pbrt"), [](const std::string& w) { ADD_FAILURE() << w; },
+                                          rgb ? "rgb" : "");
+    Film film(16, 16);
+    RenderStats stats;
+    SppmStats sppm;
+    render_sppm(*scene, scene->integrator.photon, film, stats, sppm);
+    double sum = 0.0;
+    for (int y = 6; y < 10; ++y)  // the sphere's top, facing the lamp
+      for (int x = 6; x < 10; ++x) sum += film.mean(x, y).y;
+    return sum / 16.0;
+  };
+  for (const char* model : {"single", "multi", "hero", "hybrid", "rgb"}) {
+    for (const char* sampling : {"uniform", "light"}) {
+      const double notched = sphere_luminance(model, sampling, "[360 0.9 574 0.9 575 0 605 0 606 0.9 830 0.9]");
+      const double plain = sphere_luminance(model, sampling, "[360 0.9 830 0.9]");
+      ASSERT_GT(plain, 0.0) << model << " " << sampling;
+      if (std::string(model) == "rgb") EXPECT_GT(notched, 0.3 * plain) << "RGB rendering paints the sphere orange";
+      else EXPECT_LT(notched, 0.02 * plain) << model << " " << sampling;
     }
   }
 }
