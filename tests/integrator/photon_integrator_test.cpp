@@ -268,6 +268,38 @@ TEST(PhotonIntegrators, LineLampSeenThroughDispersiveGlass) {
   EXPECT_NEAR(a / b, 1.0, 0.1);
 }
 
+// Each wavelength model has its own defaults (multi: 16 wavelengths, reflectance roulette; hero,
+// hybrid: 4, Eq. 2), resolved late so that a model chosen after the scene (--wavelengths) gets
+// them too; explicit parameters win, in sppm and photonmap alike.
+TEST(PhotonSettings, DefaultsFollowTheWavelengthModel) {
+  const auto settings_of = [](const std::string& integrator) {
+    const auto scene = build_render_scene(parse_scene_string(R"(
+        LookAt 0 0 5  0 0 0  0 1 0
+        Camera "perspective"
+        Film "rgb" "integer xresolution" 4 "integer yresolution" 4
+        )" + integrator + R"(
+        WorldBegin
+        LightSource "point" "point3 from" [0 0 2]
+        Shape "sphere" "float radius" 1
+      )", "defaults.pbrt"), [](const std::string& w) { ADD_FAILURE() << w; });
+    return scene->integrator.type == "photonmap" ? scene->integrator.photon_map.photons : scene->integrator.photon.photons;
+  };
+  PhotonSettings s = settings_of(R"(Integrator "sppm" "string wavelengths" "multi")");
+  EXPECT_EQ(s.effective_wavelength_count(), 16);
+  EXPECT_EQ(s.effective_roulette(), Roulette::reflectance);
+  s = settings_of(R"(Integrator "sppm" "string wavelengths" "hybrid")");
+  EXPECT_EQ(s.effective_wavelength_count(), 4);
+  EXPECT_EQ(s.effective_roulette(), Roulette::relative);
+  s.model = WavelengthModel::multi;  // as --wavelengths multi does after the scene is built
+  EXPECT_EQ(s.effective_wavelength_count(), 16);
+  EXPECT_EQ(s.effective_roulette(), Roulette::reflectance);
+  s = settings_of(R"(Integrator "photonmap" "string wavelengths" "hero" "integer wavelengthcount" 8 "string roulette" "maxreflectance")");
+  EXPECT_EQ(s.effective_wavelength_count(), 8);
+  EXPECT_EQ(s.effective_roulette(), Roulette::max_reflectance);
+  EXPECT_EQ(settings_of(R"(Integrator "ppm")").effective_wavelength_count(), 1);
+  EXPECT_THROW(settings_of(R"(Integrator "sppm" "integer wavelengthcount" 5)"), InputError);
+}
+
 // Roulette keeps the expected power: E[survivor] = ρ⊙Φ for every rule (DESIGN-NOTES §4).
 TEST(PhotonRoulette, ExpectedSurvivingPowerIsRhoTimesPower) {
   const std::array<float, 4> rho{0.9f, 0.2f, 0.5f, 0.05f}, phi{2.0f, 0.5f, 1.0f, 3.0f}, phi_light{4.0f, 4.0f, 1.0f, 6.0f};
