@@ -38,9 +38,11 @@ WavelengthSample sample_visible_wavelength(float u, const WavelengthRange& range
   // CDF ∝ tanh(a (λ − c)); invert between the range's ends.
   const double t0 = std::tanh(kVisibleA * (range.min_nm - kVisibleCentre));
   const double t1 = std::tanh(kVisibleA * (range.max_nm - kVisibleCentre));
-  const double lambda = kVisibleCentre + std::atanh(t0 + double(u) * (t1 - t0)) / kVisibleA;
+  const double t = t0 + double(u) * (t1 - t0);  // tanh(a (λ − c)) at the sample
+  const double lambda = kVisibleCentre + std::atanh(t) / kVisibleA;
   const float l = std::clamp(float(lambda), range.min_nm, range.max_nm);
-  return {l, visible_wavelength_pdf(l, range), false};
+  // The density a·sech²(a (λ − c)) / (t1 − t0), with sech² = 1 − tanh² from the inversion itself.
+  return {l, float(kVisibleA * (1.0 - t * t) / (t1 - t0)), false};
 }
 
 float visible_wavelength_pdf(float lambda_nm, const WavelengthRange& range) {

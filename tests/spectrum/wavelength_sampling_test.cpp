@@ -74,6 +74,11 @@ TEST(WavelengthSampling, VisualImportance) {
   const WavelengthRange wide{300.0f, 1000.0f};
   EXPECT_NEAR(visible_wavelength_pdf(538.0f, wide) / visible_wavelength_pdf(700.0f, wide),
               std::pow(std::cosh(0.0072 * (700 - 538)), 2.0), 1e-3);
+  // A sample's pdf (from its own inversion) is the density at its wavelength.
+  for (float u = 0.0f; u < 1.0f; u += 0.01f) {
+    const WavelengthSample s = sample_visible_wavelength(u, kVisible);
+    EXPECT_NEAR(s.pdf, visible_wavelength_pdf(s.lambda_nm, kVisible), 1e-5f * s.pdf) << u;
+  }
 }
 
 class ProportionalSampling : public ::testing::TestWithParam<std::string> {};
