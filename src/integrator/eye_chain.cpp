@@ -17,6 +17,17 @@ SampledWavelengths<kCameraWavelengths> sample_camera_wavelengths(const RenderSce
   return w;
 }
 
+SampledSpectrum<kCameraWavelengths> emission_seen(const RenderScene& scene, const std::optional<SurfaceHit>& hit,
+                                                  const Vector3& wo, const SampledWavelengths<kCameraWavelengths>& w) {
+  if (!hit) {
+    if (scene.infinite_light < 0) return SampledSpectrum<kCameraWavelengths>(0.0f);
+    return std::get<UniformInfiniteLight>(scene.lights[std::size_t(scene.infinite_light)]).radiance.sample_emission(w);
+  }
+  const int li = scene.area_light_of_geometry[hit->geometry];
+  if (li < 0) return SampledSpectrum<kCameraWavelengths>(0.0f);
+  return emitted_radiance(std::get<DiffuseAreaLight>(scene.lights[std::size_t(li)]), hit->ng, wo, w);
+}
+
 Xyz camera_radiance_to_xyz(const RenderScene& scene, const SampledSpectrum<kCameraWavelengths>& L,
                            const SampledWavelengths<kCameraWavelengths>& w) {
   if (scene.integrator.mode == "rgb") return RgbColorSpace::srgb().xyz_from_rgb({L[0], L[1], L[2]});

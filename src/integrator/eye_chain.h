@@ -4,6 +4,7 @@
 // Fresnel is recomputed per wavelength, so a surface seen in a gold mirror is tinted by gold's
 // Fresnel at each photon's own wavelength.
 #include <cstdint>
+#include <optional>
 
 #include "material/material.h"
 #include "scene/render_scene.h"
@@ -18,6 +19,10 @@ inline constexpr int kCameraWavelengths = 4;  // per camera sample, in every pho
 // the channels R, G, B in the first three slots (pdf 1; RGB mode has no dispersion), the fourth
 // unused.
 SampledWavelengths<kCameraWavelengths> sample_camera_wavelengths(const RenderScene& scene, float u);
+// Radiance an eye ray sees from the lights themselves: the area light it hits (wo towards the
+// viewer), or the infinite light when it hits nothing.
+SampledSpectrum<kCameraWavelengths> emission_seen(const RenderScene& scene, const std::optional<SurfaceHit>& hit,
+                                                  const Vector3& wo, const SampledWavelengths<kCameraWavelengths>& w);
 // Radiance carried at those wavelengths, as XYZ (RGB mode: the channels are linear sRGB).
 Xyz camera_radiance_to_xyz(const RenderScene& scene, const SampledSpectrum<kCameraWavelengths>& L,
                            const SampledWavelengths<kCameraWavelengths>& w);

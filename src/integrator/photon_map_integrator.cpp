@@ -252,13 +252,8 @@ void render_photon_map(const RenderScene& scene, const PhotonMapSettings& settin
         for (int depth = 0; depth <= settings.photons.max_depth; ++depth) {
           const auto hit = scene.geometry.intersect(ray);
           const Vector3 wo = -normalize(ray.direction);
-          if (!hit) {
-            if (scene.infinite_light >= 0)
-              L += beta * std::get<UniformInfiniteLight>(scene.lights[std::size_t(scene.infinite_light)]).radiance.sample_emission(w);
-            break;
-          }
-          if (const int li = scene.area_light_of_geometry[hit->geometry]; li >= 0)
-            L += beta * emitted_radiance(std::get<DiffuseAreaLight>(scene.lights[std::size_t(li)]), hit->ng, wo, w);
+          L += beta * emission_seen(scene, hit, wo, w);
+          if (!hit) break;
           const int mi = scene.material_of_geometry[hit->geometry];
           const Material& material = scene.materials[std::size_t(mi)];
           const ShadingFrame frame = ShadingFrame::from_normal(hit->ns);

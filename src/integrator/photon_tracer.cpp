@@ -242,15 +242,10 @@ void emit(const RenderScene& scene, const PhotonWavelengths& wavelengths, std::s
   if (c.settings.rgb_mode) {
     // Channels R, G, B with pdf 1/3 each, so that (1/N) Σ Φₖ/pdfₖ keeps each channel's power.
     for (int k = 0; k < N; ++k) w.lambda[k] = float(k), w.pdf[k] = 1.0f / float(N);
-  } else if (model == WavelengthModel::multi) {
-    // Stratified over the band with a fresh jitter (lines mixed in through the sampler's CDF).
-    const float u = rng.uniform();
-    for (int k = 0; k < N; ++k) {
-      const WavelengthSample s = wavelengths.sample(light, (float(k) + u) / float(N));
-      w.lambda[k] = s.lambda_nm, w.pdf[k] = s.pdf, w.is_line[k] = s.from_line;
-    }
-  } else if (model == WavelengthModel::hybrid) {
-    photon.collapses_at_dispersion = true;
+  } else if (model == WavelengthModel::multi || model == WavelengthModel::hybrid) {
+    // Stratified in the sampler's CDF with a fresh jitter (lines mixed in through it); hybrid
+    // collapses at dispersion where multi splits.
+    photon.collapses_at_dispersion = model == WavelengthModel::hybrid;
     const float u = rng.uniform();
     for (int k = 0; k < N; ++k) {
       const WavelengthSample s = wavelengths.sample(light, (float(k) + u) / float(N));

@@ -257,13 +257,8 @@ Xyz trace_eye_path(const RenderScene& scene, int x, int y, std::uint64_t seed, s
   for (int depth = 0;; ++depth) {
     const std::optional<SurfaceHit> hit = scene.geometry.intersect(ray);
     const Vector3 wo = -normalize(ray.direction);
-    if (!hit) {
-      if (scene.infinite_light >= 0)
-        L += beta * std::get<UniformInfiniteLight>(scene.lights[std::size_t(scene.infinite_light)]).radiance.sample_emission(wavelengths);
-      break;
-    }
-    if (const int li = scene.area_light_of_geometry[hit->geometry]; li >= 0)
-      L += beta * emitted_radiance(std::get<DiffuseAreaLight>(scene.lights[std::size_t(li)]), hit->ng, wo, wavelengths);
+    L += beta * emission_seen(scene, hit, wo, wavelengths);
+    if (!hit) break;
     const int material_index = scene.material_of_geometry[hit->geometry];
     const Material& material = scene.materials[std::size_t(material_index)];
     const ShadingFrame frame = ShadingFrame::from_normal(hit->ns);
