@@ -104,6 +104,7 @@ void BM_SppmPass(benchmark::State& state) {
   settings.photons_per_iteration = kPhotons;
   constexpr int kSppmPasses = 4;
   settings.iterations = kSppmPasses;
+  settings.direct_lighting = false;  // the paper's setting: all light by photons, the gather at its busiest
   const PhotonWavelengths wavelengths(scene, settings.photons);
   tbb::global_control threads(tbb::global_control::max_allowed_parallelism, std::size_t(state.range(1)));
   SppmStats total;
@@ -111,9 +112,10 @@ void BM_SppmPass(benchmark::State& state) {
   for (auto _ : state) {
     Film film(scene.film.width, scene.film.height);
     RenderStats stats;
-    SppmStats sppm;
+    SppmIntegrator integrator(scene, settings);
     const auto start = std::chrono::steady_clock::now();
-    render_sppm(scene, settings, film, stats, sppm);
+    integrator.render(film, stats, {});
+    const SppmStats& sppm = integrator.sppm_stats();
     state.SetIterationTime(seconds_since(start));
     total.eye_seconds += sppm.eye_seconds, total.grid_seconds += sppm.grid_seconds;
     total.photon_seconds += sppm.photon_seconds, total.estimate_seconds += sppm.estimate_seconds;

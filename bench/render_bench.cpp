@@ -16,7 +16,7 @@ void BM_PathTraceCornellBox(benchmark::State& state) {
   for (auto _ : state) {
     Film film(scene->film.width, scene->film.height);
     RenderStats stats;
-    render_path(*scene, {.samples_per_pixel = 4, .seed = seed++, .max_depth = scene->integrator.max_depth}, film, stats);
+    PathIntegrator(*scene, {.samples_per_pixel = 4, .seed = seed++, .max_depth = 8}).render(film, stats, {});
     rays += stats.rays.load();
   }
   state.counters["rays_per_second"] = benchmark::Counter(double(rays), benchmark::Counter::kIsRate);

@@ -28,9 +28,12 @@ add_library(prism_core STATIC
   light/light.cpp
   scene/render_scene.cpp
   scene/scene_builder.cpp
-  integrator/path_integrator.cpp
+  integrator/integrator.cpp
+  integrator/eye_path.cpp
+  integrator/photon_kernel.cpp
+  integrator/photon_settings.cpp
   integrator/photon_tracer.cpp
-  integrator/eye_chain.cpp
+  integrator/path_integrator.cpp
   integrator/sppm_integrator.cpp
   integrator/photon_map_integrator.cpp
 )

@@ -16,10 +16,7 @@
 
 #include "cli/commands.h"
 #include "film/image_io.h"
-#include "integrator/path_integrator.h"
-#include "integrator/photon_map_integrator.h"
-#include "integrator/photon_tracer.h"
-#include "integrator/sppm_integrator.h"
+#include "integrator/integrator.h"
 #include "scene/parser.h"
 #include "scene/scene_builder.h"
 #include "util/error.h"
@@ -100,26 +97,18 @@ Command add_render_command(CLI::App& app) {
             const auto warn = [&](const std::string& w) {
               if (!o->quiet) fmt::print(stderr, "prism: warning: {}\n", w);
             };
-            SceneOverrides overrides{o->mode, 0, 0};
+            SceneOverrides scene_overrides{transport_of(description, o->mode), 0, 0};
             if (o->resolution.size() == 2) {
               if (o->resolution[0] <= 0 || o->resolution[1] <= 0) throw InputError("--resolution: expected two positive numbers");
-              overrides.width = o->resolution[0], overrides.height = o->resolution[1];
+              scene_overrides.width = o->resolution[0], scene_overrides.height = o->resolution[1];
             }
-            const std::unique_ptr<RenderScene> scene = build_render_scene(description, warn, overrides);
-            for (PhotonSettings* ps : {&scene->integrator.photon.photons, &scene->integrator.photon_map.photons}) {
-              if (!o->wavelengths.empty()) ps->model = parse_wavelength_model(o->wavelengths);
-              if (!o->wavelength_sampling.empty()) ps->sampling = parse_wavelength_sampling(o->wavelength_sampling);
-              if (!o->roulette.empty()) ps->roulette = parse_roulette(o->roulette);
-              if (o->wavelength_count > 0) {
-                if (!valid_wavelength_count(o->wavelength_count))
-                  throw InputError("--wavelength-count: expected 4, 8, 16 or 32");
-                ps->wavelength_count = o->wavelength_count;
-              }
-            }
-            if (o->photons_per_pass > 0) {
-              scene->integrator.photon.photons_per_iteration = o->photons_per_pass;
-              scene->integrator.photon_map.photons_global = o->photons_per_pass;
-            }
+            const std::unique_ptr<RenderScene> scene = build_render_scene(description, warn, scene_overrides);
+            IntegratorOverrides overrides;
+            overrides.samples_per_pixel = o->spp, overrides.passes = o->passes, overrides.photons = o->photons_per_pass;
+            overrides.seed = o->seed;
+            overrides.wavelengths = o->wavelengths, overrides.wavelength_sampling = o->wavelength_sampling;
+            overrides.roulette = o->roulette, overrides.wavelength_count = o->wavelength_count;
+            const std::unique_ptr<Integrator> integrator = create_integrator(description, *scene, warn, overrides);
             std::filesystem::path output = o->output;
             if (output.empty()) {
               output = scene->film.filename;
@@ -129,11 +118,7 @@ Command add_render_command(CLI::App& app) {
             if (ext != ".exr" && ext != ".png")
               throw InputError(fmt::format("{}: unknown image format \"{}\": expected .exr or .png", output.string(), ext));
 
-            PathRenderOptions options;
-            options.samples_per_pixel = o->spp > 0 ? o->spp : scene->integrator.samples_per_pixel;
-            options.max_depth = scene->integrator.max_depth;
-            options.seed = o->seed;
-            const bool spectral_film = scene->film.spectral && scene->integrator.mode == "spectral";
+            const bool spectral_film = scene->film.spectral && !scene->rgb();
             Film film(scene->film.width, scene->film.height,
                       spectral_film ? scene->film.spectral : std::optional<SpectralBuckets>());
             RenderStats stats;
@@ -143,21 +128,7 @@ Command add_render_command(CLI::App& app) {
             control.progress = progress_printer(o->quiet);
             g_interrupted.store(false);
             const auto previous = std::signal(SIGINT, on_sigint);
-            SppmStats sppm;
-            PhotonMapStats photon_map;
-            if (scene->integrator.type == "path") {
-              render_path(*scene, options, film, stats, control);
-            } else if (scene->integrator.type == "photonmap") {
-              render_photon_map(*scene, scene->integrator.photon_map, options.samples_per_pixel, o->seed, film, stats,
-                                photon_map, control);
-              sppm.photons = std::uint64_t(scene->integrator.photon_map.photons_global + scene->integrator.photon_map.photons_caustic);
-              sppm.photon_bounces = photon_map.photon_bounces;
-            } else {
-              SppmSettings settings = scene->integrator.photon;
-              if (o->passes > 0) settings.iterations = o->passes;
-              settings.seed ^= o->seed;
-              render_sppm(*scene, settings, film, stats, sppm, control);
-            }
+            integrator->render(film, stats, control);
             std::signal(SIGINT, previous);
 
             const float scale = scene->film.imaging_ratio();
@@ -171,17 +142,14 @@ Command add_render_command(CLI::App& app) {
             if (!o->stats.empty()) {
               rusage usage{};
               getrusage(RUSAGE_SELF, &usage);
+              const std::string own = integrator->stats_json();
               const std::string json = fmt::format(
                   "{{\"integrator\": \"{}\", \"mode\": \"{}\", \"resolution\": [{}, {}], \"samples_per_pixel\": {}, "
                   "\"stopped_early\": {}, \"seed\": {}, \"camera_rays\": {}, \"rays\": {}, \"wall_seconds\": {:.6f}, "
-                  "\"peak_memory_bytes\": {}, \"photons\": {}, \"photon_bounces\": {}, \"visible_points\": {}, "
-                  "\"bytes_per_visible_point\": {}, \"initial_radius\": {}, \"final_radius\": {}, "
-                  "\"phase_seconds\": {{\"eye\": {:.6f}, \"grid\": {:.6f}, \"photons\": {:.6f}, \"estimate\": {:.6f}}}}}\n",
-                  scene->integrator.type, scene->integrator.mode, film.width(), film.height(), stats.passes,
-                  stats.stopped_early, options.seed, stats.camera_rays.load(), stats.rays.load(), seconds,
-                  std::int64_t(usage.ru_maxrss) * 1024, sppm.photons, sppm.photon_bounces, sppm.visible_points,
-                  sppm.bytes_per_visible_point, sppm.initial_radius, sppm.final_radius, sppm.eye_seconds,
-                  sppm.grid_seconds, sppm.photon_seconds, sppm.estimate_seconds);
+                  "\"peak_memory_bytes\": {}, \"settings\": {{{}}}{}{}}}\n",
+                  integrator->name(), scene->rgb() ? "rgb" : "spectral", film.width(), film.height(), stats.passes,
+                  stats.stopped_early, o->seed, stats.camera_rays.load(), stats.rays.load(), seconds,
+                  std::int64_t(usage.ru_maxrss) * 1024, integrator->settings_json(), own.empty() ? "" : ", ", own);
               std::ofstream(o->stats) << json;
             }
           }};

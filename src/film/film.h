@@ -31,8 +31,10 @@ class Film {
     for (int i = 0; i < N; ++i)
       if (wavelengths.pdf[i] > 0.0f) add_spectral(x, y, bucket_of(wavelengths.lambda[i]), L[i] / (wavelengths.pdf[i] * float(N)));
   }
-  // A sample whose value is already linear RGB in cs (the RGB rendering mode).
-  void add_rgb_sample(int x, int y, const Rgb& rgb, const RgbColorSpace& cs) { add_xyz(x, y, cs.xyz_from_rgb(rgb)); }
+  // RGB transport: the sample's channels are linear sRGB.
+  void add_sample(int x, int y, const SampledSpectrum<3>& L, const RgbChannels&) {
+    add_xyz(x, y, RgbColorSpace::srgb().xyz_from_rgb({L[0], L[1], L[2]}));
+  }
   void add_xyz(int x, int y, const Xyz& xyz);
 
   Xyz mean(int x, int y) const;

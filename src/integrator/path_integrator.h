@@ -8,38 +8,39 @@
 // marginally distributed by it): the visual-importance pdf, mixed with the lights' emission lines
 // when there are any, so that a low-pressure sodium lamp is seen at all. A dispersive interface
 // keeps only the first (hero) wavelength. The film accumulates XYZ = ∫ L(λ) CMF(λ) dλ estimated
-// from the four.
-//
-// RGB mode (the paper's RGB rendering): the scene builder has reduced every spectrum to three
-// values, read at the pseudo-wavelengths 0, 1, 2 (R, G, B), and the same code path transports
-// three components; the film takes them as linear sRGB.
+// from the four. In RGB transport the same code carries the three channels (RgbChannels).
 //
 // Determinism: each (pixel, sample) has its own random stream hashed from the seed, so the image
 // is the same whatever the thread count.
 #include <cstdint>
 
-#include "film/film.h"
-#include "integrator/render_control.h"
-#include "scene/render_scene.h"
-#include "util/random.h"
+#include "integrator/integrator.h"
 
 namespace prism {
 
-inline constexpr int kPathWavelengths = 4;
-
-struct PathRenderOptions {
-  int samples_per_pixel = 16;
+struct PathSettings {
+  int samples_per_pixel = 16;  // the Sampler's "pixelsamples"
   std::uint64_t seed = 0;
-  int max_depth = 5;
+  int max_depth = 5;           // "maxdepth"
 };
 
-// Renders into `film` (which must match the scene's film size), one pass per sample per pixel.
-void render_path(const RenderScene& scene, const PathRenderOptions& options, Film& film, RenderStats& stats,
-                 const RenderControl& control = {});
+class PathIntegrator : public Integrator {
+ public:
+  PathIntegrator(const RenderScene& scene, const PathSettings& settings) : scene_(scene), settings_(settings) {}
+  void render(Film& film, RenderStats& stats, const RenderControl& control) override;
+  std::string name() const override { return "path"; }
+  std::string settings_json() const override;
+  std::string stats_json() const override { return ""; }
+  const PathSettings& settings() const { return settings_; }
 
-// One radiance estimate along `ray` at the given wavelengths (exposed for tests).
-template <int N>
-SampledSpectrum<N> path_radiance(const RenderScene& scene, Ray ray, SampledWavelengths<N>& wavelengths, int max_depth,
-                                 Rng& rng, RenderStats& stats);
+ private:
+  template <typename W>
+  void render_pass(Film& film, RenderStats& stats, int sample) const;
+  const RenderScene& scene_;
+  PathSettings settings_;
+};
+
+std::unique_ptr<Integrator> create_path_integrator(const SceneDescription& description, const RenderScene& scene,
+                                                   const IntegratorOverrides& overrides);
 
 }  // namespace prism

@@ -4,31 +4,60 @@
 // photon_tracer.h) and are stored with them.
 //
 // Pass 1 traces `photons` photons into the global maps and `causticphotons` into the caustic
-// map (only L S+ D paths kept), each a kd-tree (Debian's nanoflann). Pass 2 renders: along the
-// camera's specular chain emission is added; at the first diffuse or glossy point x, direct light
-// by next-event estimation, caustics from the caustic map, and indirect light either from the
-// indirect map at x, or — with "bool finalgather" — by gathering: "integer finalgathersamples"
-// BSDF rays from x, through specular surfaces, to points y whose light (direct, caustic and
-// indirect maps there) is estimated from photons. Density estimates use the k = "nearest"
-// nearest photons within "maxdist" (a radius from the scene size when not given) on surfaces
-// facing the same way, weighted by the eye throughput evaluated at each photon's wavelength.
+// map (only L S+ D paths kept), each a kd-tree (Debian's nanoflann). Pass 2 renders: the eye-path
+// layer follows the camera's specular chain (emission added); at the first diffuse or glossy
+// point x, direct light by next-event estimation, caustics from the caustic map, and indirect
+// light either from the indirect map at x, or — with "bool finalgather" — by gathering:
+// "integer finalgathersamples" BSDF rays from x, through specular surfaces, to points y whose
+// light (direct, caustic and indirect maps there) is estimated from photons. Density estimates
+// use the k = "nearest" nearest photons within "maxdist" (a radius from the scene size when not
+// given), through the photon kernel (photon_kernel.h) shared with sppm.
 //
 // The estimate is consistent only as the photon counts grow: it is the classic biased method,
 // kept for comparison with the progressive ones.
-#include "film/film.h"
+#include "integrator/integrator.h"
+#include "integrator/photon_kernel.h"
 #include "integrator/photon_settings.h"
-#include "integrator/render_control.h"
-#include "scene/render_scene.h"
 
 namespace prism {
+
+struct PhotonMapSettings {
+  PhotonSettings photons;
+  int samples_per_pixel = 16;    // the Sampler's "pixelsamples"
+  int photons_global = 200000;   // "photons"
+  int photons_caustic = 200000;  // "causticphotons"
+  int nearest = 50;
+  float max_distance = 0.0f;     // "maxdist"; 0: 5% of the scene's bounding radius
+  bool final_gather = true;
+  int final_gather_samples = 16;
+  float normal_threshold = kDefaultNormalThreshold;
+  float spectral_bandwidth = 10.0f;  // h (nm) behind dispersion
+  std::uint64_t seed = 0;
+};
 
 struct PhotonMapStats {
   std::uint64_t stored_photons = 0, stored_caustic_photons = 0, photon_bounces = 0;
   std::size_t photon_bytes = 0;
 };
 
-void render_photon_map(const RenderScene& scene, const PhotonMapSettings& settings, int samples_per_pixel,
-                       std::uint64_t seed, Film& film, RenderStats& stats, PhotonMapStats& map_stats,
-                       const RenderControl& control = {});
+class PhotonMapIntegrator : public Integrator {
+ public:
+  PhotonMapIntegrator(const RenderScene& scene, const PhotonMapSettings& settings) : scene_(scene), settings_(settings) {}
+  void render(Film& film, RenderStats& stats, const RenderControl& control) override;
+  std::string name() const override { return "photonmap"; }
+  std::string settings_json() const override;
+  std::string stats_json() const override;
+  const PhotonMapStats& map_stats() const { return stats_; }
+
+ private:
+  template <typename W>
+  void render_with(Film& film, RenderStats& stats, const RenderControl& control);
+  const RenderScene& scene_;
+  PhotonMapSettings settings_;
+  PhotonMapStats stats_;
+};
+
+std::unique_ptr<Integrator> create_photon_map_integrator(const SceneDescription& description, const RenderScene& scene,
+                                                         const IntegratorOverrides& overrides);
 
 }  // namespace prism

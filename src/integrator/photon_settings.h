@@ -1,9 +1,10 @@
 #pragma once
-// The settings of the photon integrators (sppm, ppm), parsed from the scene's Integrator by the
-// scene builder; see photon_tracer.h and sppm_integrator.h for what each means.
+// The photon tracer's settings, shared by sppm, ppm and photonmap, each of which parses them from
+// its Integrator directive; see photon_tracer.h for what each means.
 #include <cstdint>
 #include <string>
 
+#include "integrator/integrator.h"
 #include "spectrum/wavelength_range.h"
 
 namespace prism {
@@ -19,9 +20,6 @@ struct PhotonSettings {
   int wavelength_count = 0;                     // multi, hero, hybrid: 4, 8, 16 or 32; 0: the model's default
   WavelengthRange band{380.0f, 780.0f};
   int max_depth = 5;
-  // RGB rendering: every spectrum already reduced to R, G, B at pseudo-wavelengths 0, 1, 2 by the
-  // scene builder; photons then carry those three components (the wavelength model is moot).
-  bool rgb_mode = false;
 
   // The defaults by model. multi: reflectance roulette and 16 wavelengths (the paper's
   // traditional multi-wavelength photon). hero and hybrid: Eq. 2 and 4 wavelengths, which reach
@@ -44,26 +42,11 @@ WavelengthModel parse_wavelength_model(const std::string& s);
 WavelengthSampling parse_wavelength_sampling(const std::string& s);
 Roulette parse_roulette(const std::string& s);
 
-struct SppmSettings {
-  PhotonSettings photons;
-  std::string radius_mode = "global";  // global | local; ppm forces local with one eye pass
-  bool single_eye_pass = false;        // ppm
-  int photons_per_iteration = 100000;
-  int iterations = 64;
-  float initial_radius = 0.0f;     // 0: two pixel footprints at the median visible-point distance
-  float alpha = 0.7f;
-  float spectral_bandwidth = 10.0f;  // h₁ (nm) for visible points behind dispersion
-  std::uint64_t seed = 0;
-};
-
-struct PhotonMapSettings {
-  PhotonSettings photons;
-  int photons_global = 200000;   // "photons"
-  int photons_caustic = 200000;  // "causticphotons"
-  int nearest = 50;
-  float max_distance = 0.0f;     // "maxdist"; 0: 5% of the scene's bounding radius
-  bool final_gather = true;
-  int final_gather_samples = 16;
-};
+// The photon tracer's parameters from an Integrator directive, with the command line's
+// overrides applied. The roulette and the wavelength count stay at "the model's default" unless
+// given, so that a model chosen on the command line gets its own defaults.
+PhotonSettings parse_photon_settings(const EntityBase& integrator, const IntegratorOverrides& overrides);
+// The resolved settings as JSON members (for the stats).
+std::string to_json(const PhotonSettings& settings);
 
 }  // namespace prism

@@ -10,29 +10,6 @@
 
 namespace prism {
 
-WavelengthModel parse_wavelength_model(const std::string& s) {
-  if (s == "single") return WavelengthModel::single;
-  if (s == "multi") return WavelengthModel::multi;
-  if (s == "hero") return WavelengthModel::hero;
-  if (s == "hybrid") return WavelengthModel::hybrid;
-  throw InputError(fmt::format("wavelengths \"{}\": expected single, multi, hero or hybrid", s));
-}
-
-WavelengthSampling parse_wavelength_sampling(const std::string& s) {
-  if (s == "uniform") return WavelengthSampling::uniform;
-  if (s == "light") return WavelengthSampling::light;
-  if (s == "lightvisual") return WavelengthSampling::lightvisual;
-  throw InputError(fmt::format("wavelengthsampling \"{}\": expected uniform, light or lightvisual", s));
-}
-
-Roulette parse_roulette(const std::string& s) {
-  if (s == "reflectance") return Roulette::reflectance;
-  if (s == "maxreflectance") return Roulette::max_reflectance;
-  if (s == "relative") return Roulette::relative;
-  if (s == "jensen") return Roulette::jensen;
-  throw InputError(fmt::format("roulette \"{}\": expected reflectance, maxreflectance, relative or jensen", s));
-}
-
 float continuation_probability(Roulette roulette, int count, const float* rho, const float* phi, const float* phi_light) {
   float p = 0.0f;
   switch (roulette) {
@@ -62,7 +39,7 @@ float continuation_probability(Roulette roulette, int count, const float* rho, c
 
 PhotonWavelengths::PhotonWavelengths(const RenderScene& scene, const PhotonSettings& settings) : settings_(settings) {
   const WavelengthRange& band = settings.band;
-  if (settings.rgb_mode) return;  // no wavelengths to sample
+  if (scene.rgb()) return;  // RGB transport: no wavelengths to sample
   for (const Light& light : scene.lights) {
     const Spectrum& s = light_spectrum(light);
     PerLight p;
@@ -115,12 +92,12 @@ constexpr int kMaxWavelengths = 32;
 
 // A photon in flight: N wavelengths, their powers Φₖ (Le·|cos|/(p_light·pdf_pos·pdf_dir), the
 // 1/pdf(λₖ) kept in the wavelengths) and their powers when they left the light (for Eq. 2).
-template <int N>
+template <typename W>
 struct Photon {
   Ray ray;
-  SampledSpectrum<N> power;
-  SampledSpectrum<N> power_at_light;
-  SampledWavelengths<N> wavelengths;
+  SpectrumOf<W> power;
+  SpectrumOf<W> power_at_light;
+  W wavelengths;
   int depth = 0;
   bool only_specular = true;             // no diffuse or glossy bounce yet
   bool collapses_at_dispersion = false;  // hero, hybrid: continue with one wavelength
@@ -135,16 +112,16 @@ struct Context {
   Rng& rng;
 };
 
-template <int N>
-void trace(Photon<N> photon, Context& c);
+template <typename W>
+void trace(Photon<W> photon, Context& c);
 
 // The dispersive event of a multi-wavelength photon: split or collapse into single-wavelength
 // photons whose estimates add up to the original's.
 template <int N>
-void separate(const Photon<N>& photon, const SurfaceHit& /*hit*/, Context& c) {
+void separate(const Photon<SampledWavelengths<N>>& photon, Context& c) {
   const auto& w = photon.wavelengths;
   auto single = [&](int k, float pdf) {
-    Photon<1> p;
+    Photon<SampledWavelengths<1>> p;
     p.ray = photon.ray;
     p.depth = photon.depth;
     p.only_specular = photon.only_specular;
@@ -179,8 +156,9 @@ void separate(const Photon<N>& photon, const SurfaceHit& /*hit*/, Context& c) {
     if (w.pdf[k] > 0.0f) single(k, float(N) * w.pdf[k]);
 }
 
-template <int N>
-void trace(Photon<N> photon, Context& c) {
+template <typename W>
+void trace(Photon<W> photon, Context& c) {
+  constexpr int N = W::size;
   const RenderScene& scene = c.scene;
   for (;;) {
     if (photon.depth > c.settings.max_depth) return;
@@ -192,18 +170,28 @@ void trace(Photon<N> photon, Context& c) {
     const Material& material = scene.materials[std::size_t(scene.material_of_geometry[hit->geometry])];
     const Vector3 wi_world = -normalize(photon.ray.direction);
     if (!is_specular(material)) {
-      std::array<float, N> lambda, pdf, power;
-      for (int k = 0; k < N; ++k) lambda[k] = photon.wavelengths.lambda[k], pdf[k] = photon.wavelengths.pdf[k], power[k] = photon.power[k];
-      c.deposit(PhotonHit{&*hit, wi_world, N, lambda.data(), pdf.data(), power.data(), photon.wavelengths.is_line.data(),
+      // wₖ = Φₖ/(pdfₖ·N); RGB channels carry their power as it is.
+      std::array<float, N> lambda{}, weight{};
+      std::array<std::uint8_t, N> line{};
+      for (int k = 0; k < N; ++k) {
+        if constexpr (is_spectral_v<W>) {
+          const float pdf = photon.wavelengths.pdf[k];
+          lambda[k] = photon.wavelengths.lambda[k], line[k] = photon.wavelengths.is_line[k];
+          weight[k] = pdf > 0.0f ? photon.power[k] / (pdf * float(N)) : 0.0f;
+        } else {
+          weight[k] = photon.power[k];
+        }
+      }
+      c.deposit(PhotonHit{&*hit, PhotonRecord{hit->ng, wi_world, N, lambda.data(), weight.data(), line.data()},
                           photon.depth, photon.depth > 0 && photon.only_specular});
       ++c.stats.deposits;
     }
     if (photon.depth == c.settings.max_depth) return;
 
     // A dispersive interface separates a multi-wavelength photon's wavelengths.
-    if constexpr (N > 1) {
+    if constexpr (is_spectral_v<W> && N > 1) {
       if (const auto* d = std::get_if<DielectricMaterial>(&material); d && d->dispersive()) {
-        separate(photon, *hit, c);
+        separate(photon, c);
         return;
       }
     }
@@ -214,7 +202,7 @@ void trace(Photon<N> photon, Context& c) {
     const std::array<float, 2> u{c.rng.uniform(), c.rng.uniform()};
     const auto bs = sample(material, wo_local, u_lobe, u, photon.wavelengths, TransportMode::importance);
     if (!bs || !(bs->pdf > 0.0f)) return;
-    const SampledSpectrum<N> rho = bs->f * (std::abs(bs->wi.z) / bs->pdf);
+    const SpectrumOf<W> rho = bs->f * (std::abs(bs->wi.z) / bs->pdf);
     if (rho.is_black()) return;
     if (bs->specular) {
       photon.power *= rho;
@@ -230,19 +218,15 @@ void trace(Photon<N> photon, Context& c) {
   }
 }
 
+// The photon's wavelengths by the model (spectral transport).
 template <int N>
-void emit(const RenderScene& scene, const PhotonWavelengths& wavelengths, std::size_t light, float light_probability,
-          Context& c) {
-  const Light& l = scene.lights[light];
+void sample_photon_wavelengths(const PhotonWavelengths& wavelengths, std::size_t light, Photon<SampledWavelengths<N>>& photon,
+                               Context& c) {
   Rng& rng = c.rng;
-  Photon<N> photon;
   const WavelengthModel model = c.settings.model;
   const WavelengthRange& band = c.settings.band;
   auto& w = photon.wavelengths;
-  if (c.settings.rgb_mode) {
-    // Channels R, G, B with pdf 1/3 each, so that (1/N) Σ Φₖ/pdfₖ keeps each channel's power.
-    for (int k = 0; k < N; ++k) w.lambda[k] = float(k), w.pdf[k] = 1.0f / float(N);
-  } else if (model == WavelengthModel::multi || model == WavelengthModel::hybrid) {
+  if (model == WavelengthModel::multi || model == WavelengthModel::hybrid) {
     // Stratified in the sampler's CDF with a fresh jitter (lines mixed in through it); hybrid
     // collapses at dispersion where multi splits.
     photon.collapses_at_dispersion = model == WavelengthModel::hybrid;
@@ -278,12 +262,20 @@ void emit(const RenderScene& scene, const PhotonWavelengths& wavelengths, std::s
     const WavelengthSample s = wavelengths.sample(light, rng.uniform());
     w.lambda[0] = s.lambda_nm, w.pdf[0] = s.pdf, w.is_line[0] = s.from_line;
   }
+}
 
+template <typename W>
+void emit(const RenderScene& scene, const PhotonWavelengths& wavelengths, std::size_t light, float light_probability,
+          Context& c) {
+  const Light& l = scene.lights[light];
+  Rng& rng = c.rng;
+  Photon<W> photon;
+  if constexpr (is_spectral_v<W>) sample_photon_wavelengths(wavelengths, light, photon, c);
   const std::array<float, 2> u_pos{rng.uniform(), rng.uniform()}, u_dir{rng.uniform(), rng.uniform()};
   const LightEmission e = sample_le(l, u_pos, u_dir, rng.uniform());
   if (!(e.weight > 0.0f)) return;
   photon.ray = e.ray;
-  photon.power = light_spectrum(l).sample_emission(w) * (e.weight / light_probability);
+  photon.power = light_spectrum(l).sample_emission(photon.wavelengths) * (e.weight / light_probability);
   photon.power_at_light = photon.power;
   if (photon.power.is_black()) return;
   trace(photon, c);
@@ -299,13 +291,13 @@ void trace_photon(const RenderScene& scene, const PhotonSettings& settings, cons
   const auto chosen = scene.light_sampler->sample(rng.uniform());
   if (!chosen) return;
   const auto [light, probability] = *chosen;
-  if (settings.rgb_mode) return emit<3>(scene, wavelengths, light, probability, c);
-  if (settings.model == WavelengthModel::single) return emit<1>(scene, wavelengths, light, probability, c);
+  if (scene.rgb()) return emit<RgbChannels>(scene, wavelengths, light, probability, c);
+  if (settings.model == WavelengthModel::single) return emit<SampledWavelengths<1>>(scene, wavelengths, light, probability, c);
   switch (settings.effective_wavelength_count()) {
-    case 4: return emit<4>(scene, wavelengths, light, probability, c);
-    case 8: return emit<8>(scene, wavelengths, light, probability, c);
-    case 16: return emit<16>(scene, wavelengths, light, probability, c);
-    case 32: return emit<32>(scene, wavelengths, light, probability, c);
+    case 4: return emit<SampledWavelengths<4>>(scene, wavelengths, light, probability, c);
+    case 8: return emit<SampledWavelengths<8>>(scene, wavelengths, light, probability, c);
+    case 16: return emit<SampledWavelengths<16>>(scene, wavelengths, light, probability, c);
+    case 32: return emit<SampledWavelengths<32>>(scene, wavelengths, light, probability, c);
     default: throw InputError(fmt::format("wavelengthcount {}: expected 4, 8, 16 or 32", settings.effective_wavelength_count()));
   }
 }

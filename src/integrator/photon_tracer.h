@@ -33,6 +33,7 @@
 #include <string>
 #include <vector>
 
+#include "integrator/photon_kernel.h"
 #include "integrator/photon_settings.h"
 #include "scene/render_scene.h"
 #include "spectrum/wavelength_sampling.h"
@@ -40,17 +41,12 @@
 
 namespace prism {
 
-// A photon arriving at a non-specular surface: where, from where (wi points back along the
-// photon), and its (power, wavelengths) — up to 32, `count` of them in use.
+// A photon arriving at a non-specular surface: where, and the photon as the photon kernel reads
+// it (its wavelengths with their weights Φₖ/(pdfₖ·N), up to 32, or three RGB channels).
 struct PhotonHit {
   const SurfaceHit* hit;
-  Vector3 wi;
-  int count;
-  const float* lambda;
-  const float* pdf;
-  const float* power;
-  const bool* is_line;  // wavelengths drawn from a spectral line (pdf is then a probability)
-  int depth;    // bounces since the light (0: direct)
+  PhotonRecord photon;
+  int depth;     // bounces since the light (0: direct)
   bool caustic;  // every bounce so far specular, and at least one (L S+ D paths)
 };
 

@@ -4,124 +4,17 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
-#include <bit>
 #include <chrono>
 #include <cmath>
+#include <fmt/format.h>
 #include <numbers>
-#include <stdexcept>
-#include <type_traits>
 
-#include "integrator/eye_chain.h"
-#include "material/frame.h"
+#include "integrator/photon_tracer.h"
+#include "integrator/visible_point_grid.h"
 #include "util/error.h"
 
 namespace prism {
 namespace {
-
-struct VisiblePoint {
-  Point3 p;
-  Normal3 ns, ng;
-  Vector3 wo;  // towards the camera
-  std::int32_t material;
-  std::int32_t pixel;
-  float beta;      // the λ-independent part of the eye throughput
-  float lambda_e;  // > 0: behind dispersion, valid at this wavelength only
-  float pdf_e;     // its pdf (camera convention: already divided by the camera's N)
-  bool line_e;     // λₑ was drawn from a spectral line: pdf_e is a probability, matched by line photons only
-  EyeChain chain;
-};
-
-// A hash grid over visible points, rebuilt per eye pass in O(points): every point is listed in
-// each cell its sphere of radius r overlaps (cells are 2·r_max wide, so at most 8). The distance
-// test reads a compact copy of the points' positions and r² (16 bytes each, cache-resident), so
-// that only the points within their radius are loaded whole.
-class VisiblePointGrid {
- public:
-  template <typename RadiusOf>
-  void build(const std::vector<VisiblePoint>& points, const std::vector<int>& alive, RadiusOf&& radius_of) {
-    bounds_ = Bounds3{};
-    float r_max = 0.0f;
-    spheres_.resize(points.size());
-    for (int i : alive) {
-      const Point3& p = points[std::size_t(i)].p;
-      const float r = radius_of(i);
-      bounds_.extend(p), r_max = std::max(r_max, r);
-      spheres_[std::size_t(i)] = {p.x, p.y, p.z, r * r};
-    }
-    cell_ = 2.0f * std::max(r_max, 1e-6f);
-    reach_min_ = bounds_.min - Vector3(r_max, r_max, r_max), reach_max_ = bounds_.max + Vector3(r_max, r_max, r_max);
-    const std::size_t table = std::max<std::size_t>(64, std::bit_ceil(2 * alive.size() + 1));
-    mask_ = table - 1;
-    start_.assign(table + 1, 0);
-    // Two sweeps over the points' cells: count per slot, then fill. A point whose cells share a
-    // slot (a hash collision) is listed there once, or photons would count it twice.
-    const auto for_each_cell = [&](auto&& f) {
-      for (int i : alive) {
-        const Sphere& s = spheres_[std::size_t(i)];
-        const float r = std::sqrt(s.radius_squared);
-        const auto lo = cell_of({s.x - r, s.y - r, s.z - r}), hi = cell_of({s.x + r, s.y + r, s.z + r});
-        std::array<std::size_t, 27> slots;  // 8, or up to 27 when rounding widens the span
-        int used = 0;
-        for (int z = lo[2]; z <= hi[2]; ++z)
-          for (int y = lo[1]; y <= hi[1]; ++y)
-            for (int x = lo[0]; x <= hi[0]; ++x) {
-              const std::size_t slot = hash(x, y, z);
-              if (std::find(slots.begin(), slots.begin() + used, slot) != slots.begin() + used) continue;
-              slots[std::size_t(used++)] = slot;
-              f(slot, i);
-            }
-      }
-    };
-    for_each_cell([&](std::size_t slot, int) { ++start_[slot + 1]; });
-    for (std::size_t s = 1; s <= table; ++s) start_[s] += start_[s - 1];
-    items_.resize(start_[table]);
-    fill_.assign(start_.begin(), start_.end() - 1);
-    for_each_cell([&](std::size_t slot, int i) { items_[fill_[slot]++] = std::uint32_t(i); });
-  }
-
-  // Calls f(index) for the points within their radius of p.
-  template <typename F>
-  void for_each_within(const Point3& p, F&& f) const {
-    if (items_.empty()) return;
-    // Away from every point (and so outside the cells' integer range): nothing to find.
-    if (!(p.x >= reach_min_.x && p.y >= reach_min_.y && p.z >= reach_min_.z && p.x <= reach_max_.x &&
-          p.y <= reach_max_.y && p.z <= reach_max_.z))
-      return;
-    const auto c = cell_of(p);
-    const std::size_t h = hash(c[0], c[1], c[2]);
-    for (std::uint32_t k = start_[h]; k < start_[h + 1]; ++k) {
-      const Sphere& s = spheres_[items_[k]];
-      const float dx = s.x - p.x, dy = s.y - p.y, dz = s.z - p.z;
-      if (dx * dx + dy * dy + dz * dz <= s.radius_squared) f(int(items_[k]));
-    }
-  }
-
- private:
-  struct Sphere {
-    float x, y, z, radius_squared;
-  };
-  std::array<int, 3> cell_of(const Point3& p) const {
-    // ⌊v⌋ by truncation and a correction: std::floor is a library call on baseline x86-64. The
-    // callers keep v well inside the int range (points within the bounds grown by r_max).
-    const auto floor_int = [](float v) {
-      const int i = int(v);
-      return float(i) > v ? i - 1 : i;
-    };
-    const float inverse = 1.0f / cell_;
-    return {floor_int((p.x - bounds_.min.x) * inverse), floor_int((p.y - bounds_.min.y) * inverse),
-            floor_int((p.z - bounds_.min.z) * inverse)};
-  }
-  std::size_t hash(int x, int y, int z) const {
-    return (std::size_t(std::uint32_t(x) * 73856093u ^ std::uint32_t(y) * 19349663u ^ std::uint32_t(z) * 83492791u)) & mask_;
-  }
-  Bounds3 bounds_;
-  Point3 reach_min_, reach_max_;  // the bounds grown by the largest radius
-  float cell_ = 1.0f;
-  std::size_t mask_ = 0;
-  std::vector<std::uint32_t> start_, items_;
-  std::vector<std::uint32_t> fill_;  // scratch of build(), a member to keep its memory across passes
-  std::vector<Sphere> spheres_;  // by visible point index
-};
 
 struct Deposit {
   std::uint32_t point;
@@ -134,169 +27,27 @@ struct SpectralDeposit {
   float value;
 };
 
-// Spectral values (λ, L/pdf) of a contribution, for Film "spectral"; null when not wanted.
-using SpectralValues = std::vector<std::pair<float, float>>;
-
-// One photon hit gathered into the visible points around it. What those points share is computed
-// once per photon: per wavelength Φₖ/(pdfₖ·N) and CMF(λₖ), and the Lambertian f of the last
-// diffuse material met, which depends on the wavelengths alone.
-template <int N>
-class PhotonGather {
- public:
-  PhotonGather(const RenderScene& scene, const PhotonHit& photon) : scene_(scene), photon_(photon) {}
-
-  // XYZ the photon adds to vp (before the 1/(π r² N_emitted) of the density estimate).
-  Xyz contribution(const VisiblePoint& vp, float bandwidth, SpectralValues* spectral) {
-    if (vp.lambda_e > 0.0f) return behind_dispersion(vp, bandwidth, spectral);
-    if (!prepared_) prepare();
-    SampledSpectrum<N> W = bsdf(vp) * vp.beta;
-    if (vp.chain.length > 0)
-      for (int k = 0; k < N; ++k) W[k] *= vp.chain.weight(scene_, w_.lambda[k]);
-    if constexpr (N == 3)
-      if (rgb_) return RgbColorSpace::srgb().xyz_from_rgb({W[0] * weight_[0], W[1] * weight_[1], W[2] * weight_[2]});
-    Xyz sum;
-    for (int k = 0; k < N; ++k) {
-      const float value = W[k] * weight_[k];
-      if (value == 0.0f) continue;
-      sum = sum + value * cmf_[k];
-      if (spectral) spectral->push_back({w_.lambda[k], value});
-    }
-    return sum;
-  }
-
- private:
-  // The per-photon terms, at the first point that needs them (most photon hits reach none).
-  void prepare() {
-    rgb_ = N == 3 && scene_.integrator.mode == "rgb";  // channels, not wavelengths: linear sRGB
-    for (int k = 0; k < N; ++k) {
-      w_.lambda[k] = photon_.lambda[k], w_.pdf[k] = photon_.pdf[k];
-      weight_[k] = photon_.pdf[k] > 0.0f ? photon_.power[k] / (photon_.pdf[k] * float(N)) : 0.0f;
-      if (!rgb_ && weight_[k] != 0.0f) cmf_[k] = cie_cmf(photon_.lambda[k]);
-    }
-    prepared_ = true;
-  }
-
-  SampledSpectrum<N> bsdf(const VisiblePoint& vp) {
-    const Material& material = scene_.materials[std::size_t(vp.material)];
-    if (std::holds_alternative<DiffuseMaterial>(material)) {
-      // Lambertian: the same f for any two directions on one side of the surface.
-      if (!(dot(vp.wo, vp.ns) * dot(photon_.wi, vp.ns) > 0.0f)) return SampledSpectrum<N>(0.0f);
-      if (vp.material != diffuse_material_) {
-        const Vector3 up(0.0f, 0.0f, 1.0f);
-        diffuse_f_ = evaluate(material, up, up, w_, TransportMode::radiance);
-        diffuse_material_ = vp.material;
-      }
-      return diffuse_f_;
-    }
-    const ShadingFrame frame = ShadingFrame::from_normal(vp.ns);
-    return evaluate(material, frame.to_local(vp.wo), frame.to_local(photon_.wi), w_, TransportMode::radiance);
-  }
-
-  // Behind dispersion: photons near λₑ, box kernel 1/(2h).
-  Xyz behind_dispersion(const VisiblePoint& vp, float bandwidth, SpectralValues* spectral) const {
-    const Material& material = scene_.materials[std::size_t(vp.material)];
-    const ShadingFrame frame = ShadingFrame::from_normal(vp.ns);
-    SampledWavelengths<1> we;
-    we.lambda[0] = vp.lambda_e, we.pdf[0] = 1.0f;
-    const float f = evaluate(material, frame.to_local(vp.wo), frame.to_local(photon_.wi), we, TransportMode::radiance)[0];
-    if (!(f > 0.0f)) return {};
-    // Measures kept apart: a line λₑ meets photons of that very line (masses, no kernel); a
-    // continuous λₑ meets continuous photons through the kernel (densities).
-    double flux = 0.0;
-    for (int k = 0; k < N; ++k) {
-      if (!(photon_.pdf[k] > 0.0f)) continue;
-      if (vp.line_e) {
-        if (photon_.is_line[k] && photon_.lambda[k] == vp.lambda_e) flux += double(photon_.power[k]) / photon_.pdf[k];
-      } else if (!photon_.is_line[k] && std::abs(photon_.lambda[k] - vp.lambda_e) < bandwidth) {
-        flux += double(photon_.power[k]) / (photon_.pdf[k] * 2.0 * bandwidth);
-      }
-    }
-    if (flux == 0.0) return {};
-    flux /= N;
-    const float value = float(vp.beta * f * flux / (double(vp.pdf_e) * kCameraWavelengths));
-    if (spectral) spectral->push_back({vp.lambda_e, value});
-    return value * cie_cmf(vp.lambda_e);
-  }
-
-  const RenderScene& scene_;
-  const PhotonHit& photon_;
-  bool prepared_ = false, rgb_ = false;
-  SampledWavelengths<N> w_;
-  std::array<float, N> weight_{};
-  std::array<Xyz, N> cmf_{};
-  int diffuse_material_ = -1;
-  SampledSpectrum<N> diffuse_f_;
-};
-
-// Calls f(std::integral_constant<int, N>) for the photon's wavelength count N.
-template <typename F>
-void dispatch_count(int count, F&& f) {
-  switch (count) {
-    case 1: return f(std::integral_constant<int, 1>());
-    case 3: return f(std::integral_constant<int, 3>());
-    case 4: return f(std::integral_constant<int, 4>());
-    case 8: return f(std::integral_constant<int, 8>());
-    case 16: return f(std::integral_constant<int, 16>());
-    case 32: return f(std::integral_constant<int, 32>());
-    default: throw std::logic_error("photon with an unsupported wavelength count");
-  }
-}
-
-// The camera pass for one pixel: light seen directly along the specular chain (returned as XYZ)
-// and the visible point at the first non-specular surface, if any.
-Xyz trace_eye_path(const RenderScene& scene, int x, int y, std::uint64_t seed, std::uint64_t pass, int max_depth,
-                   VisiblePoint& vp, bool& has_vp, SpectralValues* spectral) {
-  has_vp = false;
-  Rng rng(hash_indices(seed, std::uint64_t(y) * std::uint64_t(scene.film.width) + std::uint64_t(x), pass));
-  const bool rgb = scene.integrator.mode == "rgb";
-  auto wavelengths = sample_camera_wavelengths(scene, rng.uniform());
-  const float px = float(x) + rng.uniform(), py = float(y) + rng.uniform();
-  Ray ray = scene.camera->generate_ray(px, py, {rng.uniform(), rng.uniform()});
-  SampledSpectrum<kCameraWavelengths> beta(1.0f), L;
-  vp.chain.length = 0;
-  for (int depth = 0;; ++depth) {
-    const std::optional<SurfaceHit> hit = scene.geometry.intersect(ray);
-    const Vector3 wo = -normalize(ray.direction);
-    L += beta * emission_seen(scene, hit, wo, wavelengths);
-    if (!hit) break;
-    const int material_index = scene.material_of_geometry[hit->geometry];
-    const Material& material = scene.materials[std::size_t(material_index)];
-    const ShadingFrame frame = ShadingFrame::from_normal(hit->ns);
-    const Vector3 wo_local = frame.to_local(wo);
-    if (!is_specular(material)) {
-      vp.p = hit->p, vp.ns = hit->ns, vp.ng = hit->ng, vp.wo = wo, vp.material = material_index;
-      if (wavelengths.secondaries_terminated()) {  // behind dispersion: valid at the hero only
-        vp.lambda_e = wavelengths.lambda[0], vp.pdf_e = wavelengths.pdf[0], vp.beta = beta[0];
-        vp.line_e = wavelengths.is_line[0];
-      } else {
-        vp.lambda_e = 0.0f, vp.pdf_e = 0.0f, vp.beta = 1.0f, vp.line_e = false;
-      }
-      has_vp = true;
-      break;
-    }
-    if (depth == max_depth || vp.chain.full()) break;
-    const float u_lobe = rng.uniform();
-    const std::array<float, 2> u{rng.uniform(), rng.uniform()};
-    const auto bs = sample(material, wo_local, u_lobe, u, wavelengths, TransportMode::radiance);
-    if (!bs || !(bs->pdf > 0.0f)) break;
-    beta *= bs->f * (std::abs(bs->wi.z) / bs->pdf);
-    if (beta.is_black()) break;
-    vp.chain.add(material, material_index, wo_local, bs->wi, bs->pdf);
-    ray = spawn_ray(*hit, frame.from_local(bs->wi));
-  }
-  if (spectral && !rgb)
-    for (int i = 0; i < kCameraWavelengths; ++i)
-      if (wavelengths.pdf[i] > 0.0f && L[i] != 0.0f)
-        spectral->push_back({wavelengths.lambda[i], L[i] / (wavelengths.pdf[i] * kCameraWavelengths)});
-  return camera_radiance_to_xyz(scene, L, wavelengths);
-}
-
 }  // namespace
 
-void render_sppm(const RenderScene& scene, const SppmSettings& settings, Film& film, RenderStats& stats,
-                 SppmStats& sppm_stats, const RenderControl& control) {
+SppmIntegrator::SppmIntegrator(const RenderScene& scene, const SppmSettings& settings)
+    : scene_(scene), settings_(settings) {
+  if (settings_.ppm) settings_.local_radius = true;
+  if (settings_.photons_per_iteration <= 0) settings_.photons_per_iteration = std::max(1, scene.film.width * scene.film.height);
+}
+
+void SppmIntegrator::render(Film& film, RenderStats& stats, const RenderControl& control) {
+  stats_ = {};
+  if (scene_.rgb()) render_with<RgbChannels>(film, stats, control);
+  else render_with<CameraWavelengths>(film, stats, control);
+}
+
+template <typename W>
+void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderControl& control) {
+  const RenderScene& scene = scene_;
+  const SppmSettings& settings = settings_;
+  SppmStats& sppm_stats = stats_;
   const int width = film.width(), height = film.height(), pixels = width * height;
-  const bool local = settings.radius_mode == "local" || settings.single_eye_pass;
+  const bool local = settings.local_radius;
   const PhotonWavelengths photon_wavelengths(scene, settings.photons);
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
@@ -323,6 +74,9 @@ void render_sppm(const RenderScene& scene, const SppmSettings& settings, Film& f
   std::vector<std::array<double, 3>> flux;
   std::vector<int> photon_hits;
   std::vector<double> flux_buckets;
+  const EyeWalkOptions eye_options{
+      settings.photons.max_depth,
+      settings.direct_lighting ? EmissionAfterScatter::none : EmissionAfterScatter::unweighted, -1, true};
 
   double phase_start = 0.0;
   const auto phase_seconds = [&] {
@@ -332,22 +86,35 @@ void render_sppm(const RenderScene& scene, const SppmSettings& settings, Film& f
   };
   for (int pass = 0; pass < settings.iterations; ++pass) {
     phase_seconds();
-    // Eye pass. PPM keeps the hit points of its first pass, but light seen directly is
-    // re-sampled every pass (new camera position in the pixel and new wavelengths), so that its
-    // noise averages out as the photon estimate's does.
-    const bool new_points = pass == 0 || !settings.single_eye_pass;
+    // Eye pass: a new camera sample per pixel every pass, so that every term of a pixel's
+    // estimate averages over the pixel and the wavelengths alike.
     tbb::parallel_for(tbb::blocked_range<int>(0, pixels, 64), [&](const tbb::blocked_range<int>& r) {
-      VisiblePoint scratch;
       SpectralValues spectral;
       for (int i = r.begin(); i < r.end(); ++i) {
+        Rng rng(hash_indices(settings.seed, std::uint64_t(i), std::uint64_t(pass)));
+        EyeWalk<W> walk(scene, sample_camera<W>(scene, i % width, i / width, rng), eye_options);
         bool has = false;
-        VisiblePoint& vp = new_points ? points[std::size_t(i)] : scratch;
-        spectral.clear();
-        direct[std::size_t(i)] = trace_eye_path(scene, i % width, i / width, settings.seed, std::uint64_t(pass),
-                                                settings.photons.max_depth, vp, has, buckets ? &spectral : nullptr);
-        for (const auto& [lambda, value] : spectral)
-          if (const int b = film.bucket_of(lambda); b >= 0) direct_buckets[std::size_t(i) * std::size_t(buckets) + std::size_t(b)] += value;
-        if (new_points) vp.pixel = i, has_point[std::size_t(i)] = has;
+        while (walk.next_vertex(rng, stats)) {
+          if (settings.direct_lighting) walk.radiance() += walk.direct_light(rng, stats, false);
+          // pbrt-v4 passes visible points through glossy surfaces, up to the last vertex.
+          if (is_glossy(walk.material()) && walk.depth() < settings.photons.max_depth) {
+            if (!walk.scatter(rng)) break;
+            continue;
+          }
+          points[std::size_t(i)] = make_visible_point(walk);
+          points[std::size_t(i)].pixel = i;
+          has = true;
+          break;
+        }
+        has_point[std::size_t(i)] = has;
+        direct[std::size_t(i)] = radiance_to_xyz(walk.radiance(), walk.wavelengths());
+        if (buckets) {
+          spectral.clear();
+          append_spectral_values(walk.radiance(), walk.wavelengths(), spectral);
+          for (const auto& [lambda, value] : spectral)
+            if (const int b = film.bucket_of(lambda); b >= 0)
+              direct_buckets[std::size_t(i) * std::size_t(buckets) + std::size_t(b)] += value;
+        }
       }
     });
     stats.camera_rays += std::uint64_t(pixels);
@@ -374,12 +141,15 @@ void render_sppm(const RenderScene& scene, const SppmSettings& settings, Film& f
       sppm_stats.initial_radius = radius;
       for (double& r : stat_radius) r = radius;
     }
+    const float r1 = sppm_stats.initial_radius;
+    // Behind dispersion the kernel's volume r²·h follows the schedule the surface's r² does
+    // (global: (r/r₁)²), r and h each by its cube root.
+    const float dispersive_radius = r1 * std::cbrt((radius / r1) * (radius / r1));
     const auto radius_of = [&](int i) {
-      return local ? float(stat_radius[std::size_t(i)]) : radius;
+      if (local) return float(stat_radius[std::size_t(i)]);
+      return points[std::size_t(i)].behind_dispersion() ? dispersive_radius : radius;
     };
-    const auto bandwidth_of = [&](int i) {
-      return settings.spectral_bandwidth * radius_of(i) / sppm_stats.initial_radius;
-    };
+    const auto bandwidth_of = [&](int i) { return settings.spectral_bandwidth * radius_of(i) / r1; };
     sppm_stats.eye_seconds += phase_seconds();
     grid.build(points, alive, radius_of);
     sppm_stats.grid_seconds += phase_seconds();
@@ -398,14 +168,12 @@ void render_sppm(const RenderScene& scene, const SppmSettings& settings, Film& f
       for (int c = range.begin(); c < range.end(); ++c) {
         std::vector<Deposit>& out = chunk_deposits[std::size_t(c)];
         SpectralValues spectral;
-        const auto deposit = [&](const PhotonHit& photon) {
-          dispatch_count(photon.count, [&](auto n) {
-            PhotonGather<decltype(n)::value> gather(scene, photon);
-            grid.for_each_within(photon.hit->p, [&](int i) {
-              const VisiblePoint& vp = points[std::size_t(i)];
-              if (dot(vp.ng, photon.hit->ng) < 0.5f) return;  // another surface (a thin wall, a corner)
+        const auto deposit = [&](const PhotonHit& hit) {
+          if (settings.direct_lighting && hit.depth == 0) return;  // direct light is estimated at the visible points
+          with_photon_contribution(scene, hit.photon, settings.normal_threshold, [&](auto& contribution) {
+            grid.for_each_within(hit.hit->p, [&](int i) {
               spectral.clear();
-              const Xyz xyz = gather.contribution(vp, bandwidth_of(i), buckets ? &spectral : nullptr);
+              const Xyz xyz = contribution.at(points[std::size_t(i)], bandwidth_of(i), buckets ? &spectral : nullptr);
               if (xyz.x != 0.0f || xyz.y != 0.0f || xyz.z != 0.0f) out.push_back({std::uint32_t(i), xyz.x, xyz.y, xyz.z});
               for (const auto& [lambda, value] : spectral)
                 if (const int b = film.bucket_of(lambda); b >= 0) chunk_spectral[std::size_t(c)].push_back({std::uint32_t(i), b, value});
@@ -440,8 +208,9 @@ void render_sppm(const RenderScene& scene, const SppmSettings& settings, Film& f
 
     // The pass's estimate.
     if (!local) {
-      const double norm = 1.0 / (std::numbers::pi * double(radius) * radius * double(photon_count));
       for (int i = 0; i < pixels; ++i) {
+        const double r = has_point[std::size_t(i)] ? radius_of(i) : radius;
+        const double norm = 1.0 / (std::numbers::pi * r * r * double(photon_count));
         const Xyz& d = direct[std::size_t(i)];
         const auto& f = flux[std::size_t(i)];
         film.add_xyz(i % width, i / width, {float(d.x + f[0] * norm), float(d.y + f[1] * norm), float(d.z + f[2] * norm)});
@@ -459,9 +228,13 @@ void render_sppm(const RenderScene& scene, const SppmSettings& settings, Film& f
         ds[0] += direct[std::size_t(i)].x, ds[1] += direct[std::size_t(i)].y, ds[2] += direct[std::size_t(i)].z;
         const int m = photon_hits[std::size_t(i)];
         if (m == 0) continue;
-        // Hachisuka & Jensen 2009: N' = N + αM, R' = R √(N'/(N + M)), τ' = (τ + Φ) R'²/R².
+        // Hachisuka & Jensen 2009: N' = N + αM, the kernel's volume shrinks by N'/(N + M) — R' =
+        // R √(N'/(N + M)) on a surface, R ∛(N'/(N + M)) behind dispersion, where h shrinks with R —
+        // and τ' = (τ + Φ) R'²/R² (τ is per nm there: Φ already holds the kernel's 1/(2h)).
         const double n = stat_n[std::size_t(i)], n_new = n + settings.alpha * m;
-        const double r = stat_radius[std::size_t(i)], r_new = r * std::sqrt(n_new / (n + m));
+        const double volume_ratio = n_new / (n + m);
+        const double r = stat_radius[std::size_t(i)];
+        const double r_new = r * (points[std::size_t(i)].behind_dispersion() ? std::cbrt(volume_ratio) : std::sqrt(volume_ratio));
         auto& tau = stat_tau[std::size_t(i)];
         const double shrink = (r_new * r_new) / (r * r);
         for (int k = 0; k < 3; ++k) tau[k] = (tau[k] + flux[std::size_t(i)][std::size_t(k)]) * shrink;
@@ -494,6 +267,60 @@ void render_sppm(const RenderScene& scene, const SppmSettings& settings, Film& f
     }
     sppm_stats.final_radius = float(r_sum / pixels);
   }
+}
+
+std::string SppmIntegrator::settings_json() const {
+  const SppmSettings& s = settings_;
+  return fmt::format(
+      "\"iterations\": {}, \"photonsperiteration\": {}, \"radius\": {}, \"radiusmode\": \"{}\", \"alpha\": {}, "
+      "\"spectralbandwidth\": {}, \"directlighting\": {}, \"normalthreshold\": {}, \"seed\": {}, {}",
+      s.iterations, s.photons_per_iteration, stats_.initial_radius > 0.0f ? stats_.initial_radius : s.initial_radius,
+      s.local_radius ? "local" : "global", s.alpha, s.spectral_bandwidth, s.direct_lighting, s.normal_threshold, s.seed,
+      to_json(s.photons));
+}
+
+std::string SppmIntegrator::stats_json() const {
+  const SppmStats& s = stats_;
+  return fmt::format(
+      "\"photons\": {}, \"photon_bounces\": {}, \"deposits\": {}, \"visible_points\": {}, \"bytes_per_visible_point\": {}, "
+      "\"initial_radius\": {}, \"final_radius\": {}, "
+      "\"phase_seconds\": {{\"eye\": {:.6f}, \"grid\": {:.6f}, \"photons\": {:.6f}, \"estimate\": {:.6f}}}",
+      s.photons, s.photon_bounces, s.deposits, s.visible_points, s.bytes_per_visible_point, s.initial_radius,
+      s.final_radius, s.eye_seconds, s.grid_seconds, s.photon_seconds, s.estimate_seconds);
+}
+
+std::unique_ptr<Integrator> create_sppm_integrator(const SceneDescription& d, const RenderScene& scene,
+                                                   const IntegratorOverrides& overrides) {
+  const ParameterList& ip = d.integrator.params;
+  const auto where = [&](const char* name) { return ip.has(name) ? ip.find(name)->where : d.integrator.where; };
+  SppmSettings s;
+  s.ppm = d.integrator.type == "ppm";
+  s.photons = parse_photon_settings(d.integrator, overrides);
+  s.photons_per_iteration = ip.get_int("photonsperiteration", -1);  // pbrt-v4: −1, the pixel count
+  if (overrides.photons > 0) s.photons_per_iteration = overrides.photons;
+  s.iterations = ip.has("iterations") ? ip.get_int("iterations", 0) : d.sampler.params.get_int("pixelsamples", 16);
+  if (overrides.passes > 0) s.iterations = overrides.passes;
+  // "radius" is pbrt-v4's initial radius as a float; a string names the radius mode (prism's
+  // extension, also "radiusmode"); "initialradius" names the radius unambiguously.
+  const Parameter* radius = ip.find("radius");
+  const bool radius_is_mode = radius && radius->type == ParameterType::string;
+  s.initial_radius = ip.get_float(ip.has("initialradius") || radius_is_mode ? "initialradius" : "radius", 0.0f);
+  const std::string mode = ip.get_string(radius_is_mode ? "radius" : "radiusmode", s.ppm ? "local" : "global");
+  if (mode != "global" && mode != "local")
+    throw InputError(where(radius_is_mode ? "radius" : "radiusmode"), "radius mode: expected \"global\" or \"local\"");
+  s.local_radius = mode == "local";
+  s.alpha = ip.get_float("alpha", s.alpha);
+  s.spectral_bandwidth = ip.get_float("spectralbandwidth", s.spectral_bandwidth);
+  s.direct_lighting = ip.get_bool("directlighting", s.direct_lighting);
+  s.normal_threshold = ip.get_float("normalthreshold", s.normal_threshold);
+  s.seed = std::uint64_t(std::max(0, ip.get_int("seed", 0))) ^ overrides.seed;
+  if (s.photons_per_iteration == 0 || s.photons_per_iteration < -1)
+    throw InputError(where("photonsperiteration"), "photonsperiteration: expected a positive number (or −1: the pixel count)");
+  if (s.iterations <= 0) throw InputError(where("iterations"), "iterations: expected a positive number");
+  if (!(s.alpha > 0.0f && s.alpha < 1.0f)) throw InputError(where("alpha"), "alpha: expected 0 < alpha < 1");
+  if (!(s.spectral_bandwidth > 0.0f)) throw InputError(where("spectralbandwidth"), "spectralbandwidth: expected a positive number");
+  if (!(s.initial_radius >= 0.0f)) throw InputError(where("radius"), "radius: expected a positive number");
+  return std::make_unique<SppmIntegrator>(scene, s);
 }
 
 }  // namespace prism

@@ -1,37 +1,49 @@
 #pragma once
 // Integrators "sppm" and "ppm": progressive photon mapping with photons that carry their own
-// wavelengths (photon_tracer.h).
+// wavelengths (photon_tracer.h), gathered into visible points by the photon kernel
+// (photon_kernel.h) through a hash grid (visible_point_grid.h).
 //
-// Photon wavelength policy (STYLE.md §4, DESIGN-NOTES §1–3): photons keep the wavelengths the
-// model gave them; a visible point stores its eye path so that its throughput can be evaluated
-// at any photon wavelength: the specular chain from the camera (material, cos θ, lobe and lobe
-// probability per vertex; Fresnel is recomputed per photon wavelength, so a point seen in a gold
-// mirror is tinted by gold's Fresnel at each photon's wavelength, exactly), and the BSDF at the
-// point itself. Photons add XYZ = Σ W(λ) f(λ) Φ(λ) CMF(λ) / pdf(λ) to the visible point.
+// Photon wavelength policy (docs/integrators.md, "Photon wavelengths"): photons keep the
+// wavelengths their model gave them; a visible point stores its eye chain so that its throughput
+// is evaluated at each photon's own wavelengths, and behind dispersive glass a visible point is
+// valid at its hero wavelength λₑ alone, met through a spectral box kernel of width 2h.
 //
-// Seen through dispersive glass, an eye path is valid for one wavelength only: it collapses to
-// its hero wavelength λₑ, and a photon of wavelength λ contributes with a spectral box kernel
-// 1/(2h) for |λ − λₑ| < h, h shrinking with the radius (h ∝ r), a further dimension of the
-// density estimate that stays consistent (DESIGN-NOTES §3, second option).
+// Eye pass (pbrt-v4's SPPM camera pass): the eye-path layer follows specular chains, and glossy
+// surfaces too (a visible point is made there only at maxdepth); with "bool directlighting" (on
+// by default, as pbrt-v4) direct light is estimated by next-event estimation at every vertex
+// the eye path stops at, and photons are not deposited on their first hit. Off, as the paper's
+// scenes set it, all light but the emitters seen along specular chains comes by photons.
 //
 // Radius: "global" (the default of sppm) is Knaus & Zwicker 2011's probabilistic PPM: pass i
 // uses r_i² = r₁² Π_{k<i} (k + α)/(k + 1), every pass is an independent estimate, and the image
-// is their mean — passes can run anywhere and be merged by summing. "local" is Hachisuka &
-// Jensen 2009's per-pixel statistics (N, R, τ), and "ppm" is Hachisuka et al. 2008: one eye pass,
-// fixed hit points, the same statistics. Light seen directly (emitters on the camera's specular
-// chain) is added by the eye pass at the camera's wavelengths; all other light comes by photons.
+// is their mean — passes can run anywhere and be merged by summing. "local" (and "ppm") is
+// Hachisuka & Jensen 2009's per-pixel statistics (N, R, τ). Behind dispersion the kernel has a
+// third, spectral dimension: its volume r²·h, not r², follows the schedule, r and h each
+// shrinking as its cube root (docs/integrators.md, "Radius schedules").
 //
 // Determinism: photons are traced in fixed chunks whose deposits are merged in chunk order, so
 // images do not depend on the thread count.
 #include <cstdint>
-#include <string>
 
-#include "film/film.h"
-#include "integrator/photon_tracer.h"
-#include "integrator/render_control.h"
-#include "scene/render_scene.h"
+#include "integrator/integrator.h"
+#include "integrator/photon_kernel.h"
+#include "integrator/photon_settings.h"
 
 namespace prism {
+
+struct SppmSettings {
+  PhotonSettings photons;
+  bool local_radius = false;       // "radius" "local" (ppm: always)
+  bool ppm = false;                // the scene asked for "ppm"
+  int photons_per_iteration = 0;   // 0: the film's pixel count (pbrt-v4)
+  int iterations = 16;             // absent: the Sampler's pixelsamples (pbrt-v4)
+  float initial_radius = 0.0f;     // "float radius"; 0: two pixel footprints at the median visible-point distance
+  float alpha = 0.7f;
+  float spectral_bandwidth = 10.0f;  // h₁ (nm) for visible points behind dispersion
+  bool direct_lighting = true;
+  float normal_threshold = kDefaultNormalThreshold;
+  std::uint64_t seed = 0;
+};
 
 struct SppmStats {
   std::uint64_t photons = 0, photon_bounces = 0, deposits = 0, visible_points = 0;
@@ -43,8 +55,25 @@ struct SppmStats {
   double eye_seconds = 0.0, grid_seconds = 0.0, photon_seconds = 0.0, estimate_seconds = 0.0;
 };
 
-// Renders into film; progress and stopping as RenderControl says.
-void render_sppm(const RenderScene& scene, const SppmSettings& settings, Film& film, RenderStats& stats,
-                 SppmStats& sppm_stats, const RenderControl& control = {});
+class SppmIntegrator : public Integrator {
+ public:
+  SppmIntegrator(const RenderScene& scene, const SppmSettings& settings);
+  void render(Film& film, RenderStats& stats, const RenderControl& control) override;
+  std::string name() const override { return settings_.ppm ? "ppm" : "sppm"; }
+  std::string settings_json() const override;
+  std::string stats_json() const override;
+  const SppmSettings& settings() const { return settings_; }
+  const SppmStats& sppm_stats() const { return stats_; }
+
+ private:
+  template <typename W>
+  void render_with(Film& film, RenderStats& stats, const RenderControl& control);
+  const RenderScene& scene_;
+  SppmSettings settings_;
+  SppmStats stats_;
+};
+
+std::unique_ptr<Integrator> create_sppm_integrator(const SceneDescription& description, const RenderScene& scene,
+                                                   const IntegratorOverrides& overrides);
 
 }  // namespace prism

@@ -77,9 +77,9 @@ float light_power(const Light& light, bool rgb_mode = false);
 const Spectrum& light_spectrum(const Light& light);
 float light_geometric_factor(const Light& light);
 
-template <int N>
+template <typename W>
 struct LightSample {
-  SampledSpectrum<N> L;
+  SpectrumOf<W> L;
   Vector3 wi;
   float pdf = 0.0f;
   Point3 p_light;
@@ -94,10 +94,9 @@ struct AreaPoint {
 AreaPoint sample_area(const DiffuseAreaLight& light, std::array<float, 2> u, float u_triangle);
 
 // Radiance leaving an area light's surface point with normal n in direction w.
-template <int N>
-SampledSpectrum<N> emitted_radiance(const DiffuseAreaLight& light, const Normal3& n, const Vector3& w,
-                                    const SampledWavelengths<N>& wavelengths) {
-  if (!light.two_sided && dot(n, w) <= 0.0f) return SampledSpectrum<N>();
+template <typename W>
+SpectrumOf<W> emitted_radiance(const DiffuseAreaLight& light, const Normal3& n, const Vector3& w, const W& wavelengths) {
+  if (!light.two_sided && dot(n, w) <= 0.0f) return SpectrumOf<W>();
   return light.radiance.sample_emission(wavelengths);
 }
 
@@ -109,14 +108,14 @@ inline float area_light_pdf(const DiffuseAreaLight& light, const Point3& ref, co
   return cos_light > 0.0f ? dist2 / (cos_light * light.area) : 0.0f;
 }
 
-template <int N>
-std::optional<LightSample<N>> sample_li(const Light& light, const Point3& ref, std::array<float, 2> u, float u_extra,
-                                        const SampledWavelengths<N>& wavelengths) {
+template <typename W>
+std::optional<LightSample<W>> sample_li(const Light& light, const Point3& ref, std::array<float, 2> u, float u_extra,
+                                        const W& wavelengths) {
   if (const auto* point = std::get_if<PointLight>(&light)) {
     const Vector3 d = point->position - ref;
     const float dist2 = length_squared(d);
     if (!(dist2 > 0.0f)) return std::nullopt;
-    return LightSample<N>{point->intensity.sample_emission(wavelengths) / dist2, d / std::sqrt(dist2), 1.0f, point->position, true};
+    return LightSample<W>{point->intensity.sample_emission(wavelengths) / dist2, d / std::sqrt(dist2), 1.0f, point->position, true};
   }
   if (const auto* spot = std::get_if<SpotLight>(&light)) {
     const Vector3 d = spot->position - ref;
@@ -125,15 +124,15 @@ std::optional<LightSample<N>> sample_li(const Light& light, const Point3& ref, s
     const Vector3 wi = d / std::sqrt(dist2);
     const float falloff = spot->falloff(-wi);
     if (falloff == 0.0f) return std::nullopt;
-    return LightSample<N>{spot->intensity.sample_emission(wavelengths) * (falloff / dist2), wi, 1.0f, spot->position, true};
+    return LightSample<W>{spot->intensity.sample_emission(wavelengths) * (falloff / dist2), wi, 1.0f, spot->position, true};
   }
   if (const auto* distant = std::get_if<DistantLight>(&light)) {
     const Vector3 wi = distant->w_to_light;
-    return LightSample<N>{distant->radiance.sample_emission(wavelengths), wi, 1.0f, ref + (2.0f * distant->scene_radius) * wi, true};
+    return LightSample<W>{distant->radiance.sample_emission(wavelengths), wi, 1.0f, ref + (2.0f * distant->scene_radius) * wi, true};
   }
   if (const auto* infinite = std::get_if<UniformInfiniteLight>(&light)) {
     const Vector3 wi = sample_uniform_sphere(u);
-    return LightSample<N>{infinite->radiance.sample_emission(wavelengths), wi, kUniformSpherePdf,
+    return LightSample<W>{infinite->radiance.sample_emission(wavelengths), wi, kUniformSpherePdf,
                           ref + (2.0f * infinite->scene_radius) * wi, false};
   }
   const auto& area = std::get<DiffuseAreaLight>(light);
@@ -144,9 +143,9 @@ std::optional<LightSample<N>> sample_li(const Light& light, const Point3& ref, s
   const Vector3 wi = d / std::sqrt(dist2);
   const float pdf = area_light_pdf(area, ref, s.p, s.n);
   if (!(pdf > 0.0f)) return std::nullopt;
-  const SampledSpectrum<N> L = emitted_radiance(area, s.n, -wi, wavelengths);
+  const SpectrumOf<W> L = emitted_radiance(area, s.n, -wi, wavelengths);
   if (L.is_black()) return std::nullopt;
-  return LightSample<N>{L, wi, pdf, s.p, false};
+  return LightSample<W>{L, wi, pdf, s.p, false};
 }
 
 // Photon emission. Contract: sample_le() returns a ray leaving the light and the factor

@@ -20,17 +20,17 @@ bool same_hemisphere(const Vector3& a, const Vector3& b) { return a.z * b.z > 0.
 
 // --- Lambertian -----------------------------------------------------------------------------
 
-template <int N>
-SampledSpectrum<N> diffuse_f(const DiffuseMaterial& m, const SampledWavelengths<N>& wavelengths) {
-  SampledSpectrum<N> f = m.reflectance.sample(wavelengths);
-  for (int i = 0; i < N; ++i) f[i] = std::clamp(f[i], 0.0f, 1.0f) * kInvPi;
+template <typename W>
+SpectrumOf<W> diffuse_f(const DiffuseMaterial& m, const W& wavelengths) {
+  SpectrumOf<W> f = m.reflectance.sample(wavelengths);
+  for (int i = 0; i < W::size; ++i) f[i] = std::clamp(f[i], 0.0f, 1.0f) * kInvPi;
   return f;
 }
 
-template <int N>
-SampledSpectrum<N> evaluate_bsdf(const DiffuseMaterial& m, const Vector3& wo, const Vector3& wi,
-                                 const SampledWavelengths<N>& wavelengths, TransportMode) {
-  if (!same_hemisphere(wo, wi)) return SampledSpectrum<N>(0.0f);
+template <typename W>
+SpectrumOf<W> evaluate_bsdf(const DiffuseMaterial& m, const Vector3& wo, const Vector3& wi,
+                                 const W& wavelengths, TransportMode) {
+  if (!same_hemisphere(wo, wi)) return SpectrumOf<W>(0.0f);
   return diffuse_f(m, wavelengths);
 }
 
@@ -38,15 +38,15 @@ float pdf_bsdf(const DiffuseMaterial&, const Vector3& wo, const Vector3& wi) {
   return same_hemisphere(wo, wi) ? abs_cos_theta(wi) * kInvPi : 0.0f;
 }
 
-template <int N>
-std::optional<BsdfSample<N>> sample_bsdf(const DiffuseMaterial& m, const Vector3& wo, float, std::array<float, 2> u,
-                                         SampledWavelengths<N>& wavelengths, TransportMode) {
+template <typename W>
+std::optional<BsdfSample<W>> sample_bsdf(const DiffuseMaterial& m, const Vector3& wo, float, std::array<float, 2> u,
+                                         W& wavelengths, TransportMode) {
   if (wo.z == 0.0f) return std::nullopt;
   Vector3 wi = sample_cosine_hemisphere(u);
   if (wo.z < 0.0f) wi.z = -wi.z;  // reflect on wo's side
   const float pdf = abs_cos_theta(wi) * kInvPi;
   if (pdf == 0.0f) return std::nullopt;
-  return BsdfSample<N>{wi, diffuse_f(m, wavelengths), pdf, false};
+  return BsdfSample<W>{wi, diffuse_f(m, wavelengths), pdf, false};
 }
 
 // --- Rough conductor (Torrance–Sparrow with GGX) --------------------------------------------
@@ -62,17 +62,17 @@ TrowbridgeReitz distribution_of(const ConductorMaterial& m) { return {m.alpha_x,
 // Walter et al. 2007, the reflection term of their BSDF: f = D(wm) F(wo·wm) G(wo, wi) / (4 cos θo cos θi)
 // with wm the half vector, here with the conductor's exact per-wavelength F. wo, wi in the upper
 // hemisphere, wm = normalize(wo + wi).
-template <int N>
-SampledSpectrum<N> torrance_sparrow_f(const ConductorMaterial& m, const TrowbridgeReitz& distribution,
+template <typename W>
+SpectrumOf<W> torrance_sparrow_f(const ConductorMaterial& m, const TrowbridgeReitz& distribution,
                                       const Vector3& wo, const Vector3& wi, const Vector3& wm,
-                                      const SampledWavelengths<N>& wavelengths) {
+                                      const W& wavelengths) {
   const float cos_o = wo.z, cos_i = wi.z;
   const float dg = distribution.ndf(wm) * distribution.g(wo, wi) / (4.0f * cos_o * cos_i);
-  SampledSpectrum<N> f(0.0f);
+  SpectrumOf<W> f(0.0f);
   if (!(dg > 0.0f)) return f;
   const float cos_h = std::abs(dot(wo, wm));
-  const SampledSpectrum<N> eta = m.eta.sample(wavelengths), k = m.k.sample(wavelengths);
-  for (int i = 0; i < N; ++i) f[i] = fresnel_conductor(cos_h, {eta[i], k[i]}) * dg;
+  const SpectrumOf<W> eta = m.eta.sample(wavelengths), k = m.k.sample(wavelengths);
+  for (int i = 0; i < W::size; ++i) f[i] = fresnel_conductor(cos_h, {eta[i], k[i]}) * dg;
   return f;
 }
 
@@ -84,14 +84,14 @@ std::optional<Vector3> half_vector(const Vector3& wo, const Vector3& wi) {
   return h / std::sqrt(len2);
 }
 
-template <int N>
-SampledSpectrum<N> evaluate_bsdf(const ConductorMaterial& m, const Vector3& wo, const Vector3& wi,
-                                 const SampledWavelengths<N>& wavelengths, TransportMode) {
-  if (!m.rough() || !same_hemisphere(wo, wi)) return SampledSpectrum<N>(0.0f);
+template <typename W>
+SpectrumOf<W> evaluate_bsdf(const ConductorMaterial& m, const Vector3& wo, const Vector3& wi,
+                                 const W& wavelengths, TransportMode) {
+  if (!m.rough() || !same_hemisphere(wo, wi)) return SpectrumOf<W>(0.0f);
   const bool flip = wo.z < 0.0f;
   const Vector3 o = flip_z(wo, flip), i = flip_z(wi, flip);
   const auto wm = half_vector(o, i);
-  if (!wm) return SampledSpectrum<N>(0.0f);
+  if (!wm) return SpectrumOf<W>(0.0f);
   return torrance_sparrow_f(m, distribution_of(m), o, i, *wm, wavelengths);
 }
 
@@ -115,10 +115,10 @@ float pdf_bsdf(const ConductorMaterial& m, const Vector3& wo, const Vector3& wi)
 
 // A visible normal is drawn and wo reflected about it; f·cos θi/pdf = F·G/G1(wo) (Heitz 2018). f and pdf are computed from the half vector of (wo, wi), exactly as evaluate() and
 // pdf() compute them, so that MIS sees the same numbers either way.
-template <int N>
-std::optional<BsdfSample<N>> sample_rough_conductor(const ConductorMaterial& m, const Vector3& wo,
+template <typename W>
+std::optional<BsdfSample<W>> sample_rough_conductor(const ConductorMaterial& m, const Vector3& wo,
                                                     std::array<float, 2> u,
-                                                    const SampledWavelengths<N>& wavelengths) {
+                                                    const W& wavelengths) {
   if (wo.z == 0.0f) return std::nullopt;
   const bool flip = wo.z < 0.0f;
   const Vector3 o = flip_z(wo, flip);
@@ -130,22 +130,22 @@ std::optional<BsdfSample<N>> sample_rough_conductor(const ConductorMaterial& m, 
   if (!wm) return std::nullopt;
   const float pdf = conductor_pdf(distribution, o, *wm);
   if (!(pdf > 0.0f) || !std::isfinite(pdf)) return std::nullopt;
-  return BsdfSample<N>{flip_z(i, flip), torrance_sparrow_f(m, distribution, o, i, *wm, wavelengths), pdf, false};
+  return BsdfSample<W>{flip_z(i, flip), torrance_sparrow_f(m, distribution, o, i, *wm, wavelengths), pdf, false};
 }
 
 // --- Smooth conductor -----------------------------------------------------------------------
 
-template <int N>
-std::optional<BsdfSample<N>> sample_bsdf(const ConductorMaterial& m, const Vector3& wo, float, std::array<float, 2> u,
-                                         SampledWavelengths<N>& wavelengths, TransportMode) {
+template <typename W>
+std::optional<BsdfSample<W>> sample_bsdf(const ConductorMaterial& m, const Vector3& wo, float, std::array<float, 2> u,
+                                         W& wavelengths, TransportMode) {
   if (m.rough()) return sample_rough_conductor(m, wo, u, wavelengths);
   if (wo.z == 0.0f) return std::nullopt;
   const Vector3 wi{-wo.x, -wo.y, wo.z};  // mirror about n = +z
-  const SampledSpectrum<N> eta = m.eta.sample(wavelengths), k = m.k.sample(wavelengths);
+  const SpectrumOf<W> eta = m.eta.sample(wavelengths), k = m.k.sample(wavelengths);
   const float cos_theta = abs_cos_theta(wi);
-  SampledSpectrum<N> f;
-  for (int i = 0; i < N; ++i) f[i] = fresnel_conductor(cos_theta, {eta[i], k[i]}) / cos_theta;
-  return BsdfSample<N>{wi, f, 1.0f, true};
+  SpectrumOf<W> f;
+  for (int i = 0; i < W::size; ++i) f[i] = fresnel_conductor(cos_theta, {eta[i], k[i]}) / cos_theta;
+  return BsdfSample<W>{wi, f, 1.0f, true};
 }
 
 // --- Smooth dielectric ----------------------------------------------------------------------
@@ -153,26 +153,26 @@ std::optional<BsdfSample<N>> sample_bsdf(const ConductorMaterial& m, const Vecto
 // pbrt-v4 Sec. 9.5.1: reflection or transmission chosen with probability R or T of the hero
 // wavelength; each wavelength's f is its own R or T over |cos θi|, so f·|cos|/pdf = R_λ/R_0 or
 // T_λ/T_0 (times 1/η² for transmitted radiance, Sec. 9.5.2).
-template <int N>
-std::optional<BsdfSample<N>> sample_bsdf(const DielectricMaterial& m, const Vector3& wo, float u_lobe,
-                                         std::array<float, 2>, SampledWavelengths<N>& wavelengths,
+template <typename W>
+std::optional<BsdfSample<W>> sample_bsdf(const DielectricMaterial& m, const Vector3& wo, float u_lobe,
+                                         std::array<float, 2>, W& wavelengths,
                                          TransportMode mode) {
   if (wo.z == 0.0f) return std::nullopt;
   // The dispersion hook: wavelengths refract apart, so only the hero wavelength goes on.
   const bool dispersive = m.dispersive();
   if (dispersive && !wavelengths.secondaries_terminated()) wavelengths.keep_only_first();
-  const int n_active = dispersive ? 1 : N;  // wavelengths that get a non-zero f
+  const int n_active = dispersive ? 1 : W::size;  // wavelengths that get a non-zero f
 
-  const SampledSpectrum<N> eta = m.eta.sample(wavelengths);
+  const SpectrumOf<W> eta = m.eta.sample(wavelengths);
   const float cos_o = wo.z;
   const float p_reflect = fresnel_dielectric(cos_o, eta[0]);  // R_0; T_0 = 1 − R_0
 
-  SampledSpectrum<N> f(0.0f);
+  SpectrumOf<W> f(0.0f);
   if (u_lobe < p_reflect) {
     const Vector3 wi{-wo.x, -wo.y, wo.z};
     const float cos_i = abs_cos_theta(wi);
     for (int i = 0; i < n_active; ++i) f[i] = fresnel_dielectric(cos_o, eta[i]) / cos_i;
-    return BsdfSample<N>{wi, f, p_reflect, true};
+    return BsdfSample<W>{wi, f, p_reflect, true};
   }
   const auto wi = refract(wo, Vector3{0.0f, 0.0f, 1.0f}, eta[0], nullptr);  // λ0's direction
   if (!wi || wi->z == 0.0f) return std::nullopt;
@@ -184,14 +184,14 @@ std::optional<BsdfSample<N>> sample_bsdf(const DielectricMaterial& m, const Vect
       f[i] /= eta_rel * eta_rel;
     }
   }
-  return BsdfSample<N>{*wi, f, 1.0f - p_reflect, true};
+  return BsdfSample<W>{*wi, f, 1.0f - p_reflect, true};
 }
 
 // Specular-only materials: no non-delta part.
-template <int N, typename M>
-SampledSpectrum<N> evaluate_bsdf(const M&, const Vector3&, const Vector3&, const SampledWavelengths<N>&,
+template <typename W, typename M>
+SpectrumOf<W> evaluate_bsdf(const M&, const Vector3&, const Vector3&, const W&,
                                  TransportMode) {
-  return SampledSpectrum<N>(0.0f);
+  return SpectrumOf<W>(0.0f);
 }
 template <typename M>
 float pdf_bsdf(const M&, const Vector3&, const Vector3&) {
@@ -251,21 +251,26 @@ Vector3 TrowbridgeReitz::sample_visible_normal(const Vector3& w, std::array<floa
   return normalize(Vector3{alpha_x * nh.x, alpha_y * nh.y, std::max(0.0f, nh.z)});
 }
 
-template <int N>
-SampledSpectrum<N> evaluate(const Material& material, const Vector3& wo, const Vector3& wi,
-                            const SampledWavelengths<N>& wavelengths, TransportMode mode) {
-  return std::visit([&](const auto& m) { return evaluate_bsdf<N>(m, wo, wi, wavelengths, mode); }, material);
+template <typename W>
+SpectrumOf<W> evaluate(const Material& material, const Vector3& wo, const Vector3& wi,
+                            const W& wavelengths, TransportMode mode) {
+  return std::visit([&](const auto& m) { return evaluate_bsdf<W>(m, wo, wi, wavelengths, mode); }, material);
 }
 
-template <int N>
-float pdf(const Material& material, const Vector3& wo, const Vector3& wi, const SampledWavelengths<N>&) {
+template <typename W>
+float pdf(const Material& material, const Vector3& wo, const Vector3& wi, const W&) {
   return std::visit([&](const auto& m) { return pdf_bsdf(m, wo, wi); }, material);
 }
 
-template <int N>
-std::optional<BsdfSample<N>> sample(const Material& material, const Vector3& wo, float u_lobe, std::array<float, 2> u,
-                                    SampledWavelengths<N>& wavelengths, TransportMode mode) {
-  return std::visit([&](const auto& m) { return sample_bsdf<N>(m, wo, u_lobe, u, wavelengths, mode); }, material);
+template <typename W>
+std::optional<BsdfSample<W>> sample(const Material& material, const Vector3& wo, float u_lobe, std::array<float, 2> u,
+                                    W& wavelengths, TransportMode mode) {
+  return std::visit([&](const auto& m) { return sample_bsdf<W>(m, wo, u_lobe, u, wavelengths, mode); }, material);
+}
+
+bool is_glossy(const Material& material) {
+  const auto* conductor = std::get_if<ConductorMaterial>(&material);
+  return conductor && conductor->rough();
 }
 
 bool is_specular(const Material& material) {
@@ -274,19 +279,17 @@ bool is_specular(const Material& material) {
   return true;
 }
 
-#define PRISM_MATERIAL_INSTANTIATE(N)                                                                 \
-  template SampledSpectrum<N> evaluate<N>(const Material&, const Vector3&, const Vector3&,            \
-                                          const SampledWavelengths<N>&, TransportMode);               \
-  template float pdf<N>(const Material&, const Vector3&, const Vector3&, const SampledWavelengths<N>&); \
-  template std::optional<BsdfSample<N>> sample<N>(const Material&, const Vector3&, float,              \
-                                                  std::array<float, 2>, SampledWavelengths<N>&,        \
-                                                  TransportMode);
-PRISM_MATERIAL_INSTANTIATE(1)
-PRISM_MATERIAL_INSTANTIATE(3)
-PRISM_MATERIAL_INSTANTIATE(4)
-PRISM_MATERIAL_INSTANTIATE(8)
-PRISM_MATERIAL_INSTANTIATE(16)
-PRISM_MATERIAL_INSTANTIATE(32)
+#define PRISM_MATERIAL_INSTANTIATE(W)                                                                                   \
+  template SpectrumOf<W> evaluate<W>(const Material&, const Vector3&, const Vector3&, const W&, TransportMode); \
+  template float pdf<W>(const Material&, const Vector3&, const Vector3&, const W&);                 \
+  template std::optional<BsdfSample<W>> sample<W>(const Material&, const Vector3&, float, std::array<float, 2>, W&, \
+                                                TransportMode);
+PRISM_MATERIAL_INSTANTIATE(SampledWavelengths<1>)
+PRISM_MATERIAL_INSTANTIATE(SampledWavelengths<4>)
+PRISM_MATERIAL_INSTANTIATE(SampledWavelengths<8>)
+PRISM_MATERIAL_INSTANTIATE(SampledWavelengths<16>)
+PRISM_MATERIAL_INSTANTIATE(SampledWavelengths<32>)
+PRISM_MATERIAL_INSTANTIATE(RgbChannels)
 #undef PRISM_MATERIAL_INSTANTIATE
 
 }  // namespace prism

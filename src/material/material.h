@@ -11,16 +11,17 @@
 //  - evaluate() and pdf() describe the non-delta part only, so both are zero for materials
 //    that are specular only.
 //
-// Each call dispatches once over the Material variant (std::visit) and then loops over the N
-// wavelengths: no per-wavelength dispatch.
+// Each call dispatches once over the Material variant (std::visit) and then loops over the
+// path's wavelengths: no per-wavelength dispatch. W is the transport: SampledWavelengths<N>
+// (spectral) or RgbChannels (RGB), and SpectrumOf<W> the values it carries.
 //
 // Dispersion: a dispersive dielectric is where a hero-wavelength sample collapses to its first
 // wavelength. sample() calls wavelengths.keep_only_first() (see SampledWavelengths) before it
 // computes anything, and only wavelength 0 carries a non-zero f afterwards. This is the one
 // place a material changes the wavelengths.
 //
-// The templates are defined in material.cpp and instantiated there for N = 1, 3, 4, 8, 16, 32
-// (the extern declarations below); other N do not link.
+// The templates are defined in material.cpp and instantiated there for SampledWavelengths<N>,
+// N = 1, 4, 8, 16, 32, and RgbChannels (the extern declarations below); others do not link.
 #include <algorithm>
 #include <array>
 #include <optional>
@@ -108,46 +109,46 @@ struct DielectricMaterial {
 
 using Material = std::variant<DiffuseMaterial, ConductorMaterial, DielectricMaterial>;
 
-template <int N>
+template <typename W>
 struct BsdfSample {
   Vector3 wi;
-  SampledSpectrum<N> f;
+  SpectrumOf<W> f;
   float pdf = 0.0f;
   bool specular = false;
 };
 
 // f(wo, wi) at each wavelength; zero for specular-only materials.
-template <int N>
-SampledSpectrum<N> evaluate(const Material& material, const Vector3& wo, const Vector3& wi,
-                            const SampledWavelengths<N>& wavelengths, TransportMode mode);
+template <typename W>
+SpectrumOf<W> evaluate(const Material& material, const Vector3& wo, const Vector3& wi,
+                            const W& wavelengths, TransportMode mode);
 
 // The solid-angle density with which sample() would return wi (non-delta lobes only).
-template <int N>
-float pdf(const Material& material, const Vector3& wo, const Vector3& wi, const SampledWavelengths<N>& wavelengths);
+template <typename W>
+float pdf(const Material& material, const Vector3& wo, const Vector3& wi, const W& wavelengths);
 
 // A direction wi for wo: u_lobe chooses a lobe, u the direction within it. May terminate the
 // secondary wavelengths (dispersive dielectrics), hence the non-const wavelengths.
-template <int N>
-std::optional<BsdfSample<N>> sample(const Material& material, const Vector3& wo, float u_lobe, std::array<float, 2> u,
-                                    SampledWavelengths<N>& wavelengths, TransportMode mode);
+template <typename W>
+std::optional<BsdfSample<W>> sample(const Material& material, const Vector3& wo, float u_lobe, std::array<float, 2> u,
+                                    W& wavelengths, TransportMode mode);
 
 // True when the material has only delta lobes (evaluate() and pdf() are always zero): the
 // dielectric and the smooth conductor, not the diffuse or the rough conductor.
 bool is_specular(const Material& material);
+// True when the material's lobe is glossy: non-delta but not diffuse (the rough conductor).
+bool is_glossy(const Material& material);
 
-#define PRISM_MATERIAL_EXTERN(N)                                                                            \
-  extern template SampledSpectrum<N> evaluate<N>(const Material&, const Vector3&, const Vector3&,           \
-                                                 const SampledWavelengths<N>&, TransportMode);              \
-  extern template float pdf<N>(const Material&, const Vector3&, const Vector3&, const SampledWavelengths<N>&); \
-  extern template std::optional<BsdfSample<N>> sample<N>(const Material&, const Vector3&, float,             \
-                                                         std::array<float, 2>, SampledWavelengths<N>&,       \
-                                                         TransportMode);
-PRISM_MATERIAL_EXTERN(1)
-PRISM_MATERIAL_EXTERN(3)
-PRISM_MATERIAL_EXTERN(4)
-PRISM_MATERIAL_EXTERN(8)
-PRISM_MATERIAL_EXTERN(16)
-PRISM_MATERIAL_EXTERN(32)
+#define PRISM_MATERIAL_EXTERN(W)                                                                                   \
+  extern template SpectrumOf<W> evaluate<W>(const Material&, const Vector3&, const Vector3&, const W&, TransportMode); \
+  extern template float pdf<W>(const Material&, const Vector3&, const Vector3&, const W&);                 \
+  extern template std::optional<BsdfSample<W>> sample<W>(const Material&, const Vector3&, float, std::array<float, 2>, W&, \
+                                                TransportMode);
+PRISM_MATERIAL_EXTERN(SampledWavelengths<1>)
+PRISM_MATERIAL_EXTERN(SampledWavelengths<4>)
+PRISM_MATERIAL_EXTERN(SampledWavelengths<8>)
+PRISM_MATERIAL_EXTERN(SampledWavelengths<16>)
+PRISM_MATERIAL_EXTERN(SampledWavelengths<32>)
+PRISM_MATERIAL_EXTERN(RgbChannels)
 #undef PRISM_MATERIAL_EXTERN
 
 }  // namespace prism

@@ -11,20 +11,21 @@ void RenderScene::finalize() {
   const Bounds3 b = geometry.bounds();
   const float radius = b.empty() ? 1.0f : std::max(1e-3f, 0.5f * length(b.diagonal()));
   const Point3 centre = b.empty() ? Point3(0, 0, 0) : b.min + 0.5f * b.diagonal();
+  infinite_lights.clear();
   for (Light& light : lights) {
     if (auto* d = std::get_if<DistantLight>(&light)) d->scene_radius = radius, d->scene_centre = centre;
     if (auto* i = std::get_if<UniformInfiniteLight>(&light)) {
       i->scene_radius = radius, i->scene_centre = centre;
-      infinite_light = int(&light - lights.data());
+      infinite_lights.push_back(int(&light - lights.data()));
     }
   }
-  light_sampler = std::make_unique<LightSampler>(lights, integrator.mode == "rgb");
+  light_sampler = std::make_unique<LightSampler>(lights, rgb());
 
   // Camera wavelengths: lines get the share of the lights' emission (weighted by the CMFs' sum)
   // that lies in lines; each line in proportion to its own share.
   std::vector<CameraWavelengthSampler::WeightedLine> weighted;
   double line_share = 0.0, continuous_share = 0.0;
-  if (integrator.mode != "rgb") {
+  if (!rgb()) {
     const auto cmf_sum = [](float l) { const Xyz c = cie_cmf(l); return c.x + c.y + c.z; };
     for (const Light& light : lights) {
       const Spectrum& s = light_spectrum(light);

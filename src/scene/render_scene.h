@@ -9,7 +9,6 @@
 
 #include "camera/camera.h"
 #include "film/film.h"
-#include "integrator/photon_settings.h"
 #include "geometry/embree_scene.h"
 #include "light/light.h"
 #include "material/material.h"
@@ -26,14 +25,10 @@ struct FilmSettings {
   float imaging_ratio() const { return exposure_time * iso / 100.0f; }
 };
 
-struct IntegratorSettings {
-  std::string type = "path";  // path | sppm | ppm | photonmap
-  int max_depth = 5;
-  int samples_per_pixel = 16;
-  std::string mode = "spectral";  // or "rgb"
-  SppmSettings photon;            // sppm, ppm
-  PhotonMapSettings photon_map;   // photonmap
-};
+// What the scene's spectra were built for: spectral transport, or the paper's RGB rendering,
+// where the builder reduced every spectrum to three linear-sRGB channels (Spectrum::rgb_channels)
+// and integrators carry them as RgbChannels.
+enum class Transport { spectral, rgb };
 
 struct RenderScene {
   EmbreeScene geometry;
@@ -41,12 +36,13 @@ struct RenderScene {
   std::vector<int> material_of_geometry;    // by Embree geometry id
   std::vector<int> area_light_of_geometry;  // index into lights, or −1
   std::vector<Light> lights;
-  int infinite_light = -1;  // index of the uniform infinite light, if any (set by finalize)
+  std::vector<int> infinite_lights;  // indices of the infinite lights, seen by rays that escape (set by finalize)
   std::unique_ptr<LightSampler> light_sampler;
   CameraWavelengthSampler camera_wavelengths;  // set by finalize
   std::optional<PerspectiveCamera> camera;
   FilmSettings film;
-  IntegratorSettings integrator;
+  Transport transport = Transport::spectral;
+  bool rgb() const { return transport == Transport::rgb; }
 
   // Commits the geometry and builds the light sampler; call once everything is added.
   void finalize();

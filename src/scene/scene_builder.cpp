@@ -22,13 +22,11 @@ void report_unused(const EntityBase& e, const Warn& warn) {
   });
 }
 
-// The paper's RGB rendering (DESIGN-NOTES §7): every spectrum reduced to linear sRGB before
-// transport, stored as a 3-entry table read at the pseudo-wavelengths 0, 1, 2.
+// The paper's RGB rendering (docs/integrators.md, "RGB mode"): every spectrum reduced to linear
+// sRGB before transport (Spectrum::rgb_channels, read by RgbChannels).
 enum class Usage { reflectance, emission, index_of_refraction };
 
-Spectrum rgb_mode_spectrum(const Rgb& c) {
-  return Spectrum::tabulated(0.0f, 1.0f, {c.r, c.g, c.b}, Extrapolation::clamp);
-}
+Spectrum rgb_mode_spectrum(const Rgb& c) { return Spectrum::rgb_channels(c.r, c.g, c.b); }
 
 Spectrum for_mode(const Spectrum& s, Usage usage, bool rgb_mode) {
   if (!rgb_mode) return s;
@@ -70,33 +68,6 @@ Spectrum emission(const EntityBase& light, const char* name, const char* photome
     if (quantity > 0.0f) scale *= quantity / k_e;
   }
   return s.scaled(scale);
-}
-
-// The photon tracer's parameters, the same for sppm, ppm and photonmap. The roulette and the
-// wavelength count stay at "the model's default" unless given, so that a model chosen later
-// (the --wavelengths flag) gets its own defaults.
-PhotonSettings photon_settings(const ParameterList& ip, const FileLocation& integrator) {
-  const auto where = [&](const char* name) { return ip.has(name) ? ip.find(name)->where : integrator; };
-  const auto parsed = [&](const char* name, const char* fallback, auto parse) {
-    try {
-      return parse(ip.get_string(name, fallback));
-    } catch (const InputError& e) {
-      throw InputError(where(name), e.what());
-    }
-  };
-  PhotonSettings s;
-  s.model = parsed("wavelengths", "single", parse_wavelength_model);
-  s.sampling = parsed("wavelengthsampling", "light", parse_wavelength_sampling);
-  if (ip.has("roulette")) s.roulette = parsed("roulette", "", parse_roulette);
-  if (ip.has("wavelengthcount")) {
-    s.wavelength_count = ip.get_int("wavelengthcount", 0);
-    if (!valid_wavelength_count(s.wavelength_count))
-      throw InputError(where("wavelengthcount"), "wavelengthcount: expected 4, 8, 16 or 32");
-  }
-  s.band = {ip.get_float("lambdamin", 380.0f), ip.get_float("lambdamax", 780.0f)};
-  if (!(s.band.max_nm > s.band.min_nm)) throw InputError(where("lambdamax"), "expected lambdamin < lambdamax");
-  s.max_depth = ip.get_int("maxdepth", 5);
-  return s;
 }
 
 Material make_material(const MaterialEntity& m, bool rgb, const Warn& warn) {
@@ -214,7 +185,7 @@ void add_shape(RenderScene& scene, const SceneDescription& d, const ShapeEntity&
     // k_e = π·area (·2 when two-sided) needs the area: build the light, then scale it.
     DiffuseAreaLight light = make_area_light(Spectrum::constant(0.0f), two_sided, geometry, scene.geometry);
     const float k_e = float(std::numbers::pi) * light.area * (two_sided ? 2.0f : 1.0f);
-    light.radiance = for_mode(emission(a, "L", "power", k_e), Usage::emission, scene.integrator.mode == "rgb");
+    light.radiance = for_mode(emission(a, "L", "power", k_e), Usage::emission, scene.rgb());
     report_unused(a, warn);
     scene.area_light_of_geometry.back() = int(scene.lights.size());
     scene.lights.push_back(std::move(light));
@@ -266,11 +237,10 @@ Light make_light(const LightEntity& l, bool rgb, const Warn& warn) {
 
 std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const Warn& warn,
                                                 const SceneOverrides& overrides) {
-  const std::string& mode_override = overrides.mode;
   for (const std::string& w : d.warnings) warn(w);
   auto scene = std::make_unique<RenderScene>();
 
-  // Film and sampler.
+  // Film (the Sampler and the Integrator are read by create_integrator).
   if (d.film.type != "rgb" && d.film.type != "spectral")
     unsupported(d.film, "film", "rgb, spectral");
   scene->film.width = d.film.params.get_int("xresolution", 1280);
@@ -289,65 +259,11 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const
   if (scene->film.width <= 0 || scene->film.height <= 0)
     throw InputError(d.film.where, "film: expected positive xresolution and yresolution");
   report_unused(d.film, warn);
-  scene->integrator.samples_per_pixel = d.sampler.params.get_int("pixelsamples", 16);
-  report_unused(d.sampler, warn);
-
-  // Integrator.
-  const ParameterList& ip = d.integrator.params;
-  if (d.integrator.type == "volpath" || d.integrator.type == "path") {
-    // Without an Integrator directive pbrt-v4 uses volpath: the same as path when there are no media.
-    if (d.integrator.type == "volpath" && !d.integrator.where.file.empty())
-      warn(fmt::format("{}: integrator \"volpath\" rendered by \"path\" (no media yet)", d.integrator.where.to_string()));
-    scene->integrator.type = "path";
-  } else if (d.integrator.type == "sppm" || d.integrator.type == "ppm") {
-    scene->integrator.type = d.integrator.type;
-    SppmSettings& sp = scene->integrator.photon;
-    const auto where = [&](const char* name) { return ip.has(name) ? ip.find(name)->where : d.integrator.where; };
-    sp.photons = photon_settings(ip, d.integrator.where);
-    sp.photons_per_iteration = ip.get_int("photonsperiteration", 100000);
-    sp.iterations = ip.get_int("iterations", 64);
-    // "radius" is the initial radius as a float, or the radius mode as a string (the and
-    // pbrt's names collide); "radiusmode" and "initialradius" name each unambiguously.
-    const Parameter* radius = ip.find("radius");
-    const bool radius_is_mode = radius && radius->type == ParameterType::string;
-    sp.initial_radius = ip.get_float(ip.has("initialradius") || radius_is_mode ? "initialradius" : "radius", 0.0f);
-    sp.alpha = ip.get_float("alpha", 0.7f);
-    sp.spectral_bandwidth = ip.get_float("spectralbandwidth", 10.0f);
-    sp.seed = std::uint64_t(std::max(0, ip.get_int("seed", 0)));
-    sp.single_eye_pass = d.integrator.type == "ppm";
-    sp.radius_mode = ip.get_string(radius_is_mode ? "radius" : "radiusmode", std::string(sp.single_eye_pass ? "local" : "global"));
-    if (sp.radius_mode != "global" && sp.radius_mode != "local")
-      throw InputError(where(radius_is_mode ? "radius" : "radiusmode"), "radius mode: expected \"global\" or \"local\"");
-    if (sp.photons_per_iteration <= 0 || sp.iterations <= 0 || !(sp.alpha > 0.0f && sp.alpha < 1.0f))
-      throw InputError(d.integrator.where, "expected photonsperiteration > 0, iterations > 0 and 0 < alpha < 1");
-  } else if (d.integrator.type == "photonmap") {
-    scene->integrator.type = "photonmap";
-    PhotonMapSettings& pm = scene->integrator.photon_map;
-    const auto where = [&](const char* name) { return ip.has(name) ? ip.find(name)->where : d.integrator.where; };
-    pm.photons = photon_settings(ip, d.integrator.where);
-    pm.photons_global = ip.get_int("photons", 200000);
-    pm.photons_caustic = ip.get_int("causticphotons", 200000);
-    pm.nearest = ip.get_int("nearest", 50);
-    pm.max_distance = ip.get_float("maxdist", 0.0f);
-    pm.final_gather = ip.get_bool("finalgather", true);
-    pm.final_gather_samples = ip.get_int("finalgathersamples", 16);
-    if (pm.photons_global < 0 || pm.photons_caustic < 0 || pm.nearest < 1 || pm.final_gather_samples < 1)
-      throw InputError(where("photons"), "expected photons, causticphotons ≥ 0 and nearest, finalgathersamples ≥ 1");
-  } else {
-    unsupported(d.integrator, "integrator", "path, sppm, ppm, photonmap");
-  }
-  scene->integrator.max_depth = ip.get_int("maxdepth", 5);
-  scene->integrator.mode = mode_override.empty() ? ip.get_string("mode", "spectral") : mode_override;
-  if (scene->integrator.mode != "spectral" && scene->integrator.mode != "rgb")
-    throw InputError(ip.has("mode") ? ip.find("mode")->where : d.integrator.where,
-                     fmt::format("integrator mode \"{}\": expected \"spectral\" or \"rgb\"", scene->integrator.mode));
-  const bool rgb = scene->integrator.mode == "rgb";
-  scene->integrator.photon.photons.rgb_mode = rgb;
-  scene->integrator.photon_map.photons.rgb_mode = rgb;
+  const bool rgb = overrides.transport == Transport::rgb;
+  scene->transport = overrides.transport;
   if (rgb && scene->film.spectral)
     warn(fmt::format("{}: Film \"spectral\" in RGB mode: its spectral channels stay empty (RGB mode has no wavelengths)",
                      d.film.where.to_string()));
-  report_unused(d.integrator, warn);
 
   // Camera.
   if (!d.camera) throw InputError(FileLocation{d.base_folder.string()}, "the scene has no Camera");

@@ -1,6 +1,6 @@
 #pragma once
 // From what the scene file says (SceneDescription) to what is rendered (RenderScene): one
-// explicit factory per kind — shapes, materials, lights, camera, film, integrator — each of which
+// explicit factory per kind — shapes, materials, lights, camera, film — each of which
 // reads the parameters it supports, fails with the file location on what it cannot do, and
 // reports the parameters it did not read as warnings.
 #include <functional>
@@ -11,10 +11,12 @@
 
 namespace prism {
 
-// What the command line may override in a scene (empty or zero: the scene's own value).
+// What the caller decides about a scene: the transport its spectra are built for (the
+// Integrator's "string mode", read by transport_of() in integrator/integrator.h, or --mode), and
+// the command line's resolution (zero: the Film's own).
 struct SceneOverrides {
-  std::string mode;        // "spectral" or "rgb": replaces the Integrator's "string mode"
-  int width = 0, height = 0;  // the Film's resolution
+  Transport transport = Transport::spectral;
+  int width = 0, height = 0;
 };
 
 // warn receives "file:line: message" lines (the description's own warnings first).
@@ -23,8 +25,8 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& descript
                                                 const SceneOverrides& overrides);
 inline std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& description,
                                                        const std::function<void(const std::string&)>& warn,
-                                                       const std::string& mode_override = "") {
-  return build_render_scene(description, warn, SceneOverrides{mode_override, 0, 0});
+                                                       Transport transport = Transport::spectral) {
+  return build_render_scene(description, warn, SceneOverrides{transport, 0, 0});
 }
 
 }  // namespace prism

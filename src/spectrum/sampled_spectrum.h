@@ -81,6 +81,7 @@ class SampledSpectrum {
 // value/pdf is then in the same measure for both kinds.
 template <int N>
 struct SampledWavelengths {
+  static constexpr int size = N;
   std::array<float, N> lambda{};
   std::array<float, N> pdf{};
   std::array<bool, N> is_line{};
@@ -100,5 +101,36 @@ struct SampledWavelengths {
   }
   SampledSpectrum<N> pdf_spectrum() const { return SampledSpectrum<N>(pdf); }
 };
+
+// The "wavelengths" of RGB transport (the paper's RGB rendering): the three linear-sRGB channels.
+// It has no λ and no pdf on purpose, so RGB values cannot reach code that reads wavelengths in
+// nanometres: colour matching, spectral buckets, Sellmeier, wavelength sampling. RGB transport
+// has no dispersion (the scene builder gives it one index of refraction), so the dispersion
+// hook does nothing.
+struct RgbChannels {
+  static constexpr int size = 3;
+  bool secondaries_terminated() const { return false; }
+  void keep_only_first() {}
+};
+
+// The two transports every integrator is written for, as the wavelengths type W it is templated
+// on: SampledWavelengths<N> (spectral) or RgbChannels (RGB). SpectrumOf<W> is what W's values
+// are carried in.
+template <typename W>
+struct TransportTraits;
+template <int N>
+struct TransportTraits<SampledWavelengths<N>> {
+  using Spectrum = SampledSpectrum<N>;
+  static constexpr bool spectral = true;
+};
+template <>
+struct TransportTraits<RgbChannels> {
+  using Spectrum = SampledSpectrum<3>;
+  static constexpr bool spectral = false;
+};
+template <typename W>
+using SpectrumOf = typename TransportTraits<W>::Spectrum;
+template <typename W>
+inline constexpr bool is_spectral_v = TransportTraits<W>::spectral;
 
 }  // namespace prism

@@ -132,6 +132,23 @@ class Spectrum {
     return s * scale_;
   }
 
+  // RGB transport: the three channels of a spectrum the scene builder reduced to RGB
+  // (Spectrum::rgb_channels); any other spectrum has no meaning there.
+  SampledSpectrum<3> sample(const RgbChannels&) const {
+    SampledSpectrum<3> s;
+    std::visit(
+        [&](const auto& c) {
+          for (int i = 0; i < 3; ++i) s[i] = c(float(i));
+        },
+        continuous_);
+    return s * scale_;
+  }
+  SampledSpectrum<3> sample_emission(const RgbChannels& channels) const { return sample(channels); }
+  // The representation of an RGB value for RGB transport: a table read by sample(RgbChannels).
+  static Spectrum rgb_channels(float r, float g, float b) {
+    return tabulated(0.0f, 1.0f, {r, g, b}, Extrapolation::clamp);
+  }
+
   // As an emitter: the continuous part at ordinary wavelengths, and at wavelengths drawn from a
   // line (is_line) the power of this spectrum's line at exactly that wavelength (zero if none).
   template <int N>

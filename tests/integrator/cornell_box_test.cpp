@@ -11,9 +11,7 @@
 #include <cmath>
 
 #include "film/image_io.h"
-#include "integrator/path_integrator.h"
-#include "scene/parser.h"
-#include "scene/scene_builder.h"
+#include "render_support.h"
 
 namespace prism {
 namespace {
@@ -24,12 +22,11 @@ TEST_P(CornellBox, MatchesTheStoredReference) {
   const std::filesystem::path data = PRISM_TEST_DATA_DIR;
   const bool rgb = GetParam() == "rgb";
   const Image reference = read_exr(data / (rgb ? "cornell-box-32-rgb-reference.exr" : "cornell-box-32-reference.exr"));
-  const auto scene =
-      build_render_scene(parse_scene_file(data / "cornell-box-32.pbrt"), [](const std::string&) {}, GetParam());
-  ASSERT_EQ(scene->film.width, reference.width());
-  Film film(scene->film.width, scene->film.height);
+  const auto built = testing::build_with_integrator(parse_scene_file(data / "cornell-box-32.pbrt"), GetParam(),
+                                                    {.samples_per_pixel = 512, .seed = 3});
+  ASSERT_EQ(built.scene->film.width, reference.width());
   RenderStats stats;
-  render_path(*scene, {.samples_per_pixel = 512, .seed = 3, .max_depth = scene->integrator.max_depth}, film, stats);
+  const Film film = built.render(stats);
   const Image image = film.to_image(RgbColorSpace::srgb());
 
   auto block_sum = [](const Image& im, int bx, int by) {

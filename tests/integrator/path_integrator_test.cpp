@@ -1,6 +1,7 @@
 // Analytic scenes for the path tracer: the white furnace, a point light over a Lambertian
 // plane, and determinism across thread counts.
 #include "integrator/path_integrator.h"
+#include "render_support.h"
 
 #include <gtest/gtest.h>
 #include <fmt/format.h>
@@ -17,8 +18,11 @@
 namespace prism {
 namespace {
 
+using testing::render_path;
+
 std::unique_ptr<RenderScene> build(const std::string& text, const std::string& mode = "") {
-  return build_render_scene(parse_scene_string(text, "test.pbrt"), [](const std::string& w) { ADD_FAILURE() << w; }, mode);
+  return build_render_scene(parse_scene_string(text, "test.pbrt"), [](const std::string& w) { ADD_FAILURE() << w; },
+                            testing::transport_named(mode));
 }
 
 Film render(const RenderScene& scene, int spp, std::uint64_t seed, int max_depth,

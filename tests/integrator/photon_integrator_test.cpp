@@ -17,16 +17,18 @@
 #include <sstream>
 
 #include "film/image_io.h"
-#include "integrator/path_integrator.h"
 #include "integrator/photon_map_integrator.h"
 #include "integrator/photon_tracer.h"
 #include "integrator/sppm_integrator.h"
-#include "scene/parser.h"
-#include "scene/scene_builder.h"
+#include "render_support.h"
 #include "spectrum/cie.h"
 
 namespace prism {
 namespace {
+
+using testing::build_with_integrator;
+using testing::render_path;
+const Warn kIgnoreWarnings = [](const std::string&) {};
 
 struct Case {
   std::string scene;
@@ -65,13 +67,11 @@ Errors render_photon_map_with(const std::string& scene_name, const std::string& 
   std::string text = read_text(data / ("photon-" + scene_name + ".pbrt"));
   const std::string path_line = "Integrator \"path\" \"integer maxdepth\" [ 8 ]";
   text.replace(text.find(path_line), path_line.size(), "Integrator \"photonmap\" \"integer maxdepth\" 8 " + parameters);
-  const auto scene = build_render_scene(parse_scene_string(text, data / "photon-test.pbrt"),
-                                        [](const std::string& w) { ADD_FAILURE() << w; });
-  Film film(scene->film.width, scene->film.height);
+  const auto built = build_with_integrator(parse_scene_string(text, data / "photon-test.pbrt"), "",
+                                           {.samples_per_pixel = spp, .seed = 5});
   RenderStats stats;
-  PhotonMapStats map_stats;
-  render_photon_map(*scene, scene->integrator.photon_map, spp, 5, film, stats, map_stats);
-  EXPECT_GT(map_stats.stored_photons, 0u);
+  const Film film = built.render(stats);
+  EXPECT_GT(built.as<PhotonMapIntegrator>().map_stats().stored_photons, 0u);
   return errors_against(film, read_exr(data / ("photon-" + scene_name + "-reference.exr")));
 }
 
@@ -82,14 +82,11 @@ Errors render_with(const std::string& scene_name, const std::string& integrator,
   text.replace(text.find(path_line), path_line.size(),
                "Integrator " + integrator + " \"integer maxdepth\" 8 \"integer photonsperiteration\" 20000 "
                "\"integer iterations\" " + std::to_string(passes));
-  const auto scene = build_render_scene(parse_scene_string(text, data / "photon-test.pbrt"),
-                                        [](const std::string& w) { ADD_FAILURE() << w; });
-  Film film(scene->film.width, scene->film.height);
+  const auto built = build_with_integrator(parse_scene_string(text, data / "photon-test.pbrt"));
   RenderStats stats;
-  SppmStats sppm;
-  render_sppm(*scene, scene->integrator.photon, film, stats, sppm);
+  const Film film = built.render(stats);
   EXPECT_EQ(stats.passes, passes);
-  EXPECT_GT(sppm.deposits, 0u);
+  EXPECT_GT(built.as<SppmIntegrator>().sppm_stats().deposits, 0u);
   return errors_against(film, read_exr(data / ("photon-" + scene_name + "-reference.exr")));
 }
 
@@ -97,7 +94,8 @@ class PhotonIntegrators : public ::testing::TestWithParam<std::tuple<Case, std::
 
 TEST_P(PhotonIntegrators, ConvergeToThePathTracer) {
   const auto& [c, integrator, model] = GetParam();
-  const std::string spec = integrator + " \"string wavelengths\" \"" + model + "\"";
+  // Light by photons alone (the paper's setting): the photon transport is what is tested.
+  const std::string spec = integrator + " \"string wavelengths\" \"" + model + "\" \"bool directlighting\" false";
   const Errors coarse = render_with(c.scene, spec, 4);
   const Errors fine = render_with(c.scene, spec, 16);
   EXPECT_LT(std::abs(fine.mean), 0.05) << c.scene << " " << spec;
@@ -147,26 +145,20 @@ TEST(PhotonMapIntegrator, FinalGatherAgreesWithTheDirectEstimate) {
 // to Y = 1 lining a sphere of albedo ½) every bucket holds 2/∫ȳ.
 TEST(PhotonIntegrators, SpectralFilmInTheFurnace) {
   for (const std::string integrator : {"\"sppm\"", "\"sppm\" \"string radius\" \"local\"", "\"photonmap\" \"bool finalgather\" false \"integer nearest\" 400"}) {
-    const auto scene = build_render_scene(parse_scene_string(R"(
+    const auto built = build_with_integrator(parse_scene_string(R"(
       LookAt 0 0 0  0 0 1  0 1 0
       Camera "perspective" "float fov" 60
       Film "spectral" "integer xresolution" 8 "integer yresolution" 8 "integer nbuckets" 8 "float lambdamin" 400 "float lambdamax" 720
       Integrator )" + integrator + R"( "integer maxdepth" 60 "integer photonsperiteration" 20000 "integer iterations" 8
         "integer photons" 1000000 "integer causticphotons" 0 "float initialradius" 0.5 "float maxdist" 2
+        "bool directlighting" false
       WorldBegin
       AreaLightSource "diffuse" "spectrum L" "stdillum-E" "bool twosided" true
       Material "diffuse" "float reflectance" 0.5
       Shape "sphere" "float radius" 5
-    )", "furnace.pbrt"), [](const std::string&) {});
-    Film film(8, 8, scene->film.spectral);
+    )", "furnace.pbrt"), "", {.samples_per_pixel = 16, .seed = 1}, kIgnoreWarnings);
     RenderStats stats;
-    if (scene->integrator.type == "photonmap") {
-      PhotonMapStats m;
-      render_photon_map(*scene, scene->integrator.photon_map, 16, 1, film, stats, m);
-    } else {
-      SppmStats sppm;
-      render_sppm(*scene, scene->integrator.photon, film, stats, sppm);
-    }
+    const Film film = built.render(stats, built.scene->film.spectral);
     const SpectralImage spectral = film.to_spectral_image();
     ASSERT_EQ(spectral.channels.size(), 8u);
     const double expected = 2.0 / spectrum_to_xyz(Spectrum::constant(1.0f)).y;
@@ -180,7 +172,7 @@ TEST(PhotonIntegrators, SpectralFilmInTheFurnace) {
   }
 }
 
-// DESIGN-NOTES §2: a visible point seen in a gold mirror is tinted, photon by photon, by gold's
+// A visible point seen in a gold mirror is tinted, photon by photon, by gold's
 // Fresnel at each photon's wavelength — so the colour seen in the mirror matches the path tracer's.
 TEST(PhotonIntegrators, GoldMirrorTintsEveryPhotonWavelength) {
   const std::string scene_text = R"(
@@ -207,16 +199,12 @@ TEST(PhotonIntegrators, GoldMirrorTintsEveryPhotonWavelength) {
   auto with = [&](const std::string& integrator) {
     std::string text = scene_text;
     text.replace(text.find("INTEGRATOR"), 10, integrator);
-    return build_render_scene(parse_scene_string(text, "gold.pbrt"), [](const std::string&) {});
+    return build_with_integrator(parse_scene_string(text, "gold.pbrt"), "", {.samples_per_pixel = 4096, .seed = 1});
   };
-  const auto path = with("\"path\"");
-  Film reference(4, 4);
   RenderStats stats;
-  render_path(*path, {.samples_per_pixel = 4096, .seed = 1, .max_depth = 8}, reference, stats);
-  const auto sppm = with("\"sppm\" \"integer photonsperiteration\" 200000 \"integer iterations\" 16 \"string wavelengths\" \"multi\"");
-  Film film(4, 4);
-  SppmStats sppm_stats;
-  render_sppm(*sppm, sppm->integrator.photon, film, stats, sppm_stats);
+  const Film reference = with("\"path\"").render(stats);
+  const Film film = with("\"sppm\" \"integer photonsperiteration\" 200000 \"integer iterations\" 16 \"string wavelengths\" \"multi\" "
+                         "\"bool directlighting\" false").render(stats);
   Xyz a, b;
   for (int y = 0; y < 4; ++y)
     for (int x = 0; x < 4; ++x) a = a + film.mean(x, y), b = b + reference.mean(x, y);
@@ -251,16 +239,12 @@ TEST(PhotonIntegrators, LineLampSeenThroughDispersiveGlass) {
   auto with = [&](const std::string& integrator) {
     std::string t = text;
     t.replace(t.find("INTEGRATOR"), 10, integrator);
-    return build_render_scene(parse_scene_string(t, "sodium-glass.pbrt"), [](const std::string&) {});
+    return build_with_integrator(parse_scene_string(t, "sodium-glass.pbrt"), "", {.samples_per_pixel = 2048, .seed = 1});
   };
-  const auto path = with("\"path\"");
-  Film reference(8, 8);
   RenderStats stats;
-  render_path(*path, {.samples_per_pixel = 2048, .seed = 1, .max_depth = 6}, reference, stats);
-  const auto sppm = with("\"sppm\" \"integer photonsperiteration\" 100000 \"integer iterations\" 16");
-  Film film(8, 8);
-  SppmStats sppm_stats;
-  render_sppm(*sppm, sppm->integrator.photon, film, stats, sppm_stats);
+  const Film reference = with("\"path\"").render(stats);
+  const Film film =
+      with("\"sppm\" \"integer photonsperiteration\" 100000 \"integer iterations\" 16 \"bool directlighting\" false").render(stats);
   double a = 0.0, b = 0.0;
   for (int y = 2; y < 6; ++y)  // the sphere
     for (int x = 2; x < 6; ++x) a += film.mean(x, y).y, b += reference.mean(x, y).y;
@@ -273,7 +257,7 @@ TEST(PhotonIntegrators, LineLampSeenThroughDispersiveGlass) {
 // them too; explicit parameters win, in sppm and photonmap alike.
 TEST(PhotonSettings, DefaultsFollowTheWavelengthModel) {
   const auto settings_of = [](const std::string& integrator) {
-    const auto scene = build_render_scene(parse_scene_string(R"(
+    const SceneDescription d = parse_scene_string(R"(
         LookAt 0 0 5  0 0 0  0 1 0
         Camera "perspective"
         Film "rgb" "integer xresolution" 4 "integer yresolution" 4
@@ -281,8 +265,8 @@ TEST(PhotonSettings, DefaultsFollowTheWavelengthModel) {
         WorldBegin
         LightSource "point" "point3 from" [0 0 2]
         Shape "sphere" "float radius" 1
-      )", "defaults.pbrt"), [](const std::string& w) { ADD_FAILURE() << w; });
-    return scene->integrator.type == "photonmap" ? scene->integrator.photon_map.photons : scene->integrator.photon.photons;
+      )", "defaults.pbrt");
+    return parse_photon_settings(d.integrator, {});
   };
   PhotonSettings s = settings_of(R"(Integrator "sppm" "string wavelengths" "multi")");
   EXPECT_EQ(s.effective_wavelength_count(), 16);
@@ -300,7 +284,7 @@ TEST(PhotonSettings, DefaultsFollowTheWavelengthModel) {
   EXPECT_THROW(settings_of(R"(Integrator "sppm" "integer wavelengthcount" 5)"), InputError);
 }
 
-// Roulette keeps the expected power: E[survivor] = ρ⊙Φ for every rule (DESIGN-NOTES §4).
+// Roulette keeps the expected power: E[survivor] = ρ⊙Φ for every rule.
 TEST(PhotonRoulette, ExpectedSurvivingPowerIsRhoTimesPower) {
   const std::array<float, 4> rho{0.9f, 0.2f, 0.5f, 0.05f}, phi{2.0f, 0.5f, 1.0f, 3.0f}, phi_light{4.0f, 4.0f, 1.0f, 6.0f};
   for (Roulette r : {Roulette::reflectance, Roulette::max_reflectance, Roulette::relative, Roulette::jensen}) {
@@ -336,12 +320,11 @@ TEST(PhotonIntegrators, RgbModeMatchesTheRgbPathTracer) {
   std::string text = read_text(data / "cornell-box-32.pbrt");
   const std::string path_line = "Integrator \"path\" \"integer maxdepth\" [ 8 ]";
   text.replace(text.find(path_line), path_line.size(),
-               "Integrator \"sppm\" \"integer maxdepth\" 8 \"integer photonsperiteration\" 20000 \"integer iterations\" 16");
-  const auto scene = build_render_scene(parse_scene_string(text, data / "cornell-rgb.pbrt"), [](const std::string&) {}, "rgb");
-  Film film(32, 32);
+               "Integrator \"sppm\" \"integer maxdepth\" 8 \"integer photonsperiteration\" 20000 \"integer iterations\" 16 "
+               "\"bool directlighting\" false");
+  const auto built = build_with_integrator(parse_scene_string(text, data / "cornell-rgb.pbrt"), "rgb", {}, kIgnoreWarnings);
   RenderStats stats;
-  SppmStats sppm;
-  render_sppm(*scene, scene->integrator.photon, film, stats, sppm);
+  const Film film = built.render(stats);
   const Errors e = errors_against(film, read_exr(data / "cornell-box-32-rgb-reference.exr"));
   // Measured: mean +2.2%, block RMS 0.28 (the spectral mode's is 0.44 at this budget: the small
   // light and the glass make this box noisy).
@@ -358,11 +341,10 @@ TEST(PhotonIntegrators, PhotonMapRgbModeMatchesTheRgbPathTracer) {
   text.replace(text.find(path_line), path_line.size(),
                "Integrator \"photonmap\" \"integer maxdepth\" 8 \"integer photons\" 200000 "
                "\"integer causticphotons\" 200000 \"integer nearest\" 100 \"bool finalgather\" false");
-  const auto scene = build_render_scene(parse_scene_string(text, data / "cornell-rgb.pbrt"), [](const std::string&) {}, "rgb");
-  Film film(32, 32);
+  const auto built = build_with_integrator(parse_scene_string(text, data / "cornell-rgb.pbrt"), "rgb",
+                                           {.samples_per_pixel = 16, .seed = 5}, kIgnoreWarnings);
   RenderStats stats;
-  PhotonMapStats map_stats;
-  render_photon_map(*scene, scene->integrator.photon_map, 16, 5, film, stats, map_stats);
+  const Film film = built.render(stats);
   const Errors e = errors_against(film, read_exr(data / "cornell-box-32-rgb-reference.exr"));
   // Measured: mean +1.0%, block RMS 0.15.
   EXPECT_LT(std::abs(e.mean), 0.05);
@@ -381,12 +363,12 @@ TEST(PhotonIntegrators, PhotonMapRgbModeMatchesTheRgbPathTracer) {
 TEST(PhotonIntegrators, SodiumLampBlackensANotchedReflectance) {
   const auto sphere_luminance = [](const std::string& model, const std::string& sampling, const std::string& reflectance) {
     const bool rgb = model == "rgb";
-    const auto scene = build_render_scene(parse_scene_string(fmt::format(R"(
+    const auto scene = build_with_integrator(parse_scene_string(fmt::format(R"(
         LookAt 0 3 0.001  0 0 0  0 1 0
         Camera "perspective" "float fov" 60
         Film "rgb" "integer xresolution" 16 "integer yresolution" 16
         Integrator "sppm" "integer maxdepth" 2 "integer photonsperiteration" 20000 "integer iterations" 16
-          "string wavelengths" "{}" "string wavelengthsampling" "{}"
+          "string wavelengths" "{}" "string wavelengthsampling" "{}" "bool directlighting" false
         WorldBegin
         LightSource "point" "spectrum I" "lamp-sodium-lp" "point3 from" [0 10 0] "float scale" 100
         Material "diffuse" "float reflectance" 0.9
@@ -394,12 +376,9 @@ TEST(PhotonIntegrators, SodiumLampBlackensANotchedReflectance) {
         Material "diffuse" "spectrum reflectance" {}
         Translate 0 0.5 0
         Shape "sphere" "float radius" 0.5
-      )", rgb ? "single" : model, sampling, reflectance), "sodium.pbrt"), [](const std::string& w) { ADD_FAILURE() << w; },
-                                          rgb ? "rgb" : "");
-    Film film(16, 16);
+      )", rgb ? "single" : model, sampling, reflectance), "sodium.pbrt"), rgb ? "rgb" : "");
     RenderStats stats;
-    SppmStats sppm;
-    render_sppm(*scene, scene->integrator.photon, film, stats, sppm);
+    const Film film = scene.render(stats);
     double sum = 0.0;
     for (int y = 6; y < 10; ++y)  // the sphere's top, facing the lamp
       for (int x = 6; x < 10; ++x) sum += film.mean(x, y).y;

@@ -23,8 +23,8 @@ SampledWavelengths<N> wavelengths(const std::array<float, N>& lambda, float pdf 
   return w;
 }
 
-template <int N>
-float weight(const BsdfSample<N>& s, int i) {
+template <typename W>
+float weight(const BsdfSample<W>& s, int i) {
   return s.f[i] * std::abs(s.wi.z) / s.pdf;
 }
 
@@ -167,7 +167,7 @@ TEST(Dielectric, LobeWeightsConserveEnergyAndScaleRadiance) {
   const float n = 1.5f;
   const Material glass = DielectricMaterial{Spectrum::constant(n)};
   for (const Vector3& wo : {kWo, -kWo, normalize(Vector3(0.1f, 0.0f, -1.0f)), normalize(Vector3(0.9f, 0.0f, 0.1f))}) {
-    auto w = wavelengths<3>({450.0f, 550.0f, 650.0f});
+    auto w = wavelengths<4>({450.0f, 550.0f, 650.0f, 700.0f});
     const auto reflected = sample(glass, wo, 0.0f, {0, 0}, w, TransportMode::importance);
     const auto transmitted = sample(glass, wo, 0.999999f, {0, 0}, w, TransportMode::importance);
     const auto transmitted_radiance = sample(glass, wo, 0.999999f, {0, 0}, w, TransportMode::radiance);
@@ -181,7 +181,7 @@ TEST(Dielectric, LobeWeightsConserveEnergyAndScaleRadiance) {
   }
   // Beyond the critical angle inside the glass, everything reflects.
   const Vector3 inside = normalize(Vector3(0.9f, 0.0f, -0.2f));
-  auto w = wavelengths<3>({450.0f, 550.0f, 650.0f});
+  auto w = wavelengths<4>({450.0f, 550.0f, 650.0f, 700.0f});
   const auto tir = sample(glass, inside, 0.999f, {0, 0}, w, TransportMode::radiance);
   ASSERT_TRUE(tir);
   EXPECT_LT(tir->wi.z, 0.0f);

@@ -8,6 +8,7 @@
 #include <regex>
 
 #include "scene/parser.h"
+#include "integrator/integrator.h"
 #include "scene/scene_builder.h"
 
 namespace prism {
@@ -37,8 +38,12 @@ TEST(ExampleScenes, ParseAndBuildWithoutWarnings) {
     }
     ++count;
     std::vector<std::string> warnings;
-    EXPECT_NO_THROW(build_render_scene(parse_scene_file(entry.path()), [&](const std::string& w) { warnings.push_back(w); }))
-        << entry.path();
+    const auto warn = [&](const std::string& w) { warnings.push_back(w); };
+    EXPECT_NO_THROW({
+      const SceneDescription description = parse_scene_file(entry.path());
+      const auto scene = build_render_scene(description, warn, transport_of(description));
+      create_integrator(description, *scene, warn);
+    }) << entry.path();
     EXPECT_TRUE(warnings.empty()) << entry.path() << ": " << (warnings.empty() ? "" : warnings.front());
   }
   EXPECT_GE(count, 9);  // the Cornell box and the paper scenes

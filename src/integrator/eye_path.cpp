@@ -1,0 +1,238 @@
+#include "integrator/eye_path.h"
+
+#include <cmath>
+
+#include "material/fresnel.h"
+#include "spectrum/color_space.h"
+
+namespace prism {
+namespace {
+
+float power_heuristic(float a, float b) { return a * a / (a * a + b * b); }
+
+}  // namespace
+
+template <typename W>
+W sample_camera_wavelengths(const RenderScene& scene, float u) {
+  if constexpr (is_spectral_v<W>) {
+    return scene.camera_wavelengths.sample_stratified<W::size>(u);
+  } else {
+    (void)scene, (void)u;
+    return W{};
+  }
+}
+
+template <typename W>
+CameraSample<W> sample_camera(const RenderScene& scene, int x, int y, Rng& rng) {
+  CameraSample<W> c;
+  c.wavelengths = sample_camera_wavelengths<W>(scene, rng.uniform());
+  const float px = float(x) + rng.uniform(), py = float(y) + rng.uniform();
+  c.ray = scene.camera->generate_ray(px, py, {rng.uniform(), rng.uniform()});
+  return c;
+}
+
+template <typename W>
+Xyz radiance_to_xyz(const SpectrumOf<W>& L, const W& w) {
+  if constexpr (is_spectral_v<W>) {
+    return sampled_to_xyz(L, w);
+  } else {
+    (void)w;
+    return RgbColorSpace::srgb().xyz_from_rgb({L[0], L[1], L[2]});
+  }
+}
+
+template <typename W>
+void append_spectral_values(const SpectrumOf<W>& L, const W& w, SpectralValues& out) {
+  if constexpr (is_spectral_v<W>) {
+    for (int i = 0; i < W::size; ++i)
+      if (w.pdf[i] > 0.0f && L[i] != 0.0f) out.push_back({w.lambda[i], L[i] / (w.pdf[i] * float(W::size))});
+  } else {
+    (void)L, (void)w, (void)out;
+  }
+}
+
+void EyeChain::add(const Material& material, int material_index, const Vector3& wo, const Vector3& wi, float pdf,
+                   bool specular) {
+  ChainVertex& v = vertex[length++];
+  v.material = std::uint16_t(material_index);
+  v.kind = !specular                                           ? ChainKind::scatter
+           : std::holds_alternative<ConductorMaterial>(material) ? ChainKind::conductor
+           : wi.z * wo.z > 0.0f                                 ? ChainKind::reflect
+                                                                : ChainKind::transmit;
+  v.pdf = pdf;
+  v.wo = wo, v.wi = wi;
+}
+
+template <typename W>
+SpectrumOf<W> EyeChain::weight(const RenderScene& scene, const W& w) const {
+  SpectrumOf<W> weight(1.0f);
+  for (int i = 0; i < length; ++i) {
+    const ChainVertex& v = vertex[i];
+    const Material& m = scene.materials[v.material];
+    switch (v.kind) {
+      case ChainKind::scatter:
+        weight *= evaluate(m, v.wo, v.wi, w, TransportMode::radiance) * (std::abs(v.wi.z) / v.pdf);
+        break;
+      case ChainKind::conductor: {
+        const auto& c = std::get<ConductorMaterial>(m);
+        const SpectrumOf<W> eta = c.eta.sample(w), k = c.k.sample(w);
+        for (int j = 0; j < W::size; ++j) weight[j] *= fresnel_conductor(std::abs(v.wo.z), {eta[j], k[j]});
+        break;
+      }
+      case ChainKind::reflect:
+      case ChainKind::transmit: {
+        const SpectrumOf<W> eta = std::get<DielectricMaterial>(m).eta.sample(w);
+        const float cos_o = v.wo.z;
+        for (int j = 0; j < W::size; ++j) {
+          const float F = fresnel_dielectric(cos_o, eta[j]);
+          if (v.kind == ChainKind::reflect) {
+            weight[j] *= F / v.pdf;
+          } else {
+            const float eta_rel = cos_o > 0.0f ? eta[j] : 1.0f / eta[j];  // pbrt-v4 Sec. 9.5.2
+            weight[j] *= (1.0f - F) / v.pdf / (eta_rel * eta_rel);
+          }
+        }
+        break;
+      }
+    }
+  }
+  return weight;
+}
+
+template <typename W>
+void EyeWalk<W>::add_emission(const std::optional<SurfaceHit>& hit) {
+  const RenderScene& scene = *scene_;
+  if (!specular_bounce_ && options_.emission == EmissionAfterScatter::none) return;
+  const bool mis = !specular_bounce_ && options_.emission == EmissionAfterScatter::mis;
+  if (!hit) {
+    // Escaped: every infinite light, each MIS-weighted against its own share of NEE.
+    for (const int i : scene.infinite_lights) {
+      const auto& infinite = std::get<UniformInfiniteLight>(scene.lights[std::size_t(i)]);
+      const Spectrum Le = infinite.radiance.sample_emission(wavelengths_);
+      const float light_pdf = scene.light_sampler->probability(std::size_t(i)) * kUniformSpherePdf;
+      L_ += beta_ * Le * (mis ? power_heuristic(previous_pdf_, light_pdf) : 1.0f);
+    }
+    return;
+  }
+  const int light_index = scene.area_light_of_geometry[hit->geometry];
+  if (light_index < 0) return;
+  const auto& area = std::get<DiffuseAreaLight>(scene.lights[std::size_t(light_index)]);
+  const Spectrum Le = emitted_radiance(area, hit->ng, -normalize(ray_.direction), wavelengths_);
+  if (Le.is_black()) return;
+  float weight = 1.0f;
+  if (mis) {
+    const float light_pdf =
+        scene.light_sampler->probability(std::size_t(light_index)) * area_light_pdf(area, previous_p_, hit->p, hit->ng);
+    weight = power_heuristic(previous_pdf_, light_pdf);
+  }
+  L_ += beta_ * Le * weight;
+}
+
+template <typename W>
+bool EyeWalk<W>::next_vertex(Rng& rng, RenderStats& stats) {
+  const RenderScene& scene = *scene_;
+  for (;;) {
+    stats.rays.fetch_add(1, std::memory_order_relaxed);
+    hit_ = scene.geometry.intersect(ray_);
+    add_emission(hit_);
+    if (!hit_) return false;
+    material_index_ = scene.material_of_geometry[hit_->geometry];
+    wo_ = -normalize(ray_.direction);
+    frame_ = ShadingFrame::from_normal(hit_->ns);
+    wo_local_ = frame_.to_local(wo_);
+    const Material& m = material();
+    if (!is_specular(m)) return true;
+    if (depth_ == options_.max_depth || (options_.record_chain && chain_.full())) return false;
+    const float u_lobe = rng.uniform();
+    const std::array<float, 2> u{rng.uniform(), rng.uniform()};
+    const auto bs = sample(m, wo_local_, u_lobe, u, wavelengths_, TransportMode::radiance);
+    if (!bs || !(bs->pdf > 0.0f) || !take(*bs, rng)) return false;
+  }
+}
+
+template <typename W>
+bool EyeWalk<W>::scatter(Rng& rng) {
+  if (options_.record_chain && chain_.full()) return false;
+  const float u_lobe = rng.uniform();
+  const std::array<float, 2> u{rng.uniform(), rng.uniform()};
+  const auto bs = sample(material(), wo_local_, u_lobe, u, wavelengths_, TransportMode::radiance);
+  if (!bs || !(bs->pdf > 0.0f)) return false;
+  return take(*bs, rng);
+}
+
+template <typename W>
+bool EyeWalk<W>::take(const BsdfSample<W>& bs, Rng& rng) {
+  beta_ *= bs.f * (std::abs(bs.wi.z) / bs.pdf);
+  if (beta_.is_black()) return false;
+  if (options_.record_chain) chain_.add(material(), material_index_, wo_local_, bs.wi, bs.pdf, bs.specular);
+  specular_bounce_ = bs.specular;
+  previous_pdf_ = bs.pdf;
+  previous_p_ = hit_->p;
+  ray_ = spawn_ray(*hit_, frame_.from_local(bs.wi));
+  // Russian roulette (unbiased: survivors are divided by the survival probability).
+  if (options_.roulette_depth >= 0 && depth_ >= options_.roulette_depth) {
+    const float survive = std::min(0.95f, beta_.max_value());
+    if (rng.uniform() >= survive) return false;
+    beta_ /= survive;
+  }
+  ++depth_;
+  return true;
+}
+
+template <typename W>
+SpectrumOf<W> EyeWalk<W>::direct_light(Rng& rng, RenderStats& stats, bool mis) const {
+  const RenderScene& scene = *scene_;
+  const float u_light = rng.uniform();
+  const std::array<float, 2> u_point{rng.uniform(), rng.uniform()};
+  const float u_triangle = rng.uniform();
+  const auto chosen = scene.light_sampler->sample(u_light);
+  if (!chosen) return Spectrum(0.0f);
+  const auto& [index, probability] = *chosen;
+  const auto ls = sample_li(scene.lights[index], hit_->p, u_point, u_triangle, wavelengths_);
+  if (!ls) return Spectrum(0.0f);
+  const Material& m = material();
+  const Vector3 wi_local = frame_.to_local(ls->wi);
+  const Spectrum f = evaluate(m, wo_local_, wi_local, wavelengths_, TransportMode::radiance) * std::abs(wi_local.z);
+  if (f.is_black()) return Spectrum(0.0f);
+  float t_max = 0.0f;
+  const Ray shadow = spawn_ray_to(*hit_, ls->p_light, &t_max);
+  stats.rays.fetch_add(1, std::memory_order_relaxed);
+  if (scene.geometry.occluded(shadow, t_max)) return Spectrum(0.0f);
+  const float light_pdf = probability * ls->pdf;
+  const float weight = mis && !ls->delta ? power_heuristic(light_pdf, pdf(m, wo_local_, wi_local, wavelengths_)) : 1.0f;
+  return beta_ * f * ls->L * (weight / light_pdf);
+}
+
+template <typename W>
+VisiblePoint make_visible_point(const EyeWalk<W>& walk) {
+  VisiblePoint vp;
+  const SurfaceHit& hit = walk.hit();
+  vp.p = hit.p, vp.ns = hit.ns, vp.ng = hit.ng, vp.wo = walk.wo(), vp.material = walk.material_index();
+  vp.chain = walk.chain();
+  if constexpr (is_spectral_v<W>) {
+    const W& w = walk.wavelengths();
+    if (w.secondaries_terminated()) {  // behind dispersion: valid at the hero only
+      vp.lambda_e = w.lambda[0], vp.pdf_e = w.pdf[0] * float(W::size), vp.line_e = w.is_line[0];
+    }
+  }
+  return vp;
+}
+
+#define PRISM_EYE_PATH_INSTANTIATE(W)                                                       \
+  template W sample_camera_wavelengths<W>(const RenderScene&, float);                       \
+  template CameraSample<W> sample_camera<W>(const RenderScene&, int, int, Rng&);            \
+  template Xyz radiance_to_xyz<W>(const SpectrumOf<W>&, const W&);                          \
+  template void append_spectral_values<W>(const SpectrumOf<W>&, const W&, SpectralValues&); \
+  template SpectrumOf<W> EyeChain::weight<W>(const RenderScene&, const W&) const;           \
+  template class EyeWalk<W>;                                                                \
+  template VisiblePoint make_visible_point<W>(const EyeWalk<W>&);
+PRISM_EYE_PATH_INSTANTIATE(CameraWavelengths)
+PRISM_EYE_PATH_INSTANTIATE(RgbChannels)
+#undef PRISM_EYE_PATH_INSTANTIATE
+// Photon wavelengths: the photon kernel evaluates eye chains at 1 to 32 of them at once.
+template SpectrumOf<SampledWavelengths<1>> EyeChain::weight(const RenderScene&, const SampledWavelengths<1>&) const;
+template SpectrumOf<SampledWavelengths<8>> EyeChain::weight(const RenderScene&, const SampledWavelengths<8>&) const;
+template SpectrumOf<SampledWavelengths<16>> EyeChain::weight(const RenderScene&, const SampledWavelengths<16>&) const;
+template SpectrumOf<SampledWavelengths<32>> EyeChain::weight(const RenderScene&, const SampledWavelengths<32>&) const;
+
+}  // namespace prism

@@ -1,0 +1,165 @@
+#pragma once
+// The eye-path layer that every integrator (path, sppm, ppm, photonmap) walks camera paths with.
+// It samples the camera ray and the wavelengths, follows specular chains (where the materials'
+// dispersion hook drops the secondary wavelengths), adds the emission seen along the way, and
+// stops at each non-specular vertex, where the integrator takes over: the path tracer estimates
+// direct light there and scatters on; a photon mapper turns the vertex into a visible point
+// (make_visible_point), or, at a glossy vertex, scatters on as pbrt-v4's SPPM does.
+//
+// W is the transport (see TransportTraits): SampledWavelengths<kCameraWavelengths> for spectral
+// transport, RgbChannels for RGB. The policy for what is seen behind dispersion lives here once:
+// a walk whose secondaries were terminated is valid at its hero wavelength alone, and its visible
+// point says so (VisiblePoint::lambda_e).
+//
+// Random numbers are drawn in a fixed order — camera: λ, pixel x, y, lens u, v; per vertex, the
+// integrator's direct light (light choice, point u, v, triangle), then the BSDF (lobe, u, v) and
+// the roulette — so that every integrator consumes its per-pixel stream the same way.
+#include <cstdint>
+#include <optional>
+
+#include "integrator/render_control.h"
+#include "material/frame.h"
+#include "material/material.h"
+#include "scene/render_scene.h"
+#include "spectrum/cie.h"
+#include "util/random.h"
+
+namespace prism {
+
+inline constexpr int kCameraWavelengths = 4;  // per camera sample, in every integrator
+using CameraWavelengths = SampledWavelengths<kCameraWavelengths>;
+inline constexpr int kMaxEyeChain = 6;
+
+// The camera's wavelengths for W: stratified by the scene's camera sampler (pbrt-v4's
+// SampleVisible, mixed with the lights' lines), or the three RGB channels. u is always drawn.
+template <typename W>
+W sample_camera_wavelengths(const RenderScene& scene, float u);
+
+template <typename W>
+struct CameraSample {
+  Ray ray;
+  W wavelengths;
+};
+// A camera ray through pixel (x, y), jittered in the pixel and on the lens.
+template <typename W>
+CameraSample<W> sample_camera(const RenderScene& scene, int x, int y, Rng& rng);
+
+// Radiance at W's wavelengths as XYZ (RGB: the channels are linear sRGB), and as spectral
+// values (λ, L/pdf/N) for Film "spectral" (nothing for RGB).
+struct SpectralValue {
+  float lambda, value;
+};
+using SpectralValues = std::vector<SpectralValue>;
+template <typename W>
+Xyz radiance_to_xyz(const SpectrumOf<W>& L, const W& w);
+template <typename W>
+void append_spectral_values(const SpectrumOf<W>& L, const W& w, SpectralValues& out);
+
+// The part of an eye path whose weight depends on the wavelength, kept so that it can be
+// re-evaluated at any photon's wavelengths: per vertex the material, the lobe taken and its
+// probability, and the local directions. Fresnel is recomputed per wavelength, so a surface seen
+// in a gold mirror is tinted by gold's Fresnel at each photon's own wavelength.
+enum class ChainKind : std::uint8_t { conductor, reflect, transmit, scatter };
+
+struct ChainVertex {
+  std::uint16_t material;
+  ChainKind kind;
+  float pdf;      // the lobe's probability (specular), or the direction's density (scatter)
+  Vector3 wo, wi;  // local frame
+};
+
+struct EyeChain {
+  std::uint8_t length = 0;
+  ChainVertex vertex[kMaxEyeChain];
+  bool full() const { return length == kMaxEyeChain; }
+  void add(const Material& material, int material_index, const Vector3& wo, const Vector3& wi, float pdf,
+           bool specular);
+  // The chain's throughput f·|cos|/pdf at W's wavelengths (radiance: 1/η² on refraction).
+  template <typename W>
+  SpectrumOf<W> weight(const RenderScene& scene, const W& w) const;
+};
+
+// What a walk adds when a ray, after a non-specular scatter, reaches an emitter: nothing (the
+// integrator estimates direct light there itself, by next-event estimation without MIS), the
+// emission unweighted (nothing else finds that light), or the emission MIS-weighted against
+// next-event estimation (the path tracer). After a specular bounce emission always counts whole.
+enum class EmissionAfterScatter { none, unweighted, mis };
+
+struct EyeWalkOptions {
+  int max_depth = 5;
+  EmissionAfterScatter emission = EmissionAfterScatter::none;
+  int roulette_depth = -1;    // Russian roulette on bounces from this depth on; < 0: none
+  bool record_chain = false;  // keep the EyeChain (photon mappers); the walk ends when it is full
+};
+
+template <typename W>
+class EyeWalk {
+ public:
+  using Spectrum = SpectrumOf<W>;
+  EyeWalk(const RenderScene& scene, const CameraSample<W>& camera, const EyeWalkOptions& options)
+      : scene_(&scene), options_(options), ray_(camera.ray), wavelengths_(camera.wavelengths) {}
+
+  // Traces the current ray and follows specular surfaces to the next non-specular vertex,
+  // adding the emission seen. False when the path escapes, is absorbed, or ends at max_depth
+  // on a specular surface.
+  bool next_vertex(Rng& rng, RenderStats& stats);
+  // Samples the BSDF at the current (non-specular) vertex and continues from it. False when the
+  // path is absorbed (or the chain is full).
+  bool scatter(Rng& rng);
+  // Direct light at the current vertex at the walk's wavelengths, by next-event estimation (one
+  // light chosen by power, one point on it), times the throughput; MIS-weighted against BSDF
+  // sampling when mis is set (the walk's emission must then be EmissionAfterScatter::mis).
+  Spectrum direct_light(Rng& rng, RenderStats& stats, bool mis) const;
+
+  const SurfaceHit& hit() const { return *hit_; }
+  const Material& material() const { return scene_->materials[std::size_t(material_index_)]; }
+  int material_index() const { return material_index_; }
+  const ShadingFrame& frame() const { return frame_; }
+  const Vector3& wo() const { return wo_; }  // towards the camera, world
+  int depth() const { return depth_; }       // vertices before this one
+  const W& wavelengths() const { return wavelengths_; }
+  const Spectrum& beta() const { return beta_; }
+  const EyeChain& chain() const { return chain_; }
+  Spectrum& radiance() { return L_; }
+  const Spectrum& radiance() const { return L_; }
+
+ private:
+  void add_emission(const std::optional<SurfaceHit>& hit);
+  // Takes a sampled direction: throughput, chain, ray; roulette. False when the path ends.
+  bool take(const BsdfSample<W>& bs, Rng& rng);
+
+  const RenderScene* scene_;
+  EyeWalkOptions options_;
+  Ray ray_;
+  W wavelengths_;
+  Spectrum beta_{1.0f}, L_{0.0f};
+  std::optional<SurfaceHit> hit_;
+  int material_index_ = -1;
+  ShadingFrame frame_;
+  Vector3 wo_, wo_local_;
+  int depth_ = 0;
+  bool specular_bounce_ = true;  // the last bounce was specular (or there was none)
+  float previous_pdf_ = 1.0f;
+  Point3 previous_p_;
+  EyeChain chain_;
+};
+
+// A point where photons are gathered (sppm, ppm, photonmap): the surface, the direction to the
+// viewer, the eye chain before it, and — behind dispersion — the one wavelength it is valid at.
+struct VisiblePoint {
+  Point3 p;
+  Normal3 ns, ng;
+  Vector3 wo;  // towards the camera
+  std::int32_t material = 0;
+  std::int32_t pixel = 0;
+  float lambda_e = 0.0f;  // > 0: behind dispersion, valid at λₑ only
+  float pdf_e = 0.0f;     // λₑ's pdf times the camera's wavelength count: estimates divide by it
+  bool line_e = false;    // λₑ was drawn from a spectral line: pdf_e is a probability
+  EyeChain chain;
+  bool behind_dispersion() const { return lambda_e > 0.0f; }
+};
+
+template <typename W>
+VisiblePoint make_visible_point(const EyeWalk<W>& walk);
+
+}  // namespace prism

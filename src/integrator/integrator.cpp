@@ -1,0 +1,53 @@
+#include "integrator/integrator.h"
+
+#include <fmt/format.h>
+
+#include "integrator/path_integrator.h"
+#include "integrator/photon_map_integrator.h"
+#include "integrator/sppm_integrator.h"
+#include "util/error.h"
+
+namespace prism {
+
+Transport transport_of(const SceneDescription& d, const std::string& mode_override) {
+  const ParameterList& ip = d.integrator.params;
+  const std::string mode = ip.get_string("mode", "spectral");
+  const std::string& chosen = mode_override.empty() ? mode : mode_override;
+  if (chosen == "spectral") return Transport::spectral;
+  if (chosen == "rgb") return Transport::rgb;
+  throw InputError(ip.has("mode") && mode_override.empty() ? ip.find("mode")->where : d.integrator.where,
+                   fmt::format("integrator mode \"{}\": expected \"spectral\" or \"rgb\"", chosen));
+}
+
+std::unique_ptr<Integrator> create_integrator(const SceneDescription& d, const RenderScene& scene, const Warn& warn,
+                                              const IntegratorOverrides& overrides) {
+  const std::string& type = d.integrator.type;
+  std::unique_ptr<Integrator> integrator;
+  if (type == "volpath" || type == "path") {
+    // Without an Integrator directive pbrt-v4 uses volpath: the same as path when there are no media.
+    if (type == "volpath" && !d.integrator.where.file.empty())
+      warn(fmt::format("{}: integrator \"volpath\" rendered by \"path\" (no media yet)", d.integrator.where.to_string()));
+    integrator = create_path_integrator(d, scene, overrides);
+  } else if (type == "sppm" || type == "ppm") {
+    integrator = create_sppm_integrator(d, scene, overrides);
+  } else if (type == "photonmap") {
+    integrator = create_photon_map_integrator(d, scene, overrides);
+  } else {
+    throw InputError(d.integrator.where,
+                     fmt::format("unsupported integrator \"{}\": expected one of path, sppm, ppm, photonmap", type));
+  }
+  // Read by transport_of() before the scene was built, and by every integrator's Sampler:
+  // marked as used so that they are not reported.
+  d.integrator.params.get_string("mode", "");
+  d.sampler.params.get_int("pixelsamples", 0);
+  const auto report = [&](const EntityBase& e) {
+    e.params.report_unused([&](const FileLocation& where, const std::string& message) {
+      warn(fmt::format("{}: {} (of \"{}\")", where.to_string(), message, e.type));
+    });
+  };
+  report(d.integrator);
+  report(d.sampler);
+  return integrator;
+}
+
+}  // namespace prism

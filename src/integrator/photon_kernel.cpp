@@ -1,0 +1,94 @@
+#include "integrator/photon_kernel.h"
+
+#include <cmath>
+
+#include "spectrum/color_space.h"
+
+namespace prism {
+
+template <typename W>
+void PhotonContribution<W>::prepare() {
+  for (int k = 0; k < W::size; ++k) weight_[k] = photon_.weight[k];
+  if constexpr (is_spectral_v<W>) {
+    for (int k = 0; k < W::size; ++k) {
+      w_.lambda[k] = photon_.lambda[k], w_.pdf[k] = 1.0f, w_.is_line[k] = photon_.is_line[k] != 0;
+      if (weight_[k] != 0.0f) cmf_[k] = cie_cmf(photon_.lambda[k]);
+    }
+  }
+  prepared_ = true;
+}
+
+template <typename W>
+SpectrumOf<W> PhotonContribution<W>::bsdf(const VisiblePoint& vp) {
+  const Material& material = scene_.materials[std::size_t(vp.material)];
+  if (std::holds_alternative<DiffuseMaterial>(material)) {
+    // Lambertian: the same f for any two directions on one side of the surface.
+    if (!(dot(vp.wo, vp.ns) * dot(photon_.wi, vp.ns) > 0.0f)) return SpectrumOf<W>(0.0f);
+    if (vp.material != diffuse_material_) {
+      const Vector3 up(0.0f, 0.0f, 1.0f);
+      diffuse_f_ = evaluate(material, up, up, w_, TransportMode::radiance);
+      diffuse_material_ = vp.material;
+    }
+    return diffuse_f_;
+  }
+  const ShadingFrame frame = ShadingFrame::from_normal(vp.ns);
+  return evaluate(material, frame.to_local(vp.wo), frame.to_local(photon_.wi), w_, TransportMode::radiance);
+}
+
+template <typename W>
+Xyz PhotonContribution<W>::at(const VisiblePoint& vp, float bandwidth, SpectralValues* spectral) {
+  if (!(dot(vp.ng, photon_.ng) >= normal_threshold_)) return {};
+  if constexpr (is_spectral_v<W>) {
+    if (vp.behind_dispersion()) return behind_dispersion(vp, bandwidth, spectral);
+  }
+  if (!prepared_) prepare();
+  SpectrumOf<W> value = bsdf(vp) * weight_;
+  if (value.is_black()) return {};
+  if (vp.chain.length > 0) value *= vp.chain.weight(scene_, w_);
+  if constexpr (!is_spectral_v<W>) {
+    (void)spectral;
+    return RgbColorSpace::srgb().xyz_from_rgb({value[0], value[1], value[2]});
+  } else {
+    Xyz sum;
+    for (int k = 0; k < W::size; ++k) {
+      if (value[k] == 0.0f) continue;
+      sum = sum + value[k] * cmf_[k];
+      if (spectral) spectral->push_back({w_.lambda[k], value[k]});
+    }
+    return sum;
+  }
+}
+
+template <typename W>
+Xyz PhotonContribution<W>::behind_dispersion(const VisiblePoint& vp, float bandwidth, SpectralValues* spectral) const {
+  double flux = 0.0;
+  for (int k = 0; k < photon_.count; ++k) {
+    if (photon_.weight[k] == 0.0f) continue;
+    const bool photon_line = photon_.is_line[k] != 0;
+    if (vp.line_e) {
+      if (photon_line && photon_.lambda[k] == vp.lambda_e) flux += photon_.weight[k];
+    } else if (!photon_line && std::abs(photon_.lambda[k] - vp.lambda_e) < bandwidth) {
+      flux += photon_.weight[k] / (2.0 * double(bandwidth));
+    }
+  }
+  if (flux == 0.0) return {};
+  SampledWavelengths<1> we;
+  we.lambda[0] = vp.lambda_e, we.pdf[0] = 1.0f;
+  const Material& material = scene_.materials[std::size_t(vp.material)];
+  const ShadingFrame frame = ShadingFrame::from_normal(vp.ns);
+  float f = evaluate(material, frame.to_local(vp.wo), frame.to_local(photon_.wi), we, TransportMode::radiance)[0];
+  if (!(f > 0.0f)) return {};
+  if (vp.chain.length > 0) f *= vp.chain.weight(scene_, we)[0];
+  const float value = float(double(f) * flux / double(vp.pdf_e));
+  if (spectral) spectral->push_back({vp.lambda_e, value});
+  return value * cie_cmf(vp.lambda_e);
+}
+
+template class PhotonContribution<SampledWavelengths<1>>;
+template class PhotonContribution<SampledWavelengths<4>>;
+template class PhotonContribution<SampledWavelengths<8>>;
+template class PhotonContribution<SampledWavelengths<16>>;
+template class PhotonContribution<SampledWavelengths<32>>;
+template class PhotonContribution<RgbChannels>;
+
+}  // namespace prism

@@ -1,0 +1,47 @@
+#pragma once
+// Test helpers: scenes and their integrators built as `prism render` builds them.
+#include <gtest/gtest.h>
+
+#include <memory>
+#include <string>
+
+#include "integrator/integrator.h"
+#include "integrator/path_integrator.h"
+#include "scene/parser.h"
+#include "scene/scene_builder.h"
+
+namespace prism::testing {
+
+inline Transport transport_named(const std::string& mode) { return mode == "rgb" ? Transport::rgb : Transport::spectral; }
+
+inline void render_path(const RenderScene& scene, const PathSettings& settings, Film& film, RenderStats& stats) {
+  PathIntegrator(scene, settings).render(film, stats, {});
+}
+
+// A scene with the integrator its Integrator directive names.
+struct SceneAndIntegrator {
+  std::unique_ptr<RenderScene> scene;
+  std::unique_ptr<Integrator> integrator;
+  // Renders into a new film of the scene's size (with buckets, if given).
+  Film render(RenderStats& stats, std::optional<SpectralBuckets> buckets = std::nullopt) const {
+    Film film(scene->film.width, scene->film.height, buckets);
+    integrator->render(film, stats, {});
+    return film;
+  }
+  template <typename T>
+  const T& as() const {
+    return dynamic_cast<const T&>(*integrator);
+  }
+};
+
+// Warnings fail the test unless warn is given.
+inline SceneAndIntegrator build_with_integrator(const SceneDescription& description, const std::string& mode = "",
+                                                const IntegratorOverrides& overrides = {}, Warn warn = {}) {
+  if (!warn) warn = [](const std::string& w) { ADD_FAILURE() << w; };
+  SceneAndIntegrator s;
+  s.scene = build_render_scene(description, warn, transport_of(description, mode));
+  s.integrator = create_integrator(description, *s.scene, warn, overrides);
+  return s;
+}
+
+}  // namespace prism::testing
