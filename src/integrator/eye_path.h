@@ -80,10 +80,10 @@ struct EyeChain {
 };
 
 // What a walk adds when a ray, after a non-specular scatter, reaches an emitter: nothing (the
-// integrator estimates direct light there itself, by next-event estimation without MIS), the
-// emission unweighted (nothing else finds that light), or the emission MIS-weighted against
-// next-event estimation (the path tracer). After a specular bounce emission always counts whole.
-enum class EmissionAfterScatter { none, unweighted, mis };
+// integrator estimated direct light at the scattering vertex itself, by next-event estimation
+// without MIS), or the emission MIS-weighted against next-event estimation (the path tracer).
+// After a specular bounce emission always counts whole.
+enum class EmissionAfterScatter { none, mis };
 
 struct EyeWalkOptions {
   int max_depth = 5;

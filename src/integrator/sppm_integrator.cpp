@@ -74,9 +74,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
   std::vector<std::array<double, 3>> flux;
   std::vector<int> photon_hits;
   std::vector<double> flux_buckets;
-  const EyeWalkOptions eye_options{
-      settings.photons.max_depth,
-      settings.direct_lighting ? EmissionAfterScatter::none : EmissionAfterScatter::unweighted, -1, true};
+  const EyeWalkOptions eye_options{settings.photons.max_depth, EmissionAfterScatter::none, -1, true};
 
   double phase_start = 0.0;
   const auto phase_seconds = [&] {
@@ -96,8 +94,9 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
         bool has = false;
         while (walk.next_vertex(rng, stats)) {
           if (settings.direct_lighting) walk.radiance() += walk.direct_light(rng, stats, false);
-          // pbrt-v4 passes visible points through glossy surfaces, up to the last vertex.
-          if (is_glossy(walk.material()) && walk.depth() < settings.photons.max_depth) {
+          // With direct lighting, visible points pass through glossy surfaces up to the last vertex,
+          // as pbrt-v4's; without it (light by photons alone) they stay on the first non-specular one.
+          if (settings.direct_lighting && is_glossy(walk.material()) && walk.depth() < settings.photons.max_depth) {
             if (!walk.scatter(rng)) break;
             continue;
           }

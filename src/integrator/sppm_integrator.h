@@ -8,11 +8,13 @@
 // is evaluated at each photon's own wavelengths, and behind dispersive glass a visible point is
 // valid at its hero wavelength λₑ alone, met through a spectral box kernel of width 2h.
 //
-// Eye pass (pbrt-v4's SPPM camera pass): the eye-path layer follows specular chains, and glossy
-// surfaces too (a visible point is made there only at maxdepth); with "bool directlighting" (on
-// by default, as pbrt-v4) direct light is estimated by next-event estimation at every vertex
-// the eye path stops at, and photons are not deposited on their first hit. Off, as the paper's
-// scenes set it, all light but the emitters seen along specular chains comes by photons.
+// Eye pass: the eye-path layer follows specular chains to the first non-specular surface. With
+// "bool directlighting" (on by default, as pbrt-v4's SPPM camera pass) direct light is estimated
+// there by next-event estimation, photons are not deposited on their first hit, and the eye path
+// also passes through glossy surfaces (estimating direct light at each), making its visible
+// point at the first diffuse one or at maxdepth. Off, as the paper's scenes set it, all light
+// but the emitters seen along specular chains comes by photons, to visible points on the first
+// non-specular surface.
 //
 // Radius: "global" (the default of sppm) is Knaus & Zwicker 2011's probabilistic PPM: pass i
 // uses r_i² = r₁² Π_{k<i} (k + α)/(k + 1), every pass is an independent estimate, and the image

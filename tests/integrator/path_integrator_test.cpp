@@ -201,6 +201,42 @@ TEST(PathIntegrator, DistantAndInfiniteLightsOverAPlane) {
   EXPECT_NEAR(i_mean, 0.5, 4 * i_error + 1e-3);
 }
 
+// Several infinite lights add up: a ray that escapes sees L₁ + L₂ in every integrator, and an
+// open plane of albedo ρ under the two skies reflects ρ(L₁ + L₂) with each sky's BSDF-sampled
+// share MIS-weighted. (Only the last sky used to be kept for escaping rays: the background
+// showed L₂ alone and the plane lost L₁'s BSDF-sampled share.)
+TEST(Integrators, SeveralInfiniteLightsAddUp) {
+  const std::string skies = R"(
+    LightSource "infinite" "spectrum L" "stdillum-E" "float scale" 0.25
+    LightSource "infinite" "spectrum L" "stdillum-E" "float scale" 0.75
+    Material "diffuse" "float reflectance" 0.5
+    Shape "trianglemesh" "integer indices" [0 1 2 0 2 3] "point3 P" [-50 0 -50  -50 0 50  50 0 50  50 0 -50]
+  )";
+  for (const std::string integrator : {"\"path\"", "\"sppm\" \"integer photonsperiteration\" 1000 \"integer iterations\" 4",
+                                       "\"photonmap\" \"integer photons\" 1000 \"integer causticphotons\" 0"}) {
+    const auto built = testing::build_with_integrator(parse_scene_string(R"(
+      LookAt 0 2 0  0 3 0  0 0 1
+      Camera "perspective" "float fov" 30
+      Film "rgb" "integer xresolution" 2 "integer yresolution" 2
+      Sampler "independent" "integer pixelsamples" 4
+      Integrator )" + integrator + R"(
+      WorldBegin
+    )" + skies, "skies.pbrt"));
+    RenderStats stats;
+    const auto [mean, error] = mean_luminance(built.render(stats));
+    EXPECT_NEAR(mean, 1.0, 0.02) << integrator << ": the sky seen directly is L₁ + L₂";  // L normalised to Y = 1
+  }
+  const auto plane = build(R"(
+    LookAt 0 2 0.001  0 0 0  0 1 0
+    Camera "perspective" "float fov" 10
+    Film "rgb" "integer xresolution" 8 "integer yresolution" 8
+    Integrator "path" "integer maxdepth" 1
+    WorldBegin
+  )" + skies);
+  const auto [mean, error] = mean_luminance(render(*plane, 64, 7, 1));
+  EXPECT_NEAR(mean, 0.5, 4 * error + 1e-3);
+}
+
 // pbrt-v4's photometric light parameters: a point light of power Φ has intensity Φ/4π.
 TEST(PathIntegrator, PointLightPowerAndSpotFalloff) {
   const std::string base = R"(

@@ -75,7 +75,20 @@ Errors render_photon_map_with(const std::string& scene_name, const std::string& 
   return errors_against(film, read_exr(data / ("photon-" + scene_name + "-reference.exr")));
 }
 
-Errors render_with(const std::string& scene_name, const std::string& integrator, int passes) {
+// Per pixel: the relative MSE of the linear values, mean((a − b)² / (b² + 0.01)), as `prism compare`.
+double per_pixel_relative_mse(const Film& film, const Image& reference) {
+  const Image image = film.to_image(RgbColorSpace::srgb());
+  double sum = 0.0;
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x) {
+      const Rgb p = image.pixel(x, y), q = reference.pixel(x, y);
+      for (const auto& [a, b] : {std::pair{p.r, q.r}, std::pair{p.g, q.g}, std::pair{p.b, q.b}})
+        sum += double(a - b) * double(a - b) / (double(b) * double(b) + 0.01);
+    }
+  return sum / (3.0 * image.width() * image.height());
+}
+
+Film render_photon_scene(const std::string& scene_name, const std::string& integrator, int passes) {
   const std::filesystem::path data = PRISM_TEST_DATA_DIR;
   std::string text = read_text(data / ("photon-" + scene_name + ".pbrt"));
   const std::string path_line = "Integrator \"path\" \"integer maxdepth\" [ 8 ]";
@@ -84,10 +97,18 @@ Errors render_with(const std::string& scene_name, const std::string& integrator,
                "\"integer iterations\" " + std::to_string(passes));
   const auto built = build_with_integrator(parse_scene_string(text, data / "photon-test.pbrt"));
   RenderStats stats;
-  const Film film = built.render(stats);
+  Film film = built.render(stats);
   EXPECT_EQ(stats.passes, passes);
   EXPECT_GT(built.as<SppmIntegrator>().sppm_stats().deposits, 0u);
-  return errors_against(film, read_exr(data / ("photon-" + scene_name + "-reference.exr")));
+  return film;
+}
+
+Image photon_reference(const std::string& scene_name) {
+  return read_exr(std::filesystem::path(PRISM_TEST_DATA_DIR) / ("photon-" + scene_name + "-reference.exr"));
+}
+
+Errors render_with(const std::string& scene_name, const std::string& integrator, int passes) {
+  return errors_against(render_photon_scene(scene_name, integrator, passes), photon_reference(scene_name));
 }
 
 class PhotonIntegrators : public ::testing::TestWithParam<std::tuple<Case, std::string, std::string>> {};
@@ -115,6 +136,58 @@ INSTANTIATE_TEST_SUITE_P(
                                                                            : "sppm";
       return std::get<0>(test_param.param).scene + "_" + name + "_" + std::get<2>(test_param.param);
     });
+
+// pbrt-v4's SPPM: direct light by next-event estimation at the visible points (photons skip
+// their first hit), the default. Converges to the path tracer as the photon-only estimate does.
+class DirectLighting : public ::testing::TestWithParam<std::tuple<Case, std::string>> {};
+
+TEST_P(DirectLighting, ConvergesToThePathTracer) {
+  const auto& [c, model] = GetParam();
+  const std::string spec = "\"sppm\" \"string wavelengths\" \"" + model + "\"";
+  const Errors coarse = render_with(c.scene, spec, 4);
+  const Errors fine = render_with(c.scene, spec, 16);
+  EXPECT_LT(std::abs(fine.mean), 0.05) << c.scene << " " << spec;
+  EXPECT_LT(fine.block_rms, c.block_rms_bound) << c.scene << " " << spec;
+  EXPECT_LT(fine.block_rms, 0.7 * coarse.block_rms) << c.scene << " " << spec << ": the error must fall";
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, DirectLighting,
+                         ::testing::Combine(::testing::Values(Case{"diffuse", 0.12}, Case{"glass", 0.07}),
+                                            ::testing::Values("single", "hybrid")),
+                         [](const auto& p) { return std::get<0>(p.param).scene + "_" + std::get<1>(p.param); });
+
+// A glossy floor (GGX silver, roughness 0.01) seen by the camera: with direct lighting, visible
+// points pass through it to the diffuse surfaces it reflects, as pbrt-v4's do, instead of
+// gathering photons on the glossy lobe itself (whose density estimate blurs the reflection by the
+// radius). Measured per-pixel relative MSE at 16 passes of 20000 photons: 0.0064 (before, with
+// visible points on the floor and light by photons alone: 0.107).
+TEST(PhotonIntegrators, VisiblePointsPassThroughGlossySurfaces) {
+  const Film film = render_photon_scene("glossy", "\"sppm\"", 16);
+  EXPECT_LT(per_pixel_relative_mse(film, photon_reference("glossy")), 0.015);
+}
+
+// Every pixel converges, not only block means: behind dispersive glass too, where a visible point
+// is valid at its own hero wavelength. ppm used to keep its first pass's visible points (their
+// sub-pixel positions and hero wavelengths) while the light seen directly was re-sampled: its
+// pixels behind the SF11 sphere froze at one wavelength's colour (per-pixel relative MSE 0.23 at
+// 4 passes, 0.20 at 32). Measured now: 0.080 at 4 passes, 0.017 at 32, for each mode.
+class PerPixelConvergence : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(PerPixelConvergence, BehindDispersiveGlass) {
+  const std::string spec = GetParam() + " \"bool directlighting\" false";
+  const Image reference = photon_reference("dispersion");
+  const double coarse = per_pixel_relative_mse(render_photon_scene("dispersion", spec, 4), reference);
+  const double fine = per_pixel_relative_mse(render_photon_scene("dispersion", spec, 32), reference);
+  EXPECT_LT(fine, 0.5 * coarse) << GetParam();
+  EXPECT_LT(fine, 0.03) << GetParam();
+}
+
+INSTANTIATE_TEST_SUITE_P(Integrators, PerPixelConvergence,
+                         ::testing::Values("\"ppm\"", "\"sppm\"", "\"sppm\" \"string radius\" \"local\""),
+                         [](const auto& p) {
+                           return p.param == "\"ppm\"" ? std::string("ppm")
+                                  : p.param == "\"sppm\"" ? std::string("sppm") : std::string("sppmlocal");
+                         });
 
 // Jensen's photon map: biased, but its error falls as the photon counts grow. Measured with
 // 200000 photons, 16 spp: means −0.4%, −0.1%, +4.8% (dispersion: eye paths behind SF11 use a
