@@ -47,3 +47,10 @@ add_test(NAME paper_quick
   COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/paper --quick --out ${CMAKE_BINARY_DIR}/paper-quick
           --prism $<TARGET_FILE:prism>)
 set_tests_properties(paper_quick PROPERTIES LABELS experiment TIMEOUT 900)
+
+# The repository explains itself: code, comments and docs cite no file outside it (a reader has
+# only the repository; the rationale lives in docs/).
+add_test(NAME repository_is_self_contained
+  COMMAND sh -c "! grep -rnE 'STYLE\\.md|DESIGN-NOTES|\\.\\./shared/seed|the issue' src docs bench scripts README.md tests --include=*.h --include=*.cpp --include=*.md --include=*.py --include=paper --exclude=CMakeLists.txt"
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(repository_is_self_contained PROPERTIES LABELS unit)

@@ -430,9 +430,9 @@ TEST(PhotonIntegrators, PhotonMapRgbModeMatchesTheRgbPathTracer) {
 // the lamp's weak lines outside 575–605 nm (568, 616 and 498 nm), 1.05% of its luminance with
 // the NIST relative strengths (named_spectra.cpp), so the expected ratio is about 0.0105: the
 // bound is 2%. Measured here: multi 1.05%, hybrid 1.5%; single and hero photons meet none of the
-// weak lines on the sphere's top in 16 passes (0). The reference, the lit floor, is not a
-// fair one for a point light: the sphere's top is nearer the lamp, which lifts the ratio to about
-// 1.35% (400-pass runs), above the 1%, for every model.
+// weak lines on the sphere's top in 16 passes (0). The lit floor is not a fair reference for a
+// point light: the sphere's top is nearer the lamp, which lifts the ratio to about 1.35%
+// (400-pass runs) for every model.
 TEST(PhotonIntegrators, SodiumLampBlackensANotchedReflectance) {
   const auto sphere_luminance = [](const std::string& model, const std::string& sampling, const std::string& reflectance) {
     const bool rgb = model == "rgb";
