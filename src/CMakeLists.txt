@@ -14,7 +14,10 @@ add_library(prism_core STATIC
   spectrum/wavelength_sampling.cpp
   geometry/transform.cpp
   material/fresnel.cpp
-  material/material.cpp
+  material/trowbridge_reitz.cpp
+  material/diffuse.cpp
+  material/conductor.cpp
+  material/dielectric.cpp
   geometry/embree_scene.cpp
   scene/tokenizer.cpp
   scene/parameters.cpp

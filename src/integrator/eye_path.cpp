@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "material/fresnel.h"
 #include "spectrum/color_space.h"
 
 namespace prism {
@@ -51,14 +50,10 @@ void append_spectral_values(const SpectrumOf<W>& L, const W& w, SpectralValues& 
   }
 }
 
-void EyeChain::add(const Material& material, int material_index, const Vector3& wo, const Vector3& wi, float pdf,
-                   bool specular) {
+void EyeChain::add(int material_index, const Vector3& wo, const Vector3& wi, float pdf, bool specular) {
   ChainVertex& v = vertex[length++];
   v.material = std::uint16_t(material_index);
-  v.kind = !specular                                           ? ChainKind::scatter
-           : std::holds_alternative<ConductorMaterial>(material) ? ChainKind::conductor
-           : wi.z * wo.z > 0.0f                                 ? ChainKind::reflect
-                                                                : ChainKind::transmit;
+  v.specular = specular;
   v.pdf = pdf;
   v.wo = wo, v.wi = wi;
 }
@@ -68,33 +63,8 @@ SpectrumOf<W> EyeChain::weight(const RenderScene& scene, const W& w) const {
   SpectrumOf<W> weight(1.0f);
   for (int i = 0; i < length; ++i) {
     const ChainVertex& v = vertex[i];
-    const Material& m = scene.materials[v.material];
-    switch (v.kind) {
-      case ChainKind::scatter:
-        weight *= evaluate(m, v.wo, v.wi, w, TransportMode::radiance) * (std::abs(v.wi.z) / v.pdf);
-        break;
-      case ChainKind::conductor: {
-        const auto& c = std::get<ConductorMaterial>(m);
-        const SpectrumOf<W> eta = c.eta.sample(w), k = c.k.sample(w);
-        for (int j = 0; j < W::size; ++j) weight[j] *= fresnel_conductor(std::abs(v.wo.z), {eta[j], k[j]});
-        break;
-      }
-      case ChainKind::reflect:
-      case ChainKind::transmit: {
-        const SpectrumOf<W> eta = std::get<DielectricMaterial>(m).eta.sample(w);
-        const float cos_o = v.wo.z;
-        for (int j = 0; j < W::size; ++j) {
-          const float F = fresnel_dielectric(cos_o, eta[j]);
-          if (v.kind == ChainKind::reflect) {
-            weight[j] *= F / v.pdf;
-          } else {
-            const float eta_rel = cos_o > 0.0f ? eta[j] : 1.0f / eta[j];  // pbrt-v4 Sec. 9.5.2
-            weight[j] *= (1.0f - F) / v.pdf / (eta_rel * eta_rel);
-          }
-        }
-        break;
-      }
-    }
+    const Bsdf<W> bsdf = make_bsdf(scene.materials[v.material], ShadingFrame::identity(), w);
+    weight *= bsdf.sample_weight_local(v.wo, v.wi, v.pdf, v.specular, TransportMode::radiance);
   }
   return weight;
 }
@@ -138,14 +108,12 @@ bool EyeWalk<W>::next_vertex(Rng& rng, RenderStats& stats) {
     if (!hit_) return false;
     material_index_ = scene.material_of_geometry[hit_->geometry];
     wo_ = -normalize(ray_.direction);
-    frame_ = ShadingFrame::from_normal(hit_->ns);
-    wo_local_ = frame_.to_local(wo_);
-    const Material& m = material();
-    if (!is_specular(m)) return true;
+    bsdf_.emplace(make_bsdf(scene.materials[std::size_t(material_index_)], ShadingFrame::from_normal(hit_->ns), wavelengths_));
+    if (!bsdf_->is_specular()) return true;
     if (depth_ == options_.max_depth || (options_.record_chain && chain_.full())) return false;
     const float u_lobe = rng.uniform();
     const std::array<float, 2> u{rng.uniform(), rng.uniform()};
-    const auto bs = sample(m, wo_local_, u_lobe, u, wavelengths_, TransportMode::radiance);
+    const auto bs = bsdf_->sample(wo_, u_lobe, u, wavelengths_, TransportMode::radiance);
     if (!bs || !(bs->pdf > 0.0f) || !take(*bs, rng)) return false;
   }
 }
@@ -155,20 +123,22 @@ bool EyeWalk<W>::scatter(Rng& rng) {
   if (options_.record_chain && chain_.full()) return false;
   const float u_lobe = rng.uniform();
   const std::array<float, 2> u{rng.uniform(), rng.uniform()};
-  const auto bs = sample(material(), wo_local_, u_lobe, u, wavelengths_, TransportMode::radiance);
+  const auto bs = bsdf_->sample(wo_, u_lobe, u, wavelengths_, TransportMode::radiance);
   if (!bs || !(bs->pdf > 0.0f)) return false;
   return take(*bs, rng);
 }
 
 template <typename W>
 bool EyeWalk<W>::take(const BsdfSample<W>& bs, Rng& rng) {
-  beta_ *= bs.f * (std::abs(bs.wi.z) / bs.pdf);
+  const ShadingFrame& frame = bsdf_->frame();
+  const Vector3 wi_local = frame.to_local(bs.wi);
+  beta_ *= bs.f * (std::abs(wi_local.z) / bs.pdf);
   if (beta_.is_black()) return false;
-  if (options_.record_chain) chain_.add(material(), material_index_, wo_local_, bs.wi, bs.pdf, bs.specular);
+  if (options_.record_chain) chain_.add(material_index_, frame.to_local(wo_), wi_local, bs.pdf, bs.specular);
   specular_bounce_ = bs.specular;
   previous_pdf_ = bs.pdf;
   previous_p_ = hit_->p;
-  ray_ = spawn_ray(*hit_, frame_.from_local(bs.wi));
+  ray_ = spawn_ray(*hit_, bs.wi);
   // Russian roulette (unbiased: survivors are divided by the survival probability).
   if (options_.roulette_depth >= 0 && depth_ >= options_.roulette_depth) {
     const float survive = std::min(0.95f, beta_.max_value());
@@ -190,16 +160,14 @@ SpectrumOf<W> EyeWalk<W>::direct_light(Rng& rng, RenderStats& stats, bool mis) c
   const auto& [index, probability] = *chosen;
   const auto ls = sample_li(scene.lights[index], hit_->p, u_point, u_triangle, wavelengths_);
   if (!ls) return Spectrum(0.0f);
-  const Material& m = material();
-  const Vector3 wi_local = frame_.to_local(ls->wi);
-  const Spectrum f = evaluate(m, wo_local_, wi_local, wavelengths_, TransportMode::radiance) * std::abs(wi_local.z);
+  const Spectrum f = bsdf_->f(wo_, ls->wi, TransportMode::radiance) * std::abs(dot(ls->wi, bsdf_->frame().n));
   if (f.is_black()) return Spectrum(0.0f);
   float t_max = 0.0f;
   const Ray shadow = spawn_ray_to(*hit_, ls->p_light, &t_max);
   stats.rays.fetch_add(1, std::memory_order_relaxed);
   if (scene.geometry.occluded(shadow, t_max)) return Spectrum(0.0f);
   const float light_pdf = probability * ls->pdf;
-  const float weight = mis && !ls->delta ? power_heuristic(light_pdf, pdf(m, wo_local_, wi_local, wavelengths_)) : 1.0f;
+  const float weight = mis && !ls->delta ? power_heuristic(light_pdf, bsdf_->pdf(wo_, ls->wi)) : 1.0f;
   return beta_ * f * ls->L * (weight / light_pdf);
 }
 

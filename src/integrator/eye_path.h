@@ -18,7 +18,6 @@
 #include <optional>
 
 #include "integrator/render_control.h"
-#include "material/frame.h"
 #include "material/material.h"
 #include "scene/render_scene.h"
 #include "spectrum/cie.h"
@@ -56,24 +55,22 @@ template <typename W>
 void append_spectral_values(const SpectrumOf<W>& L, const W& w, SpectralValues& out);
 
 // The part of an eye path whose weight depends on the wavelength, kept so that it can be
-// re-evaluated at any photon's wavelengths: per vertex the material, the lobe taken and its
-// probability, and the local directions. Fresnel is recomputed per wavelength, so a surface seen
-// in a gold mirror is tinted by gold's Fresnel at each photon's own wavelength.
-enum class ChainKind : std::uint8_t { conductor, reflect, transmit, scatter };
-
+// re-evaluated at any photon's wavelengths: per vertex the material, the sample taken (local
+// directions, its pdf, whether it was specular). The vertex's BSDF is rebuilt at the photon's
+// wavelengths, so a surface seen in a gold mirror is tinted by gold's Fresnel at each photon's
+// own wavelength.
 struct ChainVertex {
   std::uint16_t material;
-  ChainKind kind;
-  float pdf;      // the lobe's probability (specular), or the direction's density (scatter)
-  Vector3 wo, wi;  // local frame
+  bool specular;
+  float pdf;       // the lobe's probability (specular), or the direction's density
+  Vector3 wo, wi;  // the vertex's local shading frame
 };
 
 struct EyeChain {
   std::uint8_t length = 0;
   ChainVertex vertex[kMaxEyeChain];
   bool full() const { return length == kMaxEyeChain; }
-  void add(const Material& material, int material_index, const Vector3& wo, const Vector3& wi, float pdf,
-           bool specular);
+  void add(int material_index, const Vector3& wo, const Vector3& wi, float pdf, bool specular);
   // The chain's throughput f·|cos|/pdf at W's wavelengths (radiance: 1/η² on refraction).
   template <typename W>
   SpectrumOf<W> weight(const RenderScene& scene, const W& w) const;
@@ -112,9 +109,8 @@ class EyeWalk {
   Spectrum direct_light(Rng& rng, RenderStats& stats, bool mis) const;
 
   const SurfaceHit& hit() const { return *hit_; }
-  const Material& material() const { return scene_->materials[std::size_t(material_index_)]; }
+  const Bsdf<W>& bsdf() const { return *bsdf_; }  // the current vertex's
   int material_index() const { return material_index_; }
-  const ShadingFrame& frame() const { return frame_; }
   const Vector3& wo() const { return wo_; }  // towards the camera, world
   int depth() const { return depth_; }       // vertices before this one
   const W& wavelengths() const { return wavelengths_; }
@@ -135,8 +131,8 @@ class EyeWalk {
   Spectrum beta_{1.0f}, L_{0.0f};
   std::optional<SurfaceHit> hit_;
   int material_index_ = -1;
-  ShadingFrame frame_;
-  Vector3 wo_, wo_local_;
+  std::optional<Bsdf<W>> bsdf_;
+  Vector3 wo_;
   int depth_ = 0;
   bool specular_bounce_ = true;  // the last bounce was specular (or there was none)
   float previous_pdf_ = 1.0f;

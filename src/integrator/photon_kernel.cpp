@@ -20,19 +20,18 @@ void PhotonContribution<W>::prepare() {
 
 template <typename W>
 SpectrumOf<W> PhotonContribution<W>::bsdf(const VisiblePoint& vp) {
-  const Material& material = scene_.materials[std::size_t(vp.material)];
-  if (std::holds_alternative<DiffuseMaterial>(material)) {
-    // Lambertian: the same f for any two directions on one side of the surface.
-    if (!(dot(vp.wo, vp.ns) * dot(photon_.wi, vp.ns) > 0.0f)) return SpectrumOf<W>(0.0f);
-    if (vp.material != diffuse_material_) {
-      const Vector3 up(0.0f, 0.0f, 1.0f);
-      diffuse_f_ = evaluate(material, up, up, w_, TransportMode::radiance);
-      diffuse_material_ = vp.material;
-    }
-    return diffuse_f_;
+  const auto same_side = [&] { return dot(vp.wo, vp.ns) * dot(photon_.wi, vp.ns) > 0.0f; };
+  if (vp.material == uniform_material_) return same_side() ? uniform_f_ : SpectrumOf<W>(0.0f);
+  const Bsdf<W> bsdf = make_bsdf(scene_.materials[std::size_t(vp.material)], ShadingFrame::from_normal(vp.ns), w_);
+  if (bsdf.is_direction_independent()) {
+    // Lambertian: the same f for any two directions on one side, kept for the next points of
+    // this material (valid while a material's BSDF is the same all over its surface).
+    const Vector3 n = bsdf.frame().n;
+    uniform_f_ = bsdf.f(n, n, TransportMode::radiance);
+    uniform_material_ = vp.material;
+    return same_side() ? uniform_f_ : SpectrumOf<W>(0.0f);
   }
-  const ShadingFrame frame = ShadingFrame::from_normal(vp.ns);
-  return evaluate(material, frame.to_local(vp.wo), frame.to_local(photon_.wi), w_, TransportMode::radiance);
+  return bsdf.f(vp.wo, photon_.wi, TransportMode::radiance);
 }
 
 template <typename W>
@@ -74,9 +73,9 @@ Xyz PhotonContribution<W>::behind_dispersion(const VisiblePoint& vp, float bandw
   if (flux == 0.0) return {};
   SampledWavelengths<1> we;
   we.lambda[0] = vp.lambda_e, we.pdf[0] = 1.0f;
-  const Material& material = scene_.materials[std::size_t(vp.material)];
-  const ShadingFrame frame = ShadingFrame::from_normal(vp.ns);
-  float f = evaluate(material, frame.to_local(vp.wo), frame.to_local(photon_.wi), we, TransportMode::radiance)[0];
+  const Bsdf<SampledWavelengths<1>> bsdf =
+      make_bsdf(scene_.materials[std::size_t(vp.material)], ShadingFrame::from_normal(vp.ns), we);
+  float f = bsdf.f(vp.wo, photon_.wi, TransportMode::radiance)[0];
   if (!(f > 0.0f)) return {};
   if (vp.chain.length > 0) f *= vp.chain.weight(scene_, we)[0];
   const float value = float(double(f) * flux / double(vp.pdf_e));

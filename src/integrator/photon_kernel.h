@@ -40,7 +40,7 @@ struct PhotonRecord {
 
 // One photon's contributions to visible points. W is the photon's transport (SampledWavelengths<N>
 // with N = count, or RgbChannels). What the points share is computed once per photon, at the
-// first point that needs it: the wavelengths, CMF(λₖ), and the Lambertian f of the last diffuse
+// first point that needs it: the wavelengths, CMF(λₖ), and the f of the last Lambertian
 // material met (it depends on the wavelengths alone).
 template <typename W>
 class PhotonContribution {
@@ -64,8 +64,8 @@ class PhotonContribution {
   W w_{};
   SpectrumOf<W> weight_;
   std::array<Xyz, W::size> cmf_{};
-  int diffuse_material_ = -1;
-  SpectrumOf<W> diffuse_f_;
+  int uniform_material_ = -1;
+  SpectrumOf<W> uniform_f_;
 };
 
 // Calls f(contribution) with the PhotonContribution for the photon's transport and count.

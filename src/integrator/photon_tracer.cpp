@@ -167,9 +167,10 @@ void trace(Photon<W> photon, Context& c) {
     const std::optional<SurfaceHit> hit = scene.geometry.intersect(photon.ray);
     if (!hit) return;
     ++c.stats.bounces;
-    const Material& material = scene.materials[std::size_t(scene.material_of_geometry[hit->geometry])];
+    const Bsdf<W> bsdf = make_bsdf(scene.materials[std::size_t(scene.material_of_geometry[hit->geometry])],
+                                   ShadingFrame::from_normal(hit->ns), photon.wavelengths);
     const Vector3 wi_world = -normalize(photon.ray.direction);
-    if (!is_specular(material)) {
+    if (!bsdf.is_specular()) {
       // wₖ = Φₖ/(pdfₖ·N); RGB channels carry their power as it is.
       std::array<float, N> lambda{}, weight{};
       std::array<std::uint8_t, N> line{};
@@ -190,19 +191,17 @@ void trace(Photon<W> photon, Context& c) {
 
     // A dispersive interface separates a multi-wavelength photon's wavelengths.
     if constexpr (is_spectral_v<W> && N > 1) {
-      if (const auto* d = std::get_if<DielectricMaterial>(&material); d && d->dispersive()) {
+      if (bsdf.is_dispersive()) {
         separate(photon, c);
         return;
       }
     }
 
-    const ShadingFrame frame = ShadingFrame::from_normal(hit->ns);
-    const Vector3 wo_local = frame.to_local(wi_world);
     const float u_lobe = c.rng.uniform();
     const std::array<float, 2> u{c.rng.uniform(), c.rng.uniform()};
-    const auto bs = sample(material, wo_local, u_lobe, u, photon.wavelengths, TransportMode::importance);
+    const auto bs = bsdf.sample(wi_world, u_lobe, u, photon.wavelengths, TransportMode::importance);
     if (!bs || !(bs->pdf > 0.0f)) return;
-    const SpectrumOf<W> rho = bs->f * (std::abs(bs->wi.z) / bs->pdf);
+    const SpectrumOf<W> rho = bs->f * (std::abs(dot(bs->wi, bsdf.frame().n)) / bs->pdf);
     if (rho.is_black()) return;
     if (bs->specular) {
       photon.power *= rho;
@@ -213,7 +212,7 @@ void trace(Photon<W> photon, Context& c) {
       if (!(p > 0.0f) || c.rng.uniform() >= p) return;
       photon.power *= rho / p;
     }
-    photon.ray = spawn_ray(*hit, frame.from_local(bs->wi));
+    photon.ray = spawn_ray(*hit, bs->wi);
     ++photon.depth;
   }
 }

@@ -96,7 +96,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
           if (settings.direct_lighting) walk.radiance() += walk.direct_light(rng, stats, false);
           // With direct lighting, visible points pass through glossy surfaces up to the last vertex,
           // as pbrt-v4's; without it (light by photons alone) they stay on the first non-specular one.
-          if (settings.direct_lighting && is_glossy(walk.material()) && walk.depth() < settings.photons.max_depth) {
+          if (settings.direct_lighting && walk.bsdf().is_glossy() && walk.depth() < settings.photons.max_depth) {
             if (!walk.scatter(rng)) break;
             continue;
           }

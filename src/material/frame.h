@@ -15,6 +15,8 @@ struct ShadingFrame {
     coordinate_system(f.n, f.s, f.t);
     return f;
   }
+  // The frame whose axes are the world's: local and world directions coincide.
+  static ShadingFrame identity() { return {{1.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}, {0.0f, 0.0f, 1.0f}}; }
   // World → local (n becomes +z).
   Vector3 to_local(const Vector3& v) const { return {dot(v, s), dot(v, t), dot(v, n)}; }
   // Local → world.

@@ -10,9 +10,15 @@
 #include <vector>
 
 #include "material/material.h"
+#include "bsdf_support.h"
 
 namespace prism {
 namespace {
+
+using testing::evaluate;
+using testing::is_specular;
+using testing::pdf;
+using testing::sample;
 
 constexpr double kPi = std::numbers::pi;
 

@@ -1,6 +1,7 @@
 // The materials' BSDFs: the sampling contract (f·|cos|/pdf), the dispersion hook on the
 // wavelengths, spectral tinting by conductors, and the radiance/importance asymmetry.
 #include "material/material.h"
+#include "bsdf_support.h"
 
 #include <gtest/gtest.h>
 
@@ -12,6 +13,11 @@
 
 namespace prism {
 namespace {
+
+using testing::evaluate;
+using testing::is_specular;
+using testing::pdf;
+using testing::sample;
 
 constexpr float kInvPi = std::numbers::inv_pi_v<float>;
 

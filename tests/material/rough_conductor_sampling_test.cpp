@@ -15,10 +15,16 @@
 
 #include "material/fresnel.h"
 #include "material/material.h"
+#include "bsdf_support.h"
 #include "spectrum/named_spectra.h"
 
 namespace prism {
 namespace {
+
+using testing::evaluate;
+using testing::is_specular;
+using testing::pdf;
+using testing::sample;
 
 constexpr double kPi = std::numbers::pi;
 using Alphas = std::pair<float, float>;

@@ -10,10 +10,16 @@
 
 #include "material/fresnel.h"
 #include "material/material.h"
+#include "bsdf_support.h"
 #include "spectrum/named_spectra.h"
 
 namespace prism {
 namespace {
+
+using testing::evaluate;
+using testing::is_specular;
+using testing::pdf;
+using testing::sample;
 
 constexpr float kPi = std::numbers::pi_v<float>;
 

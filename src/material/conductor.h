@@ -1,0 +1,50 @@
+#pragma once
+// Material "conductor": a metal with the exact conductor Fresnel reflectance of the complex index
+// η + ik at each wavelength. alpha_x, alpha_y are the Trowbridge–Reitz (GGX) roughnesses along
+// the shading frame's s (x) and t (y) axes — pbrt-v4's uroughness and vroughness after
+// roughness_to_alpha().
+//  - Smooth (max(alpha_x, alpha_y) < kSmoothAlpha, including the default 0): a perfect mirror,
+//    a delta lobe (specular flags, f()/pdf() zero).
+//  - Rough: the Torrance–Sparrow microfacet BRDF f = D·F·G / (4 cos θo cos θi) with the GGX D,
+//    the height-correlated Smith G and F = fresnel_conductor(|wo·wm|, η + ik), sampled by the
+//    GGX visible normals (TrowbridgeReitz). Two-sided like the mirror: wo and wi on the same
+//    side of the surface, either side.
+#include <algorithm>
+
+#include "material/bxdf.h"
+#include "material/trowbridge_reitz.h"
+
+namespace prism {
+
+template <typename W>
+struct ConductorBxdf {
+  SpectrumOf<W> eta, k;
+  float alpha_x = 0.0f, alpha_y = 0.0f;
+  bool rough = false;
+
+  BxdfFlags flags() const { return rough ? BxdfFlags::glossy : BxdfFlags::specular; }
+  bool dispersive() const { return false; }
+  bool direction_independent() const { return false; }
+  SpectrumOf<W> f(const Vector3& wo, const Vector3& wi, TransportMode mode) const;
+  float pdf(const Vector3& wo, const Vector3& wi) const;
+  std::optional<BsdfSample<W>> sample(const Vector3& wo, float u_lobe, std::array<float, 2> u, W& wavelengths,
+                                      TransportMode mode) const;
+  SpectrumOf<W> specular_f_cos(const Vector3& wo, const Vector3& wi, TransportMode mode) const;
+};
+
+struct ConductorMaterial {
+  Spectrum eta, k;
+  float alpha_x = 0.0f, alpha_y = 0.0f;
+  // Below this alpha (on both axes) a conductor is treated as the smooth mirror: the microfacet
+  // lobe would be too narrow to sample or evaluate stably in single precision.
+  static constexpr float kSmoothAlpha = 1e-3f;
+  bool rough() const { return std::max(alpha_x, alpha_y) >= kSmoothAlpha; }
+  template <typename W>
+  using Bxdf = ConductorBxdf<W>;
+  template <typename W>
+  ConductorBxdf<W> bxdf(const W& wavelengths) const {
+    return {eta.sample(wavelengths), k.sample(wavelengths), alpha_x, alpha_y, rough()};
+  }
+};
+
+}  // namespace prism
