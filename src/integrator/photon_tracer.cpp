@@ -167,8 +167,16 @@ void trace(Photon<W> photon, Context& c) {
     const std::optional<SurfaceHit> hit = scene.geometry.intersect(photon.ray);
     if (!hit) return;
     ++c.stats.bounces;
-    const Bsdf<W> bsdf = make_bsdf(scene.materials[std::size_t(scene.material_of_geometry[hit->geometry])],
-                                   ShadingFrame::from_normal(hit->ns), photon.wavelengths);
+    const Material& material = scene.materials[std::size_t(scene.material_of_geometry[hit->geometry])];
+    // A dispersive interface (specular: no deposit) separates a multi-wavelength photon's
+    // wavelengths, before the material is sampled at all of them.
+    if constexpr (is_spectral_v<W> && N > 1) {
+      if (is_dispersive(material)) {
+        if (photon.depth < c.settings.max_depth) separate(photon, c);
+        return;
+      }
+    }
+    const Bsdf<W> bsdf = make_bsdf(material, ShadingFrame::from_normal(hit->ns), photon.wavelengths);
     const Vector3 wi_world = -normalize(photon.ray.direction);
     if (!bsdf.is_specular()) {
       // wₖ = Φₖ/(pdfₖ·N); RGB channels carry their power as it is.
@@ -188,14 +196,6 @@ void trace(Photon<W> photon, Context& c) {
       ++c.stats.deposits;
     }
     if (photon.depth == c.settings.max_depth) return;
-
-    // A dispersive interface separates a multi-wavelength photon's wavelengths.
-    if constexpr (is_spectral_v<W> && N > 1) {
-      if (bsdf.is_dispersive()) {
-        separate(photon, c);
-        return;
-      }
-    }
 
     const float u_lobe = c.rng.uniform();
     const std::array<float, 2> u{c.rng.uniform(), c.rng.uniform()};

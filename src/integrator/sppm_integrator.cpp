@@ -297,7 +297,11 @@ std::unique_ptr<Integrator> create_sppm_integrator(const SceneDescription& d, co
   s.photons = parse_photon_settings(d.integrator, overrides);
   s.photons_per_iteration = ip.get_int("photonsperiteration", -1);  // pbrt-v4: −1, the pixel count
   if (overrides.photons > 0) s.photons_per_iteration = overrides.photons;
-  s.iterations = ip.has("iterations") ? ip.get_int("iterations", 0) : d.sampler.params.get_int("pixelsamples", 16);
+  // pbrt-v4 runs as many iterations as the Sampler has pixel samples (--spp overrides them);
+  // "iterations" (and --passes) are prism's.
+  const int pixel_samples =
+      overrides.samples_per_pixel > 0 ? overrides.samples_per_pixel : d.sampler.params.get_int("pixelsamples", 16);
+  s.iterations = ip.has("iterations") ? ip.get_int("iterations", 0) : pixel_samples;
   if (overrides.passes > 0) s.iterations = overrides.passes;
   // "radius" is pbrt-v4's initial radius as a float; a string names the radius mode (prism's
   // extension, also "radiusmode"); "initialradius" names the radius unambiguously.

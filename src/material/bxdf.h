@@ -14,7 +14,7 @@
 //    non-delta BxDFs): with the lobe's probability it re-weights a specular sample taken earlier,
 //    at other wavelengths (eye chains, evaluated at photon wavelengths).
 //
-// Each BxDF provides: flags(), dispersive(), direction_independent() (f is the same for every
+// Each BxDF provides: flags(), direction_independent() (f is the same for every
 // (wo, wi) on one side: the photon kernel reuses it across visible points), f(), pdf(),
 // sample(), specular_f_cos().
 #include <array>

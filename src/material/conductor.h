@@ -23,7 +23,6 @@ struct ConductorBxdf {
   bool rough = false;
 
   BxdfFlags flags() const { return rough ? BxdfFlags::glossy : BxdfFlags::specular; }
-  bool dispersive() const { return false; }
   bool direction_independent() const { return false; }
   SpectrumOf<W> f(const Vector3& wo, const Vector3& wi, TransportMode mode) const;
   float pdf(const Vector3& wo, const Vector3& wi) const;
@@ -39,6 +38,7 @@ struct ConductorMaterial {
   // lobe would be too narrow to sample or evaluate stably in single precision.
   static constexpr float kSmoothAlpha = 1e-3f;
   bool rough() const { return std::max(alpha_x, alpha_y) >= kSmoothAlpha; }
+  bool dispersive() const { return false; }
   template <typename W>
   using Bxdf = ConductorBxdf<W>;
   template <typename W>

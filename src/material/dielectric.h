@@ -16,7 +16,6 @@ struct DielectricBxdf {
   bool is_dispersive = false;
 
   BxdfFlags flags() const { return BxdfFlags::specular; }
-  bool dispersive() const { return is_dispersive; }
   bool direction_independent() const { return false; }
   SpectrumOf<W> f(const Vector3&, const Vector3&, TransportMode) const { return SpectrumOf<W>(0.0f); }
   float pdf(const Vector3&, const Vector3&) const { return 0.0f; }

@@ -10,7 +10,6 @@ struct DiffuseBxdf {
   SpectrumOf<W> f_value;  // R/π at the path's wavelengths
 
   BxdfFlags flags() const { return BxdfFlags::diffuse; }
-  bool dispersive() const { return false; }
   bool direction_independent() const { return true; }
   SpectrumOf<W> f(const Vector3& wo, const Vector3& wi, TransportMode) const {
     return bxdf::same_hemisphere(wo, wi) ? f_value : SpectrumOf<W>(0.0f);
@@ -23,6 +22,7 @@ struct DiffuseBxdf {
 
 struct DiffuseMaterial {
   Spectrum reflectance;
+  bool dispersive() const { return false; }
   template <typename W>
   using Bxdf = DiffuseBxdf<W>;
   template <typename W>

@@ -5,8 +5,9 @@
 // material whose parameters vary over the surface (textures) or that layers or mixes BxDFs does
 // its work in make_bsdf, without touching any integrator.
 //
-// Adding a material: a file pair in src/material/ with the material (its parameters and a
-// bxdf(wavelengths) that makes its BxDF) and the BxDF (the interface in bxdf.h), its name in the
+// Adding a material: a file pair in src/material/ with the material (its parameters,
+// dispersive(), and a bxdf(wavelengths) that makes its BxDF) and the BxDF (the interface in
+// bxdf.h), its name in the
 // Material variant below, and its entry in the scene builder's make_material()
 // (docs/architecture.md).
 //
@@ -68,8 +69,6 @@ class Bsdf {
   BxdfFlags flags() const { return visit([](const auto& b) { return b.flags(); }); }
   bool is_specular() const { return flags() == BxdfFlags::specular; }
   bool is_glossy() const { return flags() == BxdfFlags::glossy; }
-  // Its sample() separates the wavelengths (a dispersive interface).
-  bool is_dispersive() const { return visit([](const auto& b) { return b.dispersive(); }); }
   // f is the same for every pair of directions on one side of the surface.
   bool is_direction_independent() const { return visit([](const auto& b) { return b.direction_independent(); }); }
   const ShadingFrame& frame() const { return frame_; }
@@ -82,6 +81,12 @@ class Bsdf {
   Bxdf bxdf_;
   ShadingFrame frame_;
 };
+
+// The material separates wavelengths (a dispersive interface): known before any BSDF is built,
+// so that a multi-wavelength photon splits without sampling the material at every wavelength.
+inline bool is_dispersive(const Material& material) {
+  return std::visit([](const auto& m) { return m.dispersive(); }, material);
+}
 
 // The Bsdf of `material` at a hit whose shading frame is `frame`, at W's wavelengths.
 template <typename W>
