@@ -29,6 +29,18 @@ struct SpectralDeposit {
 
 }  // namespace
 
+KernelSize global_kernel(float r1, float h1, float alpha, int pass, bool behind_dispersion) {
+  float r = r1;
+  for (int k = 0; k < pass; ++k) r *= std::sqrt((float(k + 1) + alpha) / float(k + 2));  // Knaus & Zwicker 2011, Eq. 20
+  if (behind_dispersion) r = r1 * std::cbrt((r / r1) * (r / r1));  // (V_i/V₁)^(1/3), V_i/V₁ = (r_i/r₁)²
+  return {r, h1 * r / r1};
+}
+
+double local_radius_update(double r, double n, int m, float alpha, bool behind_dispersion) {
+  const double volume_ratio = (n + alpha * m) / (n + m);
+  return r * (behind_dispersion ? std::cbrt(volume_ratio) : std::sqrt(volume_ratio));
+}
+
 SppmIntegrator::SppmIntegrator(const RenderScene& scene, const SppmSettings& settings)
     : scene_(scene), settings_(settings) {
   if (settings_.ppm) settings_.local_radius = true;
@@ -65,7 +77,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
   const int buckets = film.bucket_count();
   const std::size_t bucket_values = pixel_count * static_cast<std::size_t>(buckets);
   std::vector<double> direct_buckets(bucket_values, 0.0), tau_buckets(bucket_values, 0.0);
-  float radius = settings.initial_radius;
+  float radius = settings.initial_radius;  // r₁ until the first eye pass has run, then the pass's surface radius
   VisiblePointGrid grid;
   // Per pass, kept here so that their memory is reused: the chunks' deposits and the pass's flux.
   std::vector<std::vector<Deposit>> chunk_deposits;
@@ -141,14 +153,14 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
       for (double& r : stat_radius) r = radius;
     }
     const float r1 = sppm_stats.initial_radius;
-    // Behind dispersion the kernel's volume r²·h follows the schedule the surface's r² does
-    // (global: (r/r₁)²), r and h each by its cube root.
-    const float dispersive_radius = r1 * std::cbrt((radius / r1) * (radius / r1));
+    const float h1 = settings.spectral_bandwidth;
+    radius = global_kernel(r1, h1, settings.alpha, pass, false).radius;
+    const float dispersive_radius = global_kernel(r1, h1, settings.alpha, pass, true).radius;
     const auto radius_of = [&](int i) {
       if (local) return float(stat_radius[std::size_t(i)]);
       return points[std::size_t(i)].behind_dispersion() ? dispersive_radius : radius;
     };
-    const auto bandwidth_of = [&](int i) { return settings.spectral_bandwidth * radius_of(i) / r1; };
+    const auto bandwidth_of = [&](int i) { return h1 * radius_of(i) / r1; };
     sppm_stats.eye_seconds += phase_seconds();
     grid.build(points, alive, radius_of);
     sppm_stats.grid_seconds += phase_seconds();
@@ -220,20 +232,17 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
         }
       }
       sppm_stats.final_radius = radius;
-      radius *= std::sqrt((float(pass + 1) + settings.alpha) / float(pass + 2));  // Knaus & Zwicker 2011, Eq. 20
     } else {
       for (int i = 0; i < pixels; ++i) {
         auto& ds = direct_sum[std::size_t(i)];
         ds[0] += direct[std::size_t(i)].x, ds[1] += direct[std::size_t(i)].y, ds[2] += direct[std::size_t(i)].z;
         const int m = photon_hits[std::size_t(i)];
         if (m == 0) continue;
-        // Hachisuka & Jensen 2009: N' = N + αM, the kernel's volume shrinks by N'/(N + M) — R' =
-        // R √(N'/(N + M)) on a surface, R ∛(N'/(N + M)) behind dispersion, where h shrinks with R —
-        // and τ' = (τ + Φ) R'²/R² (τ is per nm there: Φ already holds the kernel's 1/(2h)).
+        // Hachisuka & Jensen 2009: N' = N + αM, R' from local_radius_update, and τ' = (τ + Φ) R'²/R²
+        // (behind dispersion τ is per nm: each deposit already holds the kernel's 1/(2h)).
         const double n = stat_n[std::size_t(i)], n_new = n + settings.alpha * m;
-        const double volume_ratio = n_new / (n + m);
         const double r = stat_radius[std::size_t(i)];
-        const double r_new = r * (points[std::size_t(i)].behind_dispersion() ? std::cbrt(volume_ratio) : std::sqrt(volume_ratio));
+        const double r_new = local_radius_update(r, n, m, settings.alpha, points[std::size_t(i)].behind_dispersion());
         auto& tau = stat_tau[std::size_t(i)];
         const double shrink = (r_new * r_new) / (r * r);
         for (int k = 0; k < 3; ++k) tau[k] = (tau[k] + flux[std::size_t(i)][std::size_t(k)]) * shrink;

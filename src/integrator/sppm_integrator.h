@@ -57,6 +57,19 @@ struct SppmStats {
   double eye_seconds = 0.0, grid_seconds = 0.0, photon_seconds = 0.0, estimate_seconds = 0.0;
 };
 
+// The radius schedules (docs/integrators.md, "Radius schedules"). A visible point's kernel is a
+// disk of radius r on a surface, and behind dispersion a disk of radius r times a wavelength
+// interval of half-width h = h₁ r/r₁; each schedule shrinks the kernel's volume (r², or r²·h) by
+// the same ratio, so the joint kernel's r and h shrink by its cube root.
+struct KernelSize {
+  float radius, bandwidth;
+};
+// Knaus & Zwicker 2011's global schedule at pass i (from 0): V_{i+1}/V_i = (i + α)/(i + 1).
+KernelSize global_kernel(float r1, float h1, float alpha, int pass, bool behind_dispersion);
+// Hachisuka & Jensen 2009's per-pixel update after a pass in which the point found m photons:
+// N' = N + αm, the volume shrinks by N'/(N + m). Returns the new radius.
+double local_radius_update(double r, double n, int m, float alpha, bool behind_dispersion);
+
 class SppmIntegrator : public Integrator {
  public:
   SppmIntegrator(const RenderScene& scene, const SppmSettings& settings);

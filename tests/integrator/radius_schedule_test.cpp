@@ -1,0 +1,46 @@
+// The radius schedules keep Knaus & Zwicker's and Hachisuka & Jensen's volume ratios for the
+// kernel's own dimension: r² on a surface, r²·h behind dispersion (where h shrinks with r). The
+// old rule, h ∝ r on top of the surface schedule, shrank r²·h by ((i + α)/(i + 1))^1.5 per pass.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "integrator/sppm_integrator.h"
+
+namespace prism {
+namespace {
+
+double volume(const KernelSize& k, bool behind_dispersion) {
+  return double(k.radius) * k.radius * (behind_dispersion ? 2.0 * k.bandwidth : 1.0);
+}
+
+TEST(RadiusSchedule, GlobalVolumeFollowsKnausZwicker) {
+  const float r1 = 0.03f, h1 = 10.0f;
+  for (const float alpha : {0.5f, 0.7f})
+    for (const bool dispersive : {false, true})
+      for (int i = 0; i < 200; i += 7) {
+        const double ratio = volume(global_kernel(r1, h1, alpha, i + 1, dispersive), dispersive) /
+                             volume(global_kernel(r1, h1, alpha, i, dispersive), dispersive);
+        EXPECT_NEAR(ratio, (i + 1 + alpha) / (i + 2.0), 2e-5) << "pass " << i << (dispersive ? " behind dispersion" : "");
+      }
+  // h shrinks with r, from h₁ at r₁.
+  const KernelSize first = global_kernel(r1, h1, 0.7f, 0, true), later = global_kernel(r1, h1, 0.7f, 50, true);
+  EXPECT_FLOAT_EQ(first.radius, r1);
+  EXPECT_FLOAT_EQ(first.bandwidth, h1);
+  EXPECT_NEAR(later.bandwidth / h1, later.radius / r1, 1e-6);
+  EXPECT_LT(later.bandwidth, h1);
+}
+
+TEST(RadiusSchedule, LocalVolumeFollowsHachisukaJensen) {
+  const double r = 0.02, n = 37.0;
+  const int m = 11;
+  const float alpha = 0.7f;
+  const double expected = (n + alpha * m) / (n + m);
+  const double surface = local_radius_update(r, n, m, alpha, false) / r;
+  EXPECT_NEAR(surface * surface, expected, 1e-12);
+  const double joint = local_radius_update(r, n, m, alpha, true) / r;  // r and h = h₁ r/r₁ alike
+  EXPECT_NEAR(joint * joint * joint, expected, 1e-12);
+}
+
+}  // namespace
+}  // namespace prism
