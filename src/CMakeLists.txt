@@ -1,6 +1,8 @@
 # prism_core: the one library the command line, the tests and the benchmarks link.
 add_library(prism_core STATIC
   util/error.cpp
+  util/atomic_file.cpp
+  util/memory.cpp
   spectrum/data/cie_tables.cpp
   spectrum/data/optical_constants.cpp
   spectrum/data/lamp_tables.cpp

@@ -1,5 +1,6 @@
 // prism: a physically based spectral renderer. Entry point and error policy: bad input prints
 // one line on stderr and exits with status 2; nothing else is written.
+#include <csignal>
 #include <cstdio>
 #include <fmt/format.h>
 #include <vector>
@@ -9,6 +10,9 @@
 #include "util/error.h"
 
 int main(int argc, char** argv) {
+  // A file-size limit (ulimit -f) makes a write fail with EFBIG, reported as an error, instead of
+  // killing the process halfway through a file.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"prism: a physically based spectral renderer built around photon mapping"};
   app.require_subcommand(1);
   std::vector<float> range;
@@ -29,6 +33,9 @@ int main(int argc, char** argv) {
   } catch (const CLI::Error& e) {
     app.exit(e);
     return 2;
+  } catch (const prism::InterruptedError& e) {
+    fmt::print(stderr, "prism: interrupted: {}\n", e.what());
+    return 130;
   } catch (const prism::InputError& e) {
     fmt::print(stderr, "prism: error: {}\n", e.what());
     return 2;

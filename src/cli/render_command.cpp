@@ -1,5 +1,7 @@
 // `prism render SCENE.pbrt`: parse, build, render with the scene's integrator, write the image.
-// Ctrl-C finishes the current pass and writes the image so far; --time stops at a wall-clock
+// SIGINT (Ctrl-C), SIGTERM and SIGHUP (what batch schedulers send) stop the render at the next
+// unit of work (a tile or a chunk of photons) and write the image of what is complete; a second
+// signal exits at once, leaving the last image file as it was. --time stops at a wall-clock
 // budget. Progress goes to stderr: a bar with elapsed time and ETA on a terminal, otherwise a
 // plain line every few seconds.
 #include <sys/resource.h>
@@ -19,13 +21,40 @@
 #include "integrator/integrator.h"
 #include "scene/parser.h"
 #include "scene/scene_builder.h"
+#include "util/atomic_file.h"
 #include "util/error.h"
+#include "util/json.h"
 
 namespace prism::cli {
 namespace {
 
 std::atomic<bool> g_interrupted{false};
-extern "C" void on_sigint(int) { g_interrupted.store(true); }
+extern "C" void on_stop_signal(int) {
+  if (g_interrupted.exchange(true)) _exit(130);  // the second signal: at once, writing nothing
+}
+
+constexpr int kStopSignals[] = {SIGINT, SIGTERM, SIGHUP};
+
+// Installs the stop handler for the render's lifetime and restores the previous handlers on
+// every way out, exceptions included.
+class StopSignals {
+ public:
+  StopSignals() {
+    g_interrupted.store(false);
+    struct sigaction action {};
+    action.sa_handler = on_stop_signal;
+    sigemptyset(&action.sa_mask);
+    for (std::size_t i = 0; i < std::size(kStopSignals); ++i) sigaction(kStopSignals[i], &action, &previous_[i]);
+  }
+  ~StopSignals() {
+    for (std::size_t i = 0; i < std::size(kStopSignals); ++i) sigaction(kStopSignals[i], &previous_[i], nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction previous_[std::size(kStopSignals)];
+};
 
 std::string format_seconds(double s) {
   const int total = int(s + 0.5);
@@ -126,10 +155,16 @@ Command add_render_command(CLI::App& app) {
             control.time_budget_seconds = o->time;
             control.interrupted = &g_interrupted;
             control.progress = progress_printer(o->quiet);
-            g_interrupted.store(false);
-            const auto previous = std::signal(SIGINT, on_sigint);
-            integrator->render(film, stats, control);
-            std::signal(SIGINT, previous);
+            {
+              const StopSignals stop_signals;
+              integrator->render(film, stats, control);
+            }
+            if (film.empty())
+              throw InterruptedError(fmt::format("{}: stopped before any work was complete; nothing written", output.string()));
+            const std::uint64_t nonfinite = film.nonfinite_samples() + stats.nonfinite.load();
+            if (nonfinite > 0)
+              warn(fmt::format("{} non-finite samples or photon contributions (NaN or infinite) were counted as zero",
+                               nonfinite));
 
             const float scale = scene->film.imaging_ratio();
             const Image image = film.to_image(RgbColorSpace::srgb(), scale);
@@ -145,12 +180,13 @@ Command add_render_command(CLI::App& app) {
               const std::string own = integrator->stats_json();
               const std::string json = fmt::format(
                   "{{\"integrator\": \"{}\", \"mode\": \"{}\", \"resolution\": [{}, {}], \"samples_per_pixel\": {}, "
-                  "\"stopped_early\": {}, \"seed\": {}, \"camera_rays\": {}, \"rays\": {}, \"wall_seconds\": {:.6f}, "
-                  "\"peak_memory_bytes\": {}, \"settings\": {{{}}}{}{}}}\n",
+                  "\"stopped_early\": {}, \"seed\": {}, \"camera_rays\": {}, \"rays\": {}, \"wall_seconds\": {}, "
+                  "\"peak_memory_bytes\": {}, \"nonfinite_samples\": {}, \"settings\": {{{}}}{}{}}}\n",
                   integrator->name(), scene->rgb() ? "rgb" : "spectral", film.width(), film.height(), stats.passes,
-                  stats.stopped_early, o->seed, stats.camera_rays.load(), stats.rays.load(), seconds,
-                  std::int64_t(usage.ru_maxrss) * 1024, integrator->settings_json(), own.empty() ? "" : ", ", own);
-              std::ofstream(o->stats) << json;
+                  stats.stopped_early, o->seed, stats.camera_rays.load(), stats.rays.load(), json_number(seconds),
+                  std::int64_t(usage.ru_maxrss) * 1024, nonfinite, integrator->settings_json(), own.empty() ? "" : ", ",
+                  own);
+              write_text_atomically(o->stats, json);
             }
           }};
 }

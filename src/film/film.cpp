@@ -4,16 +4,22 @@
 #include <fmt/format.h>
 
 #include "util/error.h"
+#include "util/memory.h"
 
 namespace prism {
 
 Film::Film(int width, int height, std::optional<SpectralBuckets> buckets) : width_(width), height_(height) {
-  (void)Image(width, height);  // validates the size
-  pixels_.resize(std::size_t(width) * std::size_t(height));
+  if (width < 1 || height < 1 || width > kMaxImageSize || height > kMaxImageSize)
+    throw InputError(fmt::format("image size {}×{}: expected 1 to {} pixels each way", width, height, kMaxImageSize));
+  if (buckets && (buckets->count < 1 || buckets->count > 1000 || !(buckets->lambda_max > buckets->lambda_min)))
+    throw InputError(fmt::format("spectral film: expected 1–1000 buckets over an increasing band, got {} over {}–{} nm",
+                                 buckets->count, buckets->lambda_min, buckets->lambda_max));
+  // The sums, the buckets, and the image made from them at the end.
+  const std::uint64_t pixels = std::uint64_t(width) * std::uint64_t(height);
+  const std::uint64_t per_pixel = sizeof(Pixel) + sizeof(Rgb) + (buckets ? std::uint64_t(buckets->count) * 2 * sizeof(float) : 0);
+  check_fits_in_memory(pixels * per_pixel, fmt::format("a {}×{} film", width, height));
+  pixels_.resize(std::size_t(pixels));
   if (buckets) {
-    if (buckets->count < 1 || buckets->count > 1000 || !(buckets->lambda_max > buckets->lambda_min))
-      throw InputError(fmt::format("spectral film: expected 1–1000 buckets over an increasing band, got {} over {}–{} nm",
-                                   buckets->count, buckets->lambda_min, buckets->lambda_max));
     bucket_count_ = buckets->count;
     bucket_min_ = buckets->lambda_min;
     bucket_width_ = (buckets->lambda_max - buckets->lambda_min) / float(buckets->count);
@@ -23,8 +29,18 @@ Film::Film(int width, int height, std::optional<SpectralBuckets> buckets) : widt
 
 void Film::add_xyz(int x, int y, const Xyz& xyz) {
   Pixel& p = pixels_[index(x, y)];
-  p.x += xyz.x, p.y += xyz.y, p.z += xyz.z;
   p.weight += 1.0;
+  if (!is_finite(xyz)) {
+    nonfinite_.fetch_add(1, std::memory_order_relaxed);  // counted as a zero sample
+    return;
+  }
+  p.x += xyz.x, p.y += xyz.y, p.z += xyz.z;
+}
+
+bool Film::empty() const {
+  for (const Pixel& p : pixels_)
+    if (p.weight > 0.0) return false;
+  return true;
 }
 
 int Film::bucket_of(float lambda) const {
@@ -35,6 +51,10 @@ int Film::bucket_of(float lambda) const {
 
 void Film::add_spectral(int x, int y, int b, float value) {
   if (b < 0 || b >= bucket_count_) return;
+  if (!std::isfinite(value)) {
+    nonfinite_.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
   buckets_[index(x, y) * std::size_t(bucket_count_) + std::size_t(b)] += value;
 }
 

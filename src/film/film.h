@@ -2,6 +2,8 @@
 // The film: per pixel, the sum of XYZ estimates and their count (box filter), turned into linear
 // RGB of a colour space on output; optionally, spectral buckets (Film "spectral") holding the
 // mean spectral radiance over each band. Each pixel is written by one worker at a time.
+#include <atomic>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -15,6 +17,8 @@ struct SpectralBuckets {
   int count = 16;
   float lambda_min = 360.0f, lambda_max = 830.0f;
 };
+
+inline constexpr int kMaxImageSize = 65536;  // pixels each way
 
 class Film {
  public:
@@ -35,7 +39,12 @@ class Film {
   void add_sample(int x, int y, const SampledSpectrum<3>& L, const RgbChannels&) {
     add_xyz(x, y, RgbColorSpace::srgb().xyz_from_rgb({L[0], L[1], L[2]}));
   }
+  // A sample's XYZ. A non-finite sample (NaN or infinite) counts as zero — one bad value would
+  // spoil the pixel's sum for good — and is counted (nonfinite_samples).
   void add_xyz(int x, int y, const Xyz& xyz);
+  std::uint64_t nonfinite_samples() const { return nonfinite_.load(); }
+  // No sample has been added.
+  bool empty() const;
 
   Xyz mean(int x, int y) const;
   // The mean XYZ of each pixel as the colour space's linear RGB, multiplied by scale.
@@ -61,6 +70,17 @@ class Film {
   int bucket_count_ = 0;
   float bucket_min_ = 0.0f, bucket_width_ = 1.0f;
   std::vector<float> buckets_;  // bucket_count_ per pixel
+  struct Counter {  // an atomic count that copies (films are returned by value)
+    std::atomic<std::uint64_t> n{0};
+    Counter() = default;
+    Counter(const Counter& other) : n(other.n.load()) {}
+    Counter& operator=(const Counter& other) {
+      n.store(other.n.load());
+      return *this;
+    }
+    std::uint64_t load() const { return n.load(); }
+    void fetch_add(std::uint64_t v, std::memory_order order) { n.fetch_add(v, order); }
+  } nonfinite_;
 };
 
 }  // namespace prism

@@ -16,31 +16,11 @@
 #include <string>
 #include <vector>
 
+#include "util/atomic_file.h"
 #include "util/error.h"
 
 namespace prism {
 namespace {
-
-// Writes through `write(temporary_path)`, then renames the temporary over `path`. The temporary
-// sits in the target's folder so that the rename is atomic on POSIX file systems.
-template <typename Write>
-void write_atomically(const std::filesystem::path& path, Write&& write) {
-  const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : ".";
-  std::error_code ec;
-  if (!std::filesystem::is_directory(folder, ec))
-    throw InputError(fmt::format("{}: cannot write: folder {} does not exist", path.string(), folder.string()));
-  std::random_device entropy;
-  const std::filesystem::path temporary =
-      folder / fmt::format(".{}.{:08x}.tmp", path.filename().string(), entropy());
-  try {
-    write(temporary);
-    std::filesystem::rename(temporary, path);
-  } catch (const std::exception& e) {
-    std::filesystem::remove(temporary, ec);
-    if (dynamic_cast<const InputError*>(&e)) throw;
-    throw InputError(fmt::format("{}: cannot write image: {}", path.string(), e.what()));
-  }
-}
 
 // Planar copies of an image's channels, in the pixel type the file will hold (OpenEXR's
 // OutputFile does not convert between frame-buffer and file types).

@@ -1,5 +1,8 @@
 #include "geometry/embree_scene.h"
 
+#include <mutex>
+#include <utility>
+
 #include <fmt/format.h>
 #include <limits>
 #include <stdexcept>
@@ -66,8 +69,13 @@ void sphere_occluded(const RTCOccludedFunctionNArguments* args) {
   if (sphere_hit(*static_cast<const Sphere*>(args->geometryUserPtr), *ray, t)) ray->tfar = -INFINITY;
 }
 
-void report_embree_error(void*, RTCError code, const char* message) {
-  if (code != RTC_ERROR_NONE) throw std::runtime_error(fmt::format("Embree error {}: {}", int(code), message));
+// Embree calls this from inside its C API, where an exception must not pass: the first error is
+// recorded, and check_errors() throws it after the call returns.
+void record_embree_error(void* user, RTCError code, const char* message) {
+  if (code == RTC_ERROR_NONE) return;
+  auto& error = *static_cast<EmbreeScene::DeviceError*>(user);
+  const std::lock_guard lock(error.mutex);
+  if (error.message.empty()) error.message = fmt::format("Embree error {}: {}", int(code), message ? message : "");
 }
 
 }  // namespace
@@ -75,7 +83,7 @@ void report_embree_error(void*, RTCError code, const char* message) {
 EmbreeScene::EmbreeScene() {
   device_ = rtcNewDevice(nullptr);
   if (!device_) throw std::runtime_error("cannot create an Embree device");
-  rtcSetDeviceErrorFunction(device_, report_embree_error, nullptr);
+  rtcSetDeviceErrorFunction(device_, record_embree_error, &device_error_);
   scene_ = rtcNewScene(device_);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
 }
@@ -100,6 +108,12 @@ void EmbreeScene::attach(RTCGeometry g, unsigned shape, int prototype) {
     instance_of_geometry_.push_back(-1);
   }
   rtcReleaseGeometry(g);
+  check_errors();
+}
+
+void EmbreeScene::check_errors() {
+  const std::lock_guard lock(device_error_.mutex);
+  if (!device_error_.message.empty()) throw std::runtime_error(std::exchange(device_error_.message, {}));
 }
 
 unsigned EmbreeScene::add_triangle_mesh(std::shared_ptr<const TriangleMesh> mesh, int prototype) {
@@ -146,6 +160,7 @@ int EmbreeScene::create_prototype() {
   p.scene = rtcNewScene(device_);
   rtcSetSceneBuildQuality(p.scene, RTC_BUILD_QUALITY_HIGH);
   prototypes_.push_back(std::move(p));
+  check_errors();
   return int(prototypes_.size()) - 1;
 }
 
@@ -164,6 +179,7 @@ int EmbreeScene::add_instance(int prototype, const Transform& render_from_instan
   shape_of_geometry_.push_back(-1);
   instance_of_geometry_.push_back(int(instances_.size()));
   instances_.push_back({prototype, render_from_instance});
+  check_errors();
   if (!p.bounds.empty())
     for (int corner = 0; corner < 8; ++corner)
       bounds_.extend(render_from_instance(Point3(corner & 1 ? p.bounds.max.x : p.bounds.min.x,
@@ -175,6 +191,7 @@ int EmbreeScene::add_instance(int prototype, const Transform& render_from_instan
 void EmbreeScene::commit() {
   for (Prototype& p : prototypes_) rtcCommitScene(p.scene);
   rtcCommitScene(scene_);
+  check_errors();
 }
 
 const TriangleMesh* EmbreeScene::mesh(unsigned shape) const {

@@ -13,6 +13,9 @@
 // new ray leaves on (pbrt-v4's approach, Sec. 6.8.6 of its book), and rays start at t = 0.
 #include <embree3/rtcore.h>
 
+#include <mutex>
+#include <string>
+
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -77,6 +80,12 @@ class EmbreeScene {
   const Sphere* sphere(unsigned shape) const;
   std::size_t shape_count() const { return shapes_.size(); }
 
+  // An error Embree reported from inside a call (see check_errors).
+  struct DeviceError {
+    std::mutex mutex;
+    std::string message;
+  };
+
  private:
   struct Shape {
     std::shared_ptr<const TriangleMesh> mesh;
@@ -96,7 +105,10 @@ class EmbreeScene {
   void attach(RTCGeometry g, unsigned shape, int prototype);
   SurfaceHit object_space_hit(const Shape& shape, const RTCRayHit& rh) const;
 
+  // Throws the error Embree recorded during the calls since the last check, if any.
+  void check_errors();
   RTCDevice device_ = nullptr;
+  DeviceError device_error_;
   RTCScene scene_ = nullptr;
   std::vector<Shape> shapes_;
   std::vector<Prototype> prototypes_;

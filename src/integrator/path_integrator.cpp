@@ -11,10 +11,11 @@
 namespace prism {
 
 template <typename W>
-void PathIntegrator::render_pass(Film& film, RenderStats& stats, int s) const {
+void PathIntegrator::render_pass(Film& film, RenderStats& stats, const RenderControl& control, int s) const {
   const int width = film.width(), height = film.height();
   const EyeWalkOptions options{settings_.max_depth, EmissionAfterScatter::mis, 3, false};
   tbb::parallel_for(tbb::blocked_range2d<int>(0, height, 8, 0, width, 8), [&](const tbb::blocked_range2d<int>& tile) {
+    if (control.stop_requested()) return;
     for (int y = tile.rows().begin(); y < tile.rows().end(); ++y)
       for (int x = tile.cols().begin(); x < tile.cols().end(); ++x) {
         Rng rng(hash_indices(settings_.seed, std::uint64_t(y) * std::uint64_t(width) + std::uint64_t(x), std::uint64_t(s)));
@@ -34,8 +35,12 @@ void PathIntegrator::render(Film& film, RenderStats& stats, const RenderControl&
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   for (int s = 0; s < settings_.samples_per_pixel; ++s) {
-    if (scene_.rgb()) render_pass<RgbChannels>(film, stats, s);
-    else render_pass<CameraWavelengths>(film, stats, s);
+    if (scene_.rgb()) render_pass<RgbChannels>(film, stats, control, s);
+    else render_pass<CameraWavelengths>(film, stats, control, s);
+    if (control.stop_requested()) {
+      control.stop_within_pass(s, stats);
+      break;
+    }
     if (control.finish_pass(s + 1, settings_.samples_per_pixel, elapsed(), stats)) break;
   }
 }

@@ -35,7 +35,7 @@ class PathIntegrator : public Integrator {
 
  private:
   template <typename W>
-  void render_pass(Film& film, RenderStats& stats, int sample) const;
+  void render_pass(Film& film, RenderStats& stats, const RenderControl& control, int sample) const;
   const RenderScene& scene_;
   PathSettings settings_;
 };

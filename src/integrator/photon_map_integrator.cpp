@@ -12,6 +12,7 @@
 #include "integrator/eye_path.h"
 #include "integrator/photon_tracer.h"
 #include "util/error.h"
+#include "util/json.h"
 
 namespace prism {
 namespace {
@@ -114,6 +115,7 @@ void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const Rend
     std::vector<std::array<PhotonMap, 3>> parts(static_cast<std::size_t>(chunks));
     std::vector<PhotonTraceStats> part_stats(static_cast<std::size_t>(chunks));
     tbb::parallel_for(0, chunks, [&](int c) {
+      if (control.stop_requested()) return;
       auto& maps = parts[std::size_t(c)];
       const std::function<void(const PhotonHit&)> deposit = [&](const PhotonHit& h) {
         if (caustic_only) {
@@ -139,6 +141,7 @@ void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const Rend
   };
   shoot(settings.photons_global, 0, false);
   shoot(settings.photons_caustic, 1, true);
+  if (control.stop_requested()) return control.stop_within_pass(0, stats);  // incomplete maps: nothing to render
   direct_map.emitted = indirect_map.emitted = std::max(1, settings.photons_global);
   caustic_map.emitted = std::max(1, settings.photons_caustic);
   for (PhotonMap* m : {&direct_map, &indirect_map, &caustic_map}) m->build();
@@ -156,6 +159,7 @@ void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const Rend
   // Pass 2: the eye pass, one sample per pixel per pass.
   for (int s = 0; s < settings.samples_per_pixel; ++s) {
     tbb::parallel_for(tbb::blocked_range<int>(0, width * height, 16), [&](const tbb::blocked_range<int>& range) {
+      if (control.stop_requested()) return;
       SpectralValues spectral;
       for (int i = range.begin(); i < range.end(); ++i) {
         const int x = i % width, y = i / width;
@@ -191,6 +195,10 @@ void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const Rend
       }
     });
     stats.camera_rays += std::uint64_t(width) * std::uint64_t(height);
+    if (control.stop_requested()) {
+      control.stop_within_pass(s, stats);
+      break;
+    }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (control.finish_pass(s + 1, settings.samples_per_pixel, seconds, stats)) break;
   }
@@ -208,8 +216,9 @@ std::string PhotonMapIntegrator::settings_json() const {
       "\"pixelsamples\": {}, \"photons\": {}, \"causticphotons\": {}, \"nearest\": {}, \"maxdist\": {}, "
       "\"finalgather\": {}, \"finalgathersamples\": {}, \"normalthreshold\": {}, \"spectralbandwidth\": {}, "
       "\"seed\": {}, {}",
-      s.samples_per_pixel, s.photons_global, s.photons_caustic, s.nearest, s.max_distance, s.final_gather,
-      s.final_gather_samples, s.normal_threshold, s.spectral_bandwidth, s.seed, to_json(s.photons));
+      s.samples_per_pixel, s.photons_global, s.photons_caustic, s.nearest, json_number(s.max_distance), s.final_gather,
+      s.final_gather_samples, json_number(s.normal_threshold), json_number(s.spectral_bandwidth), s.seed,
+      to_json(s.photons));
 }
 
 std::string PhotonMapIntegrator::stats_json() const {

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "util/error.h"
+#include "util/json.h"
 
 namespace prism {
 
@@ -69,7 +70,7 @@ std::string to_json(const PhotonSettings& s) {
       "\"wavelengths\": \"{}\", \"wavelengthsampling\": \"{}\", \"roulette\": \"{}\", \"wavelengthcount\": {}, "
       "\"lambdamin\": {}, \"lambdamax\": {}, \"maxdepth\": {}",
       models[int(s.model)], samplings[int(s.sampling)], roulettes[int(s.effective_roulette())],
-      s.effective_wavelength_count(), s.band.min_nm, s.band.max_nm, s.max_depth);
+      s.effective_wavelength_count(), json_number(s.band.min_nm), json_number(s.band.max_nm), s.max_depth);
 }
 
 }  // namespace prism

@@ -1,7 +1,9 @@
 #pragma once
 // What every integrator's render loop obeys: it renders in passes (one sample per pixel each),
-// and between passes it reports progress and stops early at a wall-clock budget or when
-// interrupted (Ctrl-C), leaving the film a valid average of the passes done.
+// and between passes it reports progress and stops early at a wall-clock budget. When
+// interrupted (a signal) it also stops within a pass, at its next unit of work (a tile of pixels,
+// a chunk of photons), leaving the film a valid estimate of what was done: per-pixel averages
+// of the samples taken, or a photon pass estimated from the photons traced.
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -10,6 +12,9 @@ namespace prism {
 
 struct RenderStats {
   std::atomic<std::uint64_t> camera_rays{0}, rays{0};
+  // Photon contributions (and other values that bypass the film) that were NaN or infinite and
+  // were dropped; the film counts its own (Film::nonfinite_samples).
+  std::atomic<std::uint64_t> nonfinite{0};
   int passes = 0;           // samples per pixel actually rendered
   bool stopped_early = false;
 };
@@ -19,6 +24,13 @@ struct RenderControl {
   const std::atomic<bool>* interrupted = nullptr;  // set asynchronously (SIGINT)
   // Called after each pass with (passes done, passes planned, seconds elapsed).
   std::function<void(int, int, double)> progress;
+
+  bool stop_requested() const { return interrupted && interrupted->load(std::memory_order_relaxed); }
+  // After a pass that stop_requested() cut short: records the passes complete before it.
+  void stop_within_pass(int complete, RenderStats& stats) const {
+    stats.passes = complete;
+    stats.stopped_early = true;
+  }
 
   // The end of a pass, for every integrator's loop: records it, reports progress, and says
   // whether to stop before the next one — when interrupted, or when the next pass, at the mean

@@ -12,6 +12,7 @@
 #include "integrator/photon_tracer.h"
 #include "integrator/visible_point_grid.h"
 #include "util/error.h"
+#include "util/json.h"
 
 namespace prism {
 namespace {
@@ -83,6 +84,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
   std::vector<std::vector<Deposit>> chunk_deposits;
   std::vector<std::vector<SpectralDeposit>> chunk_spectral;
   std::vector<PhotonTraceStats> chunk_stats;
+  std::vector<char> chunk_done;  // chunks traced whole (all of them unless stopped within the pass)
   std::vector<std::array<double, 3>> flux;
   std::vector<int> photon_hits;
   std::vector<double> flux_buckets;
@@ -99,6 +101,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
     // Eye pass: a new camera sample per pixel every pass, so that every term of a pixel's
     // estimate averages over the pixel and the wavelengths alike.
     tbb::parallel_for(tbb::blocked_range<int>(0, pixels, 64), [&](const tbb::blocked_range<int>& r) {
+      if (control.stop_requested()) return;
       SpectralValues spectral;
       for (int i = r.begin(); i < r.end(); ++i) {
         Rng rng(hash_indices(settings.seed, std::uint64_t(i), std::uint64_t(pass)));
@@ -128,6 +131,10 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
         }
       }
     });
+    if (control.stop_requested()) {  // an incomplete eye pass: this pass is dropped
+      control.stop_within_pass(pass, stats);
+      break;
+    }
     stats.camera_rays += std::uint64_t(pixels);
     std::vector<int> alive;
     for (int i = 0; i < pixels; ++i)
@@ -167,16 +174,18 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
 
     // Photon pass, in fixed chunks merged in order.
     constexpr int kChunk = 1024;
-    const int photon_count = settings.photons_per_iteration;
-    const int chunks = (photon_count + kChunk - 1) / kChunk;
+    const int chunks = (settings.photons_per_iteration + kChunk - 1) / kChunk;
     const std::size_t chunk_count = static_cast<std::size_t>(chunks);
     chunk_deposits.resize(chunk_count);
     chunk_spectral.resize(buckets ? chunk_count : 0);
     for (auto& d : chunk_deposits) d.clear();
     for (auto& d : chunk_spectral) d.clear();
     chunk_stats.assign(chunk_count, {});
+    chunk_done.assign(chunk_count, 0);
     tbb::parallel_for(tbb::blocked_range<int>(0, chunks, 1), [&](const tbb::blocked_range<int>& range) {
       for (int c = range.begin(); c < range.end(); ++c) {
+        if (control.stop_requested()) return;
+        chunk_done[std::size_t(c)] = 1;
         std::vector<Deposit>& out = chunk_deposits[std::size_t(c)];
         SpectralValues spectral;
         const auto deposit = [&](const PhotonHit& hit) {
@@ -185,19 +194,35 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
             grid.for_each_within(hit.hit->p, [&](int i) {
               spectral.clear();
               const Xyz xyz = contribution.at(points[std::size_t(i)], bandwidth_of(i), buckets ? &spectral : nullptr);
+              if (!is_finite(xyz)) {  // one bad photon would spoil the point's flux for good
+                ++chunk_stats[std::size_t(c)].nonfinite;
+                return;
+              }
               if (xyz.x != 0.0f || xyz.y != 0.0f || xyz.z != 0.0f) out.push_back({std::uint32_t(i), xyz.x, xyz.y, xyz.z});
               for (const auto& [lambda, value] : spectral)
                 if (const int b = film.bucket_of(lambda); b >= 0) chunk_spectral[std::size_t(c)].push_back({std::uint32_t(i), b, value});
             });
           });
         };
-        const int end = std::min(photon_count, (c + 1) * kChunk);
+        const int end = std::min(settings.photons_per_iteration, (c + 1) * kChunk);
         for (int k = c * kChunk; k < end; ++k)
           trace_photon(scene, settings.photons, photon_wavelengths, settings.seed, std::uint64_t(pass), std::uint64_t(k),
                        deposit, chunk_stats[std::size_t(c)]);
       }
     });
     sppm_stats.photon_seconds += phase_seconds();
+    // Interrupted within the photon pass: the pass is estimated from the chunks traced whole.
+    const bool stopped = control.stop_requested();
+    int photon_count = settings.photons_per_iteration;
+    if (stopped) {
+      photon_count = 0;
+      for (int c = 0; c < chunks; ++c)
+        if (chunk_done[std::size_t(c)]) photon_count += std::min(kChunk, settings.photons_per_iteration - c * kChunk);
+      if (photon_count == 0) {
+        control.stop_within_pass(pass, stats);
+        break;
+      }
+    }
     flux.assign(pixel_count, {0, 0, 0});
     photon_hits.assign(pixel_count, 0);
     flux_buckets.assign(bucket_values, 0.0);
@@ -212,6 +237,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
           flux_buckets[std::size_t(d.point) * std::size_t(buckets) + std::size_t(d.bucket)] += d.value;
       sppm_stats.photon_bounces += chunk_stats[std::size_t(c)].bounces;
       sppm_stats.deposits += chunk_stats[std::size_t(c)].deposits;
+      stats.nonfinite += chunk_stats[std::size_t(c)].nonfinite;
       stats.rays += chunk_stats[std::size_t(c)].rays;
     }
     sppm_stats.photons += std::uint64_t(photon_count);
@@ -254,6 +280,10 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
       }
     }
     sppm_stats.estimate_seconds += phase_seconds();
+    if (stopped) {
+      control.stop_within_pass(pass + 1, stats);  // a pass with fewer photons, complete as an estimate
+      break;
+    }
     if (control.finish_pass(pass + 1, settings.iterations, elapsed(), stats)) break;
   }
   if (local) {
@@ -282,9 +312,10 @@ std::string SppmIntegrator::settings_json() const {
   return fmt::format(
       "\"iterations\": {}, \"photonsperiteration\": {}, \"radius\": {}, \"radiusmode\": \"{}\", \"alpha\": {}, "
       "\"spectralbandwidth\": {}, \"directlighting\": {}, \"normalthreshold\": {}, \"seed\": {}, {}",
-      s.iterations, s.photons_per_iteration, stats_.initial_radius > 0.0f ? stats_.initial_radius : s.initial_radius,
-      s.local_radius ? "local" : "global", s.alpha, s.spectral_bandwidth, s.direct_lighting, s.normal_threshold, s.seed,
-      to_json(s.photons));
+      s.iterations, s.photons_per_iteration,
+      json_number(stats_.initial_radius > 0.0f ? stats_.initial_radius : s.initial_radius),
+      s.local_radius ? "local" : "global", json_number(s.alpha), json_number(s.spectral_bandwidth), s.direct_lighting,
+      json_number(s.normal_threshold), s.seed, to_json(s.photons));
 }
 
 std::string SppmIntegrator::stats_json() const {
@@ -293,8 +324,8 @@ std::string SppmIntegrator::stats_json() const {
       "\"photons\": {}, \"photon_bounces\": {}, \"deposits\": {}, \"visible_points\": {}, \"bytes_per_visible_point\": {}, "
       "\"initial_radius\": {}, \"final_radius\": {}, "
       "\"phase_seconds\": {{\"eye\": {:.6f}, \"grid\": {:.6f}, \"photons\": {:.6f}, \"estimate\": {:.6f}}}",
-      s.photons, s.photon_bounces, s.deposits, s.visible_points, s.bytes_per_visible_point, s.initial_radius,
-      s.final_radius, s.eye_seconds, s.grid_seconds, s.photon_seconds, s.estimate_seconds);
+      s.photons, s.photon_bounces, s.deposits, s.visible_points, s.bytes_per_visible_point, json_number(s.initial_radius),
+      json_number(s.final_radius), s.eye_seconds, s.grid_seconds, s.photon_seconds, s.estimate_seconds);
 }
 
 std::unique_ptr<Integrator> create_sppm_integrator(const SceneDescription& d, const RenderScene& scene,

@@ -1,4 +1,5 @@
 #pragma once
+#include <cmath>
 // CIE 1931 2° colour matching functions and the integration of spectra to XYZ.
 // The CMFs are the CIE's 1 nm table over 360–830 nm and zero outside it, whatever the
 // wavelength range; integrals run over the range ∩ [360, 830] nm in 1 nm steps.
@@ -14,6 +15,7 @@ struct Xyz {
   friend Xyz operator+(Xyz a, Xyz b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
   friend Xyz operator*(float s, Xyz a) { return {s * a.x, s * a.y, s * a.z}; }
 };
+inline bool is_finite(const Xyz& c) { return std::isfinite(c.x) && std::isfinite(c.y) && std::isfinite(c.z); }
 
 struct Chromaticity {
   float x = 0.0f, y = 0.0f;

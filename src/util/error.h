@@ -21,4 +21,10 @@ class InputError : public std::runtime_error {
       : std::runtime_error(where.to_string() + ": " + message) {}
 };
 
+// The render was stopped (a signal) before anything worth writing was complete.
+class InterruptedError : public std::runtime_error {
+ public:
+  explicit InterruptedError(const std::string& message) : std::runtime_error(message) {}
+};
+
 }  // namespace prism

@@ -142,6 +142,101 @@ TEST(Cli, RenderWritesTheImageSoFarOnCtrlC) {
   EXPECT_NE(json.find("\"stopped_early\": true"), std::string::npos) << json;
 }
 
+// Runs a shell script and returns what it printed.
+std::string shell(const std::string& script) {
+  prism::testing::TemporaryFile file("script.sh", script);
+  FILE* pipe = popen(("sh " + file.path().string()).c_str(), "r");
+  std::string out;
+  std::array<char, 256> buffer{};
+  while (std::size_t n = fread(buffer.data(), 1, buffer.size(), pipe)) out.append(buffer.data(), n);
+  pclose(pipe);
+  return out;
+}
+
+std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// The scene file of the 32×32 Cornell box with its Integrator replaced.
+prism::testing::TemporaryFile box_with(const std::string& integrator) {
+  std::string text = read_file(std::string(PRISM_TEST_DATA_DIR) + "/cornell-box-32.pbrt");
+  const std::string path_line = "Integrator \"path\" \"integer maxdepth\" [ 8 ]";
+  text.replace(text.find(path_line), path_line.size(), integrator);
+  return prism::testing::TemporaryFile("box.pbrt", text);
+}
+
+// What batch schedulers send (SIGTERM, SIGHUP) stops a render as Ctrl-C does: the image so far.
+TEST(Cli, SchedulerSignalsWriteTheImageSoFar) {
+  for (const char* signal : {"TERM", "HUP"}) {
+    const prism::testing::TemporaryFile scratch("unused", "");
+    const auto exr = scratch.folder() / "box.exr", stats = scratch.folder() / "stats.json";
+    const std::string scene = std::string(PRISM_TEST_DATA_DIR) + "/cornell-box-32.pbrt";
+    const std::string out = shell(std::string(PRISM_BINARY) + " render " + scene + " -o " + exr.string() +
+                                  " --spp 1000000 --quiet --stats " + stats.string() + " & pid=$!; sleep 1; kill -" +
+                                  signal + " $pid; wait $pid; echo status=$?");
+    EXPECT_NE(out.find("status=0"), std::string::npos) << signal << ": " << out;
+    EXPECT_TRUE(std::filesystem::exists(exr)) << signal;
+    EXPECT_NE(read_file(stats).find("\"stopped_early\": true"), std::string::npos) << signal;
+  }
+}
+
+// A signal stops a long photon pass at its next chunk: one pass of 200 million photons (minutes)
+// ends within seconds, estimated from the photons traced so far.
+TEST(Cli, StopsWithinALongPhotonPass) {
+  const auto scene = box_with("Integrator \"sppm\" \"integer iterations\" 1 \"integer photonsperiteration\" 200000000");
+  const auto exr = scene.folder() / "box.exr", stats = scene.folder() / "stats.json";
+  const std::string out = shell("start=$(date +%s); " + std::string(PRISM_BINARY) + " render " + scene.path().string() +
+                                " -o " + exr.string() + " --quiet --stats " + stats.string() +
+                                " & pid=$!; sleep 2; kill -INT $pid; wait $pid; echo status=$? seconds=$(( $(date +%s) - start ))");
+  EXPECT_NE(out.find("status=0"), std::string::npos) << out;
+  const std::smatch m = [&] { std::smatch r; std::regex_search(out, r, std::regex("seconds=([0-9]+)")); return r; }();
+  ASSERT_TRUE(m.size() == 2) << out;
+  EXPECT_LT(std::stoi(m[1].str()), 12) << out;
+  ASSERT_TRUE(std::filesystem::exists(exr));
+  const std::string json = read_file(stats);
+  const std::smatch photons = [&] { std::smatch r; std::regex_search(json, r, std::regex("\"photons\": ([0-9]+)")); return r; }();
+  ASSERT_EQ(photons.size(), 2u) << json;
+  EXPECT_GT(std::stoll(photons[1].str()), 0) << json;
+  EXPECT_LT(std::stoll(photons[1].str()), 200000000) << json;
+}
+
+// Stopped before anything is complete (photon maps half built), and by a second signal at once:
+// exit status 130, nothing written, the previous image intact.
+TEST(Cli, StoppedBeforeAnyWorkOrTwiceKeepsThePreviousImage) {
+  const auto scene = box_with("Integrator \"photonmap\" \"integer photons\" 200000000");
+  const auto exr = scene.folder() / "box.exr";
+  { std::ofstream(exr) << "the previous image"; }
+  for (const char* kill : {"kill -INT $pid", "kill -INT $pid; sleep 0.2; kill -INT $pid"}) {
+    const std::string out = shell(std::string(PRISM_BINARY) + " render " + scene.path().string() + " -o " +
+                                  exr.string() + " --quiet & pid=$!; sleep 1; " + kill + "; wait $pid; echo status=$?");
+    EXPECT_NE(out.find("status=130"), std::string::npos) << kill << ": " << out;
+    EXPECT_EQ(read_file(exr), "the previous image") << kill;
+  }
+  for (const auto& entry : std::filesystem::directory_iterator(scene.folder()))
+    EXPECT_NE(entry.path().extension(), ".tmp") << entry.path();
+}
+
+// An output that cannot be written (a file-size limit) is an error, exit status 2, with the
+// previous file intact and no temporary left; so is a stats file in a folder that does not exist.
+TEST(Cli, UnwritableOutputsAreErrorsAndLoseNothing) {
+  const prism::testing::TemporaryFile scratch("unused", "");
+  const auto exr = scratch.folder() / "big.exr";
+  { std::ofstream(exr) << "the previous image"; }
+  const std::string scene = std::string(PRISM_TEST_DATA_DIR) + "/cornell-box-32.pbrt";
+  const std::string out = shell("ulimit -f 8; " + std::string(PRISM_BINARY) + " render " + scene + " -o " + exr.string() +
+                                " --spp 1 --resolution 512 512 --quiet 2>&1; echo status=$?");
+  EXPECT_NE(out.find("status=2"), std::string::npos) << out;
+  EXPECT_NE(out.find(exr.string() + ": cannot write"), std::string::npos) << out;
+  EXPECT_EQ(read_file(exr), "the previous image");
+  for (const auto& entry : std::filesystem::directory_iterator(scratch.folder()))
+    EXPECT_NE(entry.path().extension(), ".tmp") << entry.path();
+  const Result r = run("render " + scene + " -o " + (scratch.folder() / "box.png").string() +
+                       " --spp 1 --quiet --stats /nonexistent/folder/stats.json");
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("/nonexistent/folder/stats.json"), std::string::npos) << r.err;
+}
+
 TEST(Cli, RenderErrorsNameTheFileAndWriteNothing) {
   const prism::testing::TemporaryFile bad("bad.pbrt", "Camera \"perspective\"\nWorldBegin\nShape \"cube\"\n");
   const auto out = bad.folder() / "out.png";
