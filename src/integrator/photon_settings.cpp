@@ -59,6 +59,7 @@ PhotonSettings parse_photon_settings(const EntityBase& integrator, const Integra
   s.band = {ip.get_float("lambdamin", 380.0f), ip.get_float("lambdamax", 780.0f)};
   if (!(s.band.max_nm > s.band.min_nm)) throw InputError(where("lambdamax"), "expected lambdamin < lambdamax");
   s.max_depth = ip.get_int("maxdepth", 5);
+  if (s.max_depth < 0) throw InputError(where("maxdepth"), "maxdepth: expected 0 or more");
   return s;
 }
 

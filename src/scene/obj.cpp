@@ -40,6 +40,8 @@ TriangleMeshData read_obj(const std::filesystem::path& path) {
         const float* v = &attrib.vertices[3 * std::size_t(i.vertex_index)];
         mesh.p.emplace_back(v[0], v[1], v[2]);
         if (all_normals) {
+          if (std::size_t(3 * i.normal_index + 2) >= attrib.normals.size())
+            throw InputError(fmt::format("{}: normal index {} out of range", path.string(), i.normal_index));
           const float* n = &attrib.normals[3 * std::size_t(i.normal_index)];
           mesh.n.emplace_back(n[0], n[1], n[2]);
         }

@@ -95,7 +95,11 @@ Material make_material(const MaterialEntity& m, bool rgb, const Warn& warn) {
   } else if (m.type == "dielectric") {
     if (m.params.get_float("roughness", 0.0f) > 0.0f)
       warn(fmt::format("{}: dielectric roughness is not supported yet; rendered smooth", m.where.to_string()));
-    material = DielectricMaterial{spectrum("eta", SpectrumKind::unbounded, Spectrum::constant(1.5f), Usage::index_of_refraction)};
+    Spectrum eta = spectrum("eta", SpectrumKind::unbounded, Spectrum::constant(1.5f), Usage::index_of_refraction);
+    if (!(eta.min_value() > 0.0f))
+      throw InputError(m.params.has("eta") ? m.params.find("eta")->where : m.where,
+                       "dielectric \"eta\": expected an index of refraction above 0 at every wavelength");
+    material = DielectricMaterial{std::move(eta)};
   } else {
     unsupported(m, "material", "diffuse, conductor, dielectric, interface");
   }
@@ -123,6 +127,10 @@ std::shared_ptr<TriangleMesh> make_mesh(const ShapeEntity& shape, const Transfor
     throw InputError(shape.where, fmt::format("{}: expected \"point3 P\" and a multiple of 3 \"integer indices\"", shape.type));
   if (!data.n.empty() && data.n.size() != data.p.size())
     throw InputError(shape.where, fmt::format("{}: expected one normal per vertex", shape.type));
+  const auto finite = [](const auto& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
+  for (std::size_t i = 0; i < data.p.size(); ++i)
+    if (!finite(data.p[i]) || (i < data.n.size() && !finite(data.n[i])))
+      throw InputError(shape.where, fmt::format("{}: vertex {} is not finite (NaN or infinite)", shape.type, i));
   auto mesh = std::make_shared<TriangleMesh>();
   for (const Point3& p : data.p) mesh->positions.push_back(render_from_object(p));
   for (const Normal3& n : data.n) {
@@ -156,6 +164,9 @@ void add_shape(RenderScene& scene, const SceneDescription& d, const ShapeEntity&
   unsigned geometry = 0;
   if (shape.type == "sphere") {
     const float radius = shape.params.get_float("radius", 1.0f);
+    if (!(radius > 0.0f))
+      throw InputError(shape.params.has("radius") ? shape.params.find("radius")->where : shape.where,
+                       "sphere \"radius\": expected a positive number");
     const Vector3 ex = render_from_object(Vector3(1, 0, 0)), ey = render_from_object(Vector3(0, 1, 0)),
                   ez = render_from_object(Vector3(0, 0, 1));
     const float sx = length(ex), sy = length(ey), sz = length(ez);
@@ -269,8 +280,14 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const
   if (!d.camera) throw InputError(FileLocation{d.base_folder.string()}, "the scene has no Camera");
   if (d.camera->type != "perspective") unsupported(*d.camera, "camera", "perspective");
   PerspectiveCameraSettings cs;
+  const auto camera_where = [&](const char* name) {
+    return d.camera->params.has(name) ? d.camera->params.find(name)->where : d.camera->where;
+  };
   cs.fov_degrees = d.camera->params.get_float("fov", 90.0f);
+  if (!(cs.fov_degrees > 0.0f && cs.fov_degrees < 180.0f))
+    throw InputError(camera_where("fov"), "camera \"fov\": expected an angle between 0 and 180 degrees");
   cs.lens_radius = d.camera->params.get_float("lensradius", 0.0f);
+  if (!(cs.lens_radius >= 0.0f)) throw InputError(camera_where("lensradius"), "camera \"lensradius\": expected 0 or more");
   cs.focal_distance = d.camera->params.get_float("focaldistance", 1e6f);
   if (const auto w = d.camera->params.get_floats("screenwindow"); w.size() == 4) cs.screen_window = {w[0], w[1], w[2], w[3]};
   report_unused(*d.camera, warn);
