@@ -175,7 +175,8 @@ template <typename W>
 VisiblePoint make_visible_point(const EyeWalk<W>& walk) {
   VisiblePoint vp;
   const SurfaceHit& hit = walk.hit();
-  vp.p = hit.p, vp.ns = hit.ns, vp.ng = hit.ng, vp.wo = walk.wo(), vp.material = walk.material_index();
+  vp.p = hit.p, vp.ns = hit.ns, vp.wo = walk.wo(), vp.material = walk.material_index();
+  vp.ng = dot(hit.ng, vp.wo) < 0.0f ? -hit.ng : hit.ng;  // facing the viewer's side
   vp.chain = walk.chain();
   if constexpr (is_spectral_v<W>) {
     const W& w = walk.wavelengths();

@@ -27,7 +27,7 @@ namespace prism {
 
 inline constexpr int kCameraWavelengths = 4;  // per camera sample, in every integrator
 using CameraWavelengths = SampledWavelengths<kCameraWavelengths>;
-inline constexpr int kMaxEyeChain = 6;
+inline constexpr int kMaxEyeChain = 8;  // specular or glossy vertices before a visible point
 
 // The camera's wavelengths for W: stratified by the scene's camera sampler (pbrt-v4's
 // SampleVisible, mixed with the lights' lines), or the three RGB channels. u is always drawn.
@@ -144,10 +144,10 @@ class EyeWalk {
 // viewer, the eye chain before it, and — behind dispersion — the one wavelength it is valid at.
 struct VisiblePoint {
   Point3 p;
-  Normal3 ns, ng;
+  Normal3 ns;
+  Normal3 ng;  // geometric normal, facing the viewer's side
   Vector3 wo;  // towards the camera
   std::int32_t material = 0;
-  std::int32_t pixel = 0;
   float lambda_e = 0.0f;  // > 0: behind dispersion, valid at λₑ only
   float pdf_e = 0.0f;     // λₑ's pdf times the camera's wavelength count: estimates divide by it
   bool line_e = false;    // λₑ was drawn from a spectral line: pdf_e is a probability

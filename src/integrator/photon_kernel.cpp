@@ -35,14 +35,14 @@ SpectrumOf<W> PhotonContribution<W>::bsdf(const VisiblePoint& vp) {
 }
 
 template <typename W>
-Xyz PhotonContribution<W>::at(const VisiblePoint& vp, float bandwidth, SpectralValues* spectral) {
-  if (!(dot(vp.ng, photon_.ng) >= normal_threshold_)) return {};
+std::optional<Xyz> PhotonContribution<W>::at(const VisiblePoint& vp, float bandwidth, SpectralValues* spectral) {
+  if (!(dot(vp.ng, photon_.ng) >= normal_threshold_)) return std::nullopt;
   if constexpr (is_spectral_v<W>) {
     if (vp.behind_dispersion()) return behind_dispersion(vp, bandwidth, spectral);
   }
   if (!prepared_) prepare();
   SpectrumOf<W> value = bsdf(vp) * weight_;
-  if (value.is_black()) return {};
+  if (value.is_black()) return Xyz{};
   if (vp.chain.length > 0) value *= vp.chain.weight(scene_, w_);
   if constexpr (!is_spectral_v<W>) {
     (void)spectral;
@@ -59,24 +59,27 @@ Xyz PhotonContribution<W>::at(const VisiblePoint& vp, float bandwidth, SpectralV
 }
 
 template <typename W>
-Xyz PhotonContribution<W>::behind_dispersion(const VisiblePoint& vp, float bandwidth, SpectralValues* spectral) const {
+std::optional<Xyz> PhotonContribution<W>::behind_dispersion(const VisiblePoint& vp, float bandwidth,
+                                                            SpectralValues* spectral) const {
   double flux = 0.0;
+  bool inside = false;
   for (int k = 0; k < photon_.count; ++k) {
     if (photon_.weight[k] == 0.0f) continue;
     const bool photon_line = photon_.is_line[k] != 0;
     if (vp.line_e) {
-      if (photon_line && photon_.lambda[k] == vp.lambda_e) flux += photon_.weight[k];
+      if (photon_line && photon_.lambda[k] == vp.lambda_e) flux += photon_.weight[k], inside = true;
     } else if (!photon_line && std::abs(photon_.lambda[k] - vp.lambda_e) < bandwidth) {
-      flux += photon_.weight[k] / (2.0 * double(bandwidth));
+      flux += photon_.weight[k] / (2.0 * double(bandwidth)), inside = true;
     }
   }
-  if (flux == 0.0) return {};
+  if (!inside) return std::nullopt;
+  if (flux == 0.0) return Xyz{};
   SampledWavelengths<1> we;
   we.lambda[0] = vp.lambda_e, we.pdf[0] = 1.0f;
   const Bsdf<SampledWavelengths<1>> bsdf =
       make_bsdf(scene_.materials[std::size_t(vp.material)], ShadingFrame::from_normal(vp.ns), we);
   float f = bsdf.f(vp.wo, photon_.wi, TransportMode::radiance)[0];
-  if (!(f > 0.0f)) return {};
+  if (!(f > 0.0f)) return Xyz{};
   if (vp.chain.length > 0) f *= vp.chain.weight(scene_, we)[0];
   const float value = float(double(f) * flux / double(vp.pdf_e));
   if (spectral) spectral->push_back({vp.lambda_e, value});

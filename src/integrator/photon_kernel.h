@@ -13,10 +13,12 @@
 // of a spectral line meets it only at that very line (masses, no kernel); a continuous photon
 // through a box kernel 1/(2h) for |λ − λₑ| < h (densities). Measures are never mixed.
 //
-// The normal test: a photon counts only where dot(n_vp, n_photon) ≥ normal_threshold, which keeps
-// light from the far side of a thin wall or around a corner out of the estimate; the estimate
-// still divides by π r², so near such places the kernel is truncated (docs/integrators.md).
+// The normal test: a photon counts only where dot(n_vp, n_photon) ≥ normal_threshold, each normal
+// facing its own side (the viewer's, the photon's), which keeps light from the far side of a thin
+// wall or around a corner out of the estimate; the estimate still divides by π r², so near such
+// places the kernel is truncated (docs/integrators.md).
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <type_traits>
 
@@ -30,7 +32,7 @@ inline constexpr float kDefaultNormalThreshold = 0.5f;
 // from (wi, pointing back along the photon), and its count wavelengths with their weights
 // wₖ = Φₖ/(pdfₖ·count) — in RGB transport three channels (lambda unused).
 struct PhotonRecord {
-  Normal3 ng;
+  Normal3 ng;  // facing the side the photon arrived on
   Vector3 wi;
   int count = 0;
   const float* lambda = nullptr;
@@ -48,14 +50,16 @@ class PhotonContribution {
   PhotonContribution(const RenderScene& scene, const PhotonRecord& photon, float normal_threshold)
       : scene_(scene), photon_(photon), normal_threshold_(normal_threshold) {}
 
-  // XYZ the photon adds to vp; bandwidth is h behind dispersion; spectral, when not null,
-  // receives the contribution per wavelength (for Film "spectral").
-  Xyz at(const VisiblePoint& vp, float bandwidth, SpectralValues* spectral);
+  // XYZ the photon adds to vp (possibly zero), or nullopt when the photon is outside vp's kernel
+  // (the normal test, or behind dispersion the spectral window); bandwidth is h behind
+  // dispersion; spectral, when not null, receives the contribution per wavelength (for Film
+  // "spectral").
+  std::optional<Xyz> at(const VisiblePoint& vp, float bandwidth, SpectralValues* spectral);
 
  private:
   void prepare();
   SpectrumOf<W> bsdf(const VisiblePoint& vp);
-  Xyz behind_dispersion(const VisiblePoint& vp, float bandwidth, SpectralValues* spectral) const;
+  std::optional<Xyz> behind_dispersion(const VisiblePoint& vp, float bandwidth, SpectralValues* spectral) const;
 
   const RenderScene& scene_;
   const PhotonRecord& photon_;

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <fmt/format.h>
+#include <limits>
 #include <memory>
 #include <numbers>
 
@@ -90,7 +91,7 @@ Xyz estimate(const RenderScene& scene, const PhotonMap& map, const VisiblePoint&
     if (dist2[i] > r2) continue;
     const PhotonRecord photon = map.record(index[i]);
     with_photon_contribution(scene, photon, settings.normal_threshold, [&](auto& contribution) {
-      sum = sum + contribution.at(vp, settings.spectral_bandwidth, spectral);
+      if (const std::optional<Xyz> xyz = contribution.at(vp, settings.spectral_bandwidth, spectral)) sum = sum + *xyz;
     });
   }
   if (spectral)
@@ -104,6 +105,9 @@ template <typename W>
 void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const RenderControl& control) {
   const RenderScene& scene = scene_;
   const PhotonMapSettings& settings = settings_;
+  const int width = film.width(), height = film.height();
+  if (std::uint64_t(width) * std::uint64_t(height) > std::uint64_t(std::numeric_limits<int>::max()))
+    throw InputError(fmt::format("photonmap: a {}×{} film has more pixels than it can index (2³¹)", width, height));
   const auto start = std::chrono::steady_clock::now();
   const PhotonWavelengths wavelengths(scene, settings.photons);
   PhotonMap direct_map, indirect_map, caustic_map;
@@ -111,7 +115,7 @@ void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const Rend
   // Pass 1: photons, in fixed chunks merged in order (deterministic for any thread count).
   const auto shoot = [&](int count, std::uint64_t pass, bool caustic_only) {
     constexpr int kChunk = 2048;
-    const int chunks = (count + kChunk - 1) / kChunk;
+    const int chunks = int((std::int64_t(count) + kChunk - 1) / kChunk);
     std::vector<std::array<PhotonMap, 3>> parts(static_cast<std::size_t>(chunks));
     std::vector<PhotonTraceStats> part_stats(static_cast<std::size_t>(chunks));
     tbb::parallel_for(0, chunks, [&](int c) {
@@ -126,7 +130,8 @@ void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const Rend
           maps[1].add(h);
         }
       };
-      for (int i = c * kChunk; i < std::min(count, (c + 1) * kChunk); ++i)
+      const std::int64_t end = std::min<std::int64_t>(count, std::int64_t(c + 1) * kChunk);
+      for (std::int64_t i = std::int64_t(c) * kChunk; i < end; ++i)
         trace_photon(scene, settings.photons, wavelengths, settings.seed, pass, std::uint64_t(i), deposit,
                      part_stats[std::size_t(c)]);
     });
@@ -153,7 +158,6 @@ void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const Rend
 
   const Bounds3 b = scene.geometry.bounds();
   const float max_distance = settings.max_distance > 0.0f ? settings.max_distance : 0.05f * 0.5f * length(b.diagonal());
-  const int width = film.width(), height = film.height();
   const EyeWalkOptions eye_options{settings.photons.max_depth, EmissionAfterScatter::none, -1, true};
 
   // Pass 2: the eye pass, one sample per pixel per pass.
@@ -168,7 +172,7 @@ void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const Rend
         Xyz photon_light;
         spectral.clear();
         SpectralValues* sv = film.has_buckets() ? &spectral : nullptr;
-        if (walk.next_vertex(rng, stats)) {
+        if (walk.next_vertex(rng, stats) && walk.depth() < settings.photons.max_depth) {
           walk.radiance() += walk.direct_light(rng, stats, false);
           const VisiblePoint vp = make_visible_point(walk);
           photon_light = photon_light + estimate(scene, caustic_map, vp, settings, max_distance, sv);
@@ -179,7 +183,8 @@ void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const Rend
             const float share = 1.0f / float(n);
             for (int g = 0; g < n; ++g) {
               EyeWalk<W> gather = walk;  // x's chain and wavelengths, continued by a BSDF ray to y
-              if (!gather.scatter(rng) || !gather.next_vertex(rng, stats)) continue;
+              if (!gather.scatter(rng) || !gather.next_vertex(rng, stats) || gather.depth() >= settings.photons.max_depth)
+                continue;
               const VisiblePoint gp = make_visible_point(gather);
               photon_light = photon_light + estimate(scene, direct_map, gp, settings, max_distance, sv, share) +
                              estimate(scene, indirect_map, gp, settings, max_distance, sv, share) +
@@ -236,7 +241,8 @@ std::unique_ptr<Integrator> create_photon_map_integrator(const SceneDescription&
   s.photons = parse_photon_settings(d.integrator, overrides);
   s.samples_per_pixel = overrides.samples_per_pixel > 0 ? overrides.samples_per_pixel
                                                         : d.sampler.params.get_int("pixelsamples", s.samples_per_pixel);
-  s.photons_global = overrides.photons > 0 ? overrides.photons : ip.get_int("photons", s.photons_global);
+  s.photons_global = ip.get_int("photons", s.photons_global);
+  if (overrides.photons > 0) s.photons_global = overrides.photons;
   s.photons_caustic = ip.get_int("causticphotons", s.photons_caustic);
   s.nearest = ip.get_int("nearest", s.nearest);
   s.max_distance = ip.get_float("maxdist", s.max_distance);
@@ -245,10 +251,17 @@ std::unique_ptr<Integrator> create_photon_map_integrator(const SceneDescription&
   s.normal_threshold = ip.get_float("normalthreshold", s.normal_threshold);
   s.spectral_bandwidth = ip.get_float("spectralbandwidth", s.spectral_bandwidth);
   s.seed = overrides.seed;
-  if (s.photons_global < 0 || s.photons_caustic < 0 || s.nearest < 1 || s.final_gather_samples < 1)
-    throw InputError(where("photons"), "expected photons, causticphotons ≥ 0 and nearest, finalgathersamples ≥ 1");
+  const auto require = [&](bool ok, const char* name, const char* expected) {
+    if (!ok) throw InputError(where(name), fmt::format("{}: expected {}", name, expected));
+  };
+  require(s.photons_global >= 0, "photons", "0 or more");
+  require(s.photons_caustic >= 0, "causticphotons", "0 or more");
+  require(s.nearest >= 1, "nearest", "1 or more");
+  require(s.final_gather_samples >= 1, "finalgathersamples", "1 or more");
+  require(s.max_distance >= 0.0f, "maxdist", "0 (from the scene's size) or a positive distance");
+  require(s.normal_threshold >= -1.0f && s.normal_threshold <= 1.0f, "normalthreshold", "a cosine, from -1 to 1");
+  require(s.spectral_bandwidth > 0.0f, "spectralbandwidth", "a positive number");
   if (s.samples_per_pixel <= 0) throw InputError(d.sampler.where, "pixelsamples: expected a positive number");
-  if (!(s.spectral_bandwidth > 0.0f)) throw InputError(where("spectralbandwidth"), "spectralbandwidth: expected a positive number");
   return std::make_unique<PhotonMapIntegrator>(scene, s);
 }
 

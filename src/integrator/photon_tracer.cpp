@@ -161,7 +161,8 @@ void trace(Photon<W> photon, Context& c) {
   constexpr int N = W::size;
   const RenderScene& scene = c.scene;
   for (;;) {
-    if (photon.depth > c.settings.max_depth) return;
+    // maxdepth bounds the photon's bounces as pbrt-v4's does: deposits at depths 0 … maxdepth − 1.
+    if (photon.depth >= c.settings.max_depth) return;
     ++c.stats.rays;
     if (c.stats.recorded_rays) c.stats.recorded_rays->push_back(photon.ray);
     const std::optional<SurfaceHit> hit = scene.geometry.intersect(photon.ray);
@@ -172,7 +173,7 @@ void trace(Photon<W> photon, Context& c) {
     // wavelengths, before the material is sampled at all of them.
     if constexpr (is_spectral_v<W> && N > 1) {
       if (is_dispersive(material)) {
-        if (photon.depth < c.settings.max_depth) separate(photon, c);
+        if (photon.depth + 1 < c.settings.max_depth) separate(photon, c);
         return;
       }
     }
@@ -191,11 +192,12 @@ void trace(Photon<W> photon, Context& c) {
           weight[k] = photon.power[k];
         }
       }
-      c.deposit(PhotonHit{&*hit, PhotonRecord{hit->ng, wi_world, N, lambda.data(), weight.data(), line.data()},
+      const Normal3 ng = dot(hit->ng, wi_world) < 0.0f ? -hit->ng : hit->ng;  // the side it arrived on
+      c.deposit(PhotonHit{&*hit, PhotonRecord{ng, wi_world, N, lambda.data(), weight.data(), line.data()},
                           photon.depth, photon.depth > 0 && photon.only_specular});
       ++c.stats.deposits;
     }
-    if (photon.depth == c.settings.max_depth) return;
+    if (photon.depth + 1 >= c.settings.max_depth) return;
 
     const float u_lobe = c.rng.uniform();
     const std::array<float, 2> u{c.rng.uniform(), c.rng.uniform()};

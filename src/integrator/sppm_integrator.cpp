@@ -7,11 +7,13 @@
 #include <chrono>
 #include <cmath>
 #include <fmt/format.h>
+#include <limits>
 #include <numbers>
 
 #include "integrator/photon_tracer.h"
 #include "integrator/visible_point_grid.h"
 #include "util/error.h"
+#include "util/memory.h"
 #include "util/json.h"
 
 namespace prism {
@@ -59,7 +61,14 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
   const RenderScene& scene = scene_;
   const SppmSettings& settings = settings_;
   SppmStats& sppm_stats = stats_;
-  const int width = film.width(), height = film.height(), pixels = width * height;
+  const int width = film.width(), height = film.height();
+  // Per pixel: the visible point, its statistics and this pass's flux; pixel indices are ints.
+  const std::uint64_t pixel_total = std::uint64_t(width) * std::uint64_t(height);
+  if (pixel_total > std::uint64_t(std::numeric_limits<int>::max()))
+    throw InputError(fmt::format("{}: a {}×{} film has more pixels than it can index (2³¹)", name(), width, height));
+  check_fits_in_memory(pixel_total * (sizeof(VisiblePoint) + 160 + 16 * std::uint64_t(film.bucket_count())),
+                       fmt::format("{} at {}×{}", name(), width, height));
+  const int pixels = int(pixel_total);
   const bool local = settings.local_radius;
   const PhotonWavelengths photon_wavelengths(scene, settings.photons);
   const auto start = std::chrono::steady_clock::now();
@@ -108,15 +117,15 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
         EyeWalk<W> walk(scene, sample_camera<W>(scene, i % width, i / width, rng), eye_options);
         bool has = false;
         while (walk.next_vertex(rng, stats)) {
+          if (walk.depth() >= settings.photons.max_depth) break;  // as the path tracer: no light from here on
           if (settings.direct_lighting) walk.radiance() += walk.direct_light(rng, stats, false);
           // With direct lighting, visible points pass through glossy surfaces up to the last vertex,
           // as pbrt-v4's; without it (light by photons alone) they stay on the first non-specular one.
-          if (settings.direct_lighting && walk.bsdf().is_glossy() && walk.depth() < settings.photons.max_depth) {
+          if (settings.direct_lighting && walk.bsdf().is_glossy() && walk.depth() + 1 < settings.photons.max_depth) {
             if (!walk.scatter(rng)) break;
             continue;
           }
           points[std::size_t(i)] = make_visible_point(walk);
-          points[std::size_t(i)].pixel = i;
           has = true;
           break;
         }
@@ -174,7 +183,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
 
     // Photon pass, in fixed chunks merged in order.
     constexpr int kChunk = 1024;
-    const int chunks = (settings.photons_per_iteration + kChunk - 1) / kChunk;
+    const int chunks = int((std::int64_t(settings.photons_per_iteration) + kChunk - 1) / kChunk);
     const std::size_t chunk_count = static_cast<std::size_t>(chunks);
     chunk_deposits.resize(chunk_count);
     chunk_spectral.resize(buckets ? chunk_count : 0);
@@ -193,19 +202,21 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
           with_photon_contribution(scene, hit.photon, settings.normal_threshold, [&](auto& contribution) {
             grid.for_each_within(hit.hit->p, [&](int i) {
               spectral.clear();
-              const Xyz xyz = contribution.at(points[std::size_t(i)], bandwidth_of(i), buckets ? &spectral : nullptr);
-              if (!is_finite(xyz)) {  // one bad photon would spoil the point's flux for good
+              const std::optional<Xyz> xyz = contribution.at(points[std::size_t(i)], bandwidth_of(i), buckets ? &spectral : nullptr);
+              if (!xyz) return;  // outside the point's kernel
+              if (!is_finite(*xyz)) {  // one bad photon would spoil the point's flux for good
                 ++chunk_stats[std::size_t(c)].nonfinite;
                 return;
               }
-              if (xyz.x != 0.0f || xyz.y != 0.0f || xyz.z != 0.0f) out.push_back({std::uint32_t(i), xyz.x, xyz.y, xyz.z});
+              // Every photon inside the kernel counts for the local statistics' M, black or not.
+              out.push_back({std::uint32_t(i), xyz->x, xyz->y, xyz->z});
               for (const auto& [lambda, value] : spectral)
                 if (const int b = film.bucket_of(lambda); b >= 0) chunk_spectral[std::size_t(c)].push_back({std::uint32_t(i), b, value});
             });
           });
         };
-        const int end = std::min(settings.photons_per_iteration, (c + 1) * kChunk);
-        for (int k = c * kChunk; k < end; ++k)
+        const std::int64_t end = std::min<std::int64_t>(settings.photons_per_iteration, std::int64_t(c + 1) * kChunk);
+        for (std::int64_t k = std::int64_t(c) * kChunk; k < end; ++k)
           trace_photon(scene, settings.photons, photon_wavelengths, settings.seed, std::uint64_t(pass), std::uint64_t(k),
                        deposit, chunk_stats[std::size_t(c)]);
       }
@@ -217,7 +228,8 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
     if (stopped) {
       photon_count = 0;
       for (int c = 0; c < chunks; ++c)
-        if (chunk_done[std::size_t(c)]) photon_count += std::min(kChunk, settings.photons_per_iteration - c * kChunk);
+        if (chunk_done[std::size_t(c)])
+          photon_count += int(std::min<std::int64_t>(kChunk, settings.photons_per_iteration - std::int64_t(c) * kChunk));
       if (photon_count == 0) {
         control.stop_within_pass(pass, stats);
         break;
@@ -335,7 +347,7 @@ std::unique_ptr<Integrator> create_sppm_integrator(const SceneDescription& d, co
   SppmSettings s;
   s.ppm = d.integrator.type == "ppm";
   s.photons = parse_photon_settings(d.integrator, overrides);
-  s.photons_per_iteration = ip.get_int("photonsperiteration", -1);  // pbrt-v4: −1, the pixel count
+  s.photons_per_iteration = ip.get_int("photonsperiteration", -1);  // pbrt-v4: ≤ 0, the pixel count
   if (overrides.photons > 0) s.photons_per_iteration = overrides.photons;
   // pbrt-v4 runs as many iterations as the Sampler has pixel samples (--spp overrides them);
   // "iterations" (and --passes) are prism's.
@@ -343,26 +355,32 @@ std::unique_ptr<Integrator> create_sppm_integrator(const SceneDescription& d, co
       overrides.samples_per_pixel > 0 ? overrides.samples_per_pixel : d.sampler.params.get_int("pixelsamples", 16);
   s.iterations = ip.has("iterations") ? ip.get_int("iterations", 0) : pixel_samples;
   if (overrides.passes > 0) s.iterations = overrides.passes;
+  if (s.iterations <= 0)
+    throw InputError(ip.has("iterations") ? where("iterations") : d.sampler.where,
+                     ip.has("iterations") ? "iterations: expected a positive number" : "pixelsamples: expected a positive number");
   // "radius" is pbrt-v4's initial radius as a float; a string names the radius mode (prism's
   // extension, also "radiusmode"); "initialradius" names the radius unambiguously.
   const Parameter* radius = ip.find("radius");
   const bool radius_is_mode = radius && radius->type == ParameterType::string;
-  s.initial_radius = ip.get_float(ip.has("initialradius") || radius_is_mode ? "initialradius" : "radius", 0.0f);
-  const std::string mode = ip.get_string(radius_is_mode ? "radius" : "radiusmode", s.ppm ? "local" : "global");
+  const char* radius_name = ip.has("initialradius") || radius_is_mode ? "initialradius" : "radius";
+  s.initial_radius = ip.get_float(radius_name, 0.0f);
+  const char* mode_name = radius_is_mode ? "radius" : "radiusmode";
+  const std::string mode = ip.get_string(mode_name, s.ppm ? "local" : "global");
   if (mode != "global" && mode != "local")
-    throw InputError(where(radius_is_mode ? "radius" : "radiusmode"), "radius mode: expected \"global\" or \"local\"");
+    throw InputError(where(mode_name), "radius mode: expected \"global\" or \"local\"");
+  if (s.ppm && mode != "local")
+    throw InputError(where(mode_name), "ppm keeps per-pixel statistics: its radius mode is \"local\" (sppm has \"global\")");
   s.local_radius = mode == "local";
   s.alpha = ip.get_float("alpha", s.alpha);
   s.spectral_bandwidth = ip.get_float("spectralbandwidth", s.spectral_bandwidth);
   s.direct_lighting = ip.get_bool("directlighting", s.direct_lighting);
   s.normal_threshold = ip.get_float("normalthreshold", s.normal_threshold);
   s.seed = std::uint64_t(std::max(0, ip.get_int("seed", 0))) ^ overrides.seed;
-  if (s.photons_per_iteration == 0 || s.photons_per_iteration < -1)
-    throw InputError(where("photonsperiteration"), "photonsperiteration: expected a positive number (or −1: the pixel count)");
-  if (s.iterations <= 0) throw InputError(where("iterations"), "iterations: expected a positive number");
   if (!(s.alpha > 0.0f && s.alpha < 1.0f)) throw InputError(where("alpha"), "alpha: expected 0 < alpha < 1");
   if (!(s.spectral_bandwidth > 0.0f)) throw InputError(where("spectralbandwidth"), "spectralbandwidth: expected a positive number");
-  if (!(s.initial_radius >= 0.0f)) throw InputError(where("radius"), "radius: expected a positive number");
+  if (!(s.initial_radius >= 0.0f)) throw InputError(where(radius_name), fmt::format("{}: expected a positive number", radius_name));
+  if (!(s.normal_threshold >= -1.0f && s.normal_threshold <= 1.0f))
+    throw InputError(where("normalthreshold"), "normalthreshold: expected a cosine, from -1 to 1");
   return std::make_unique<SppmIntegrator>(scene, s);
 }
 

@@ -37,7 +37,7 @@ struct SppmSettings {
   PhotonSettings photons;
   bool local_radius = false;       // "radius" "local" (ppm: always)
   bool ppm = false;                // the scene asked for "ppm"
-  int photons_per_iteration = 0;   // 0: the film's pixel count (pbrt-v4)
+  int photons_per_iteration = 0;   // ≤ 0: the film's pixel count (pbrt-v4)
   int iterations = 16;             // absent: the Sampler's pixelsamples (pbrt-v4)
   float initial_radius = 0.0f;     // "float radius"; 0: two pixel footprints at the median visible-point distance
   float alpha = 0.7f;

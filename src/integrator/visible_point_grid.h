@@ -70,7 +70,7 @@ class VisiblePointGrid {
       return;
     const auto c = cell_of(p);
     const std::size_t h = hash(c[0], c[1], c[2]);
-    for (std::uint32_t k = start_[h]; k < start_[h + 1]; ++k) {
+    for (std::size_t k = start_[h]; k < start_[h + 1]; ++k) {
       const Sphere& s = spheres_[items_[k]];
       const float dx = s.x - p.x, dy = s.y - p.y, dz = s.z - p.z;
       if (dx * dx + dy * dy + dz * dz <= s.radius_squared) f(int(items_[k]));
@@ -82,9 +82,11 @@ class VisiblePointGrid {
     float x, y, z, radius_squared;
   };
   std::array<int, 3> cell_of(const Point3& p) const {
-    // ⌊v⌋ by truncation and a correction: std::floor is a library call on baseline x86-64. The
-    // callers keep v well inside the int range (points within the bounds grown by r_max).
+    // ⌊v⌋ by truncation and a correction: std::floor is a library call on baseline x86-64. v is
+    // clamped into the int range first (a scene vast against its radius): the clamp is monotonic,
+    // so a point's cells and a photon's cell still agree, and the distance test stays exact.
     const auto floor_int = [](float v) {
+      v = std::clamp(v, -1073741824.0f, 1073741824.0f);
       const int i = int(v);
       return float(i) > v ? i - 1 : i;
     };
@@ -99,8 +101,9 @@ class VisiblePointGrid {
   Point3 reach_min_, reach_max_;  // the bounds grown by the largest radius
   float cell_ = 1.0f;
   std::size_t mask_ = 0;
-  std::vector<std::uint32_t> start_, items_;
-  std::vector<std::uint32_t> fill_;  // scratch of build(), a member to keep its memory across passes
+  std::vector<std::size_t> start_;    // per slot, its first item (64-bit: up to 8 items per point)
+  std::vector<std::uint32_t> items_;  // point indices
+  std::vector<std::size_t> fill_;     // scratch of build(), a member to keep its memory across passes
   std::vector<Sphere> spheres_;  // by visible point index
 };
 

@@ -16,6 +16,11 @@ namespace prism {
 namespace {
 
 constexpr int kMaxIncludeDepth = 32;
+// The depth limit alone does not stop a file that includes another twice at every level (2³²
+// files): the total of files read through Include and Import, and of their bytes, is bounded too.
+// Real scenes stay far below (the largest production scenes include thousands of files).
+constexpr std::size_t kMaxIncludedFiles = 100000;
+constexpr std::uint64_t kMaxIncludedBytes = std::uint64_t(64) << 30;
 
 // Runs f, giving an InputError thrown without a location (by Transform, Spectrum, …) the
 // location of the statement that caused it.
@@ -556,9 +561,16 @@ class Parser {
       path = path.lexically_normal();
       if (depth >= kMaxIncludeDepth)
         throw InputError(where, fmt::format("{} '{}': files nested more than {} deep (an include cycle?)", d, name, kMaxIncludeDepth));
+      if (++included_files_ > kMaxIncludedFiles)
+        throw InputError(where, fmt::format("{} '{}': more than {} files included in all (an include bomb?)", d, name,
+                                            kMaxIncludedFiles));
       bool ok = false;
       std::string text = read_text_file(path, ok);
       if (!ok) throw InputError(where, fmt::format("{}: cannot open '{}'", d, path.string()));
+      included_bytes_ += text.size();
+      if (included_bytes_ > kMaxIncludedBytes)
+        throw InputError(where, fmt::format("{} '{}': more than {} GiB of scene text included in all", d, name,
+                                            kMaxIncludedBytes >> 30));
       if (import) {
         // Import: the file's entities are added, but its graphics-state changes stay inside it.
         const std::size_t height = stack_.size();
@@ -578,6 +590,8 @@ class Parser {
   }
 
   SceneDescription scene_;
+  std::size_t included_files_ = 0;
+  std::uint64_t included_bytes_ = 0;
   GraphicsState gs_;
   ActiveTransform active_ = ActiveTransform::all;
   std::vector<Pushed> stack_;

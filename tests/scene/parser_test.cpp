@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 namespace prism {
@@ -367,6 +368,24 @@ TEST(Parser, IncludeCycleIsAnError) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("nested more than"), std::string::npos);
   }
+}
+
+// A file that includes the next one twice at every level would be read 2³⁰ times within the
+// depth limit: the total of included files is bounded, and the error says so.
+TEST(Parser, IncludeBombIsAnError) {
+  const auto dir = std::filesystem::temp_directory_path() / "prism_parser_bomb";
+  std::filesystem::create_directories(dir);
+  for (int level = 0; level < 30; ++level)
+    std::ofstream(dir / fmt::format("level{}.pbrt", level))
+        << fmt::format("Include \"level{0}.pbrt\"\nInclude \"level{0}.pbrt\"\n", level + 1);
+  std::ofstream(dir / "level30.pbrt") << "# the end\n";
+  try {
+    parse_scene_file(dir / "level0.pbrt");
+    FAIL() << "an include bomb parsed";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("files included in all"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Parser, UnusedParametersAreReportedByTheirOwner) {
