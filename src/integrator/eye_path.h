@@ -11,9 +11,10 @@
 // a walk whose secondaries were terminated is valid at its hero wavelength alone, and its visible
 // point says so (VisiblePoint::lambda_e).
 //
-// Random numbers are drawn in a fixed order — camera: λ, pixel x, y, lens u, v; per vertex, the
-// integrator's direct light (light choice, point u, v, triangle), then the BSDF (lobe, u, v) and
-// the roulette — so that every integrator consumes its per-pixel stream the same way.
+// Random numbers are drawn in a fixed order from the pixel's stream — camera: λ, pixel x, y, lens
+// u, v; at a vertex, direct_light() draws the light choice, point u, v and triangle, scatter()
+// the lobe, u, v and then the roulette — so a walk is reproducible from its stream whatever the
+// thread; which calls an integrator makes, and so how much it draws, is its own.
 #include <cstdint>
 #include <optional>
 
