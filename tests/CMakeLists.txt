@@ -26,15 +26,9 @@ prism_test(material_sampling_test stat material/material_sampling_test.cpp mater
 prism_test(cli_test unit cli/cli_test.cpp)
 add_dependencies(cli_test prism)
 prism_test(geometry_test unit geometry/embree_scene_test.cpp)
+prism_test(fuzz_regressions_test unit fuzz/regressions_test.cpp)
 prism_test(scene_test unit scene/tokenizer_test.cpp scene/parameters_test.cpp scene/parser_test.cpp scene/ply_test.cpp
   scene/scene_builder_test.cpp)
-# The parser fuzzer (libFuzzer) builds only with clang: tests/fuzz/parser_fuzzer.cpp.
-if(CMAKE_CXX_COMPILER_ID MATCHES Clang)
-  add_executable(parser_fuzzer fuzz/parser_fuzzer.cpp)
-  target_link_libraries(parser_fuzzer PRIVATE prism_core)
-  target_compile_options(parser_fuzzer PRIVATE -fsanitize=fuzzer,address)
-  target_link_options(parser_fuzzer PRIVATE -fsanitize=fuzzer,address)
-endif()
 prism_test(integrator_test render integrator/path_integrator_test.cpp)
 prism_test(integrator_factory_test unit integrator/integrator_factory_test.cpp integrator/transport_test.cpp
   integrator/radius_schedule_test.cpp)

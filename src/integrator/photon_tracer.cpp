@@ -88,8 +88,6 @@ float PhotonWavelengths::continuous_pdf(std::size_t light, float lambda) const {
 
 namespace {
 
-constexpr int kMaxWavelengths = 32;
-
 // A photon in flight: N wavelengths, their powers Φₖ (Le·|cos|/(p_light·pdf_pos·pdf_dir), the
 // 1/pdf(λₖ) kept in the wavelengths) and their powers when they left the light (for Eq. 2).
 template <typename W>

@@ -35,12 +35,13 @@ TriangleMeshData read_obj(const std::filesystem::path& path) {
       const auto key = std::make_tuple(i.vertex_index, all_normals ? i.normal_index : -1, i.texcoord_index);
       auto [it, inserted] = vertex_of.try_emplace(key, int(mesh.p.size()));
       if (inserted) {
-        if (i.vertex_index < 0 || std::size_t(3 * i.vertex_index + 2) >= attrib.vertices.size())
+        // Indices as size_t before the arithmetic: a huge index must not overflow int.
+        if (i.vertex_index < 0 || 3 * std::size_t(i.vertex_index) + 2 >= attrib.vertices.size())
           throw InputError(fmt::format("{}: vertex index {} out of range", path.string(), i.vertex_index));
         const float* v = &attrib.vertices[3 * std::size_t(i.vertex_index)];
         mesh.p.emplace_back(v[0], v[1], v[2]);
         if (all_normals) {
-          if (std::size_t(3 * i.normal_index + 2) >= attrib.normals.size())
+          if (3 * std::size_t(i.normal_index) + 2 >= attrib.normals.size())
             throw InputError(fmt::format("{}: normal index {} out of range", path.string(), i.normal_index));
           const float* n = &attrib.normals[3 * std::size_t(i.normal_index)];
           mesh.n.emplace_back(n[0], n[1], n[2]);
