@@ -14,6 +14,7 @@
 #include "integrator/photon_tracer.h"
 #include "util/error.h"
 #include "util/json.h"
+#include "util/memory.h"
 
 namespace prism {
 namespace {
@@ -108,6 +109,11 @@ void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const Rend
   const int width = film.width(), height = film.height();
   if (std::uint64_t(width) * std::uint64_t(height) > std::uint64_t(std::numeric_limits<int>::max()))
     throw InputError(fmt::format("photonmap: a {}×{} film has more pixels than it can index (2³¹)", width, height));
+  // Every photon that reaches a surface is stored at least once: a lower bound, checked first.
+  const std::uint64_t photons = std::uint64_t(settings.photons_global) + std::uint64_t(settings.photons_caustic);
+  const int lanes = scene.rgb() ? 3 : settings.photons.effective_wavelength_count();
+  check_fits_in_memory(saturating_product(photons, sizeof(StoredPhoton) + std::uint64_t(lanes) * (2 * sizeof(float) + 1)),
+                       fmt::format("photonmap with {} photons", photons));
   const auto start = std::chrono::steady_clock::now();
   const PhotonWavelengths wavelengths(scene, settings.photons);
   PhotonMap direct_map, indirect_map, caustic_map;

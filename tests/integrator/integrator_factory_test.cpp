@@ -110,6 +110,19 @@ TEST(IntegratorFactory, CommandLineOverridesWin) {
   EXPECT_EQ(s.photons.effective_wavelength_count(), 8);
 }
 
+// Work that cannot fit in memory is refused before anything is allocated, saying how much it needs.
+TEST(IntegratorFactory, PhotonCountsThatCannotFitAreRefused) {
+  const auto built = testing::build_with_integrator(scene_with(
+      R"(Integrator "photonmap" "integer photons" 2000000000 "integer causticphotons" 2000000000 "string wavelengths" "multi")"));
+  RenderStats stats;
+  try {
+    built.render(stats);
+    FAIL() << "4 billion 16-wavelength photons accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("GiB of memory"), std::string::npos) << e.what();
+  }
+}
+
 TEST(IntegratorFactory, SettingsReachTheStats) {
   const auto built = testing::build_with_integrator(scene_with(R"(Integrator "photonmap" "integer nearest" 17)"));
   const std::string json = "{" + built.integrator->settings_json() + "}";
