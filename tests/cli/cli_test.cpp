@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 
 #include "../spectrum/test_support.h"
+#include "film/image_io.h"
 
 #include <filesystem>
 #include <iterator>
@@ -235,6 +236,35 @@ TEST(Cli, UnwritableOutputsAreErrorsAndLoseNothing) {
                        " --spp 1 --quiet --stats /nonexistent/folder/stats.json");
   EXPECT_EQ(r.status, 2) << r.err;
   EXPECT_NE(r.err.find("/nonexistent/folder/stats.json"), std::string::npos) << r.err;
+}
+
+// Killed (SIGKILL) at any moment, rendering or writing, a render leaves either the previous file
+// or the whole new image — never a part of one — and no temporary that a reader could take for it.
+TEST(Cli, KilledAtAnyMomentLeavesThePreviousOrTheWholeImage) {
+  const prism::testing::TemporaryFile scene("big.pbrt", R"(
+    LookAt 0 0 5  0 0 0  0 1 0
+    Camera "perspective" "float fov" 30
+    Film "rgb" "integer xresolution" 2048 "integer yresolution" 2048
+    Sampler "independent" "integer pixelsamples" 1
+    Integrator "path" "integer maxdepth" 1
+    WorldBegin
+    LightSource "point" "point3 from" [0 0 4]
+    Shape "sphere" "float radius" 1
+  )");
+  const auto exr = scene.folder() / "big.exr";
+  int previous = 0;
+  for (const char* delay : {"0.5", "1.0", "1.5", "2.0", "2.3", "2.6", "3.0"}) {
+    { std::ofstream(exr) << "the previous image"; }
+    shell(std::string(PRISM_BINARY) + " render " + scene.path().string() + " -o " + exr.string() +
+          " --quiet & pid=$!; sleep " + delay + "; kill -KILL $pid; wait $pid");
+    if (read_file(exr) == "the previous image") {
+      ++previous;
+    } else {
+      const prism::Image image = prism::read_exr(exr);  // throws if the file is not a whole image
+      EXPECT_EQ(image.width(), 2048) << delay;
+    }
+  }
+  EXPECT_GT(previous, 0);  // the kills did land before the end
 }
 
 TEST(Cli, RenderErrorsNameTheFileAndWriteNothing) {
