@@ -14,7 +14,7 @@ namespace {
 // ∫ s(λ) dλ over the wavelength range, lines included (trapezoid at 1 nm); in RGB mode, the
 // mean of the three components.
 float spectral_integral(const Spectrum& s, bool rgb_mode) {
-  if (rgb_mode) return (s(0.0f) + s(1.0f) + s(2.0f)) / 3.0f;
+  if (rgb_mode) return s.sample(RgbChannels{}).average();
   const WavelengthRange& range = wavelength_range();
   double sum = 0.0;
   for (float l = range.min_nm; l < range.max_nm; l += 1.0f) sum += 0.5 * (s(l) + s(std::min(l + 1.0f, range.max_nm))) * std::min(1.0f, range.max_nm - l);

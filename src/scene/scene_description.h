@@ -1,8 +1,9 @@
 #pragma once
 // What a pbrt-v4 scene file says, before anything is built: entities with their type, their
 // parameters as written and the graphics state they were declared in. The parser fills this in;
-// the scene builder (src/geometry, src/material, src/light, src/integrator) reads each entity's
-// parameters, then calls params.report_unused() so that nothing the file says is silently lost.
+// the scene builder (shapes, materials, lights, camera, film) and the integrator factory
+// (Integrator, Sampler) read each entity's parameters, then call params.report_unused() so that
+// nothing the file says is silently lost.
 //
 // File names in parameters ("string filename" of a plymesh, an image) are relative to the file
 // holding the statement: read them with params.get_filename(), which resolves them so.
