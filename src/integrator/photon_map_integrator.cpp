@@ -155,7 +155,10 @@ void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const Rend
   if (control.stop_requested()) return control.stop_within_pass(0, stats);  // incomplete maps: nothing to render
   direct_map.emitted = indirect_map.emitted = std::max(1, settings.photons_global);
   caustic_map.emitted = std::max(1, settings.photons_caustic);
-  for (PhotonMap* m : {&direct_map, &indirect_map, &caustic_map}) m->build();
+  for (PhotonMap* m : {&direct_map, &indirect_map, &caustic_map}) {
+    if (control.stop_requested()) return control.stop_within_pass(0, stats);  // between the kd-tree builds
+    m->build();
+  }
   stats_.stored_photons = direct_map.photons.size() + indirect_map.photons.size();
   stats_.stored_caustic_photons = caustic_map.photons.size();
   stats_.photon_bytes = (stats_.stored_photons + stats_.stored_caustic_photons) * sizeof(StoredPhoton) +
