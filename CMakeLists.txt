@@ -35,6 +35,10 @@ find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(tinyobjloader REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
+# OpenImageIO through pkg-config: Debian's CMake package config also requires its command-line
+# tools (openimageio-tools, which pulls in Qt), which prism does not use.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
 
 add_subdirectory(src)
 if(PRISM_BUILD_TESTS)

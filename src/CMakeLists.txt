@@ -15,6 +15,10 @@ add_library(prism_core STATIC
   spectrum/spectrum_io.cpp
   spectrum/wavelength_sampling.cpp
   geometry/transform.cpp
+  texture/mapping.cpp
+  texture/noise.cpp
+  texture/image_texture.cpp
+  material/shading.cpp
   material/fresnel.cpp
   material/trowbridge_reitz.cpp
   material/diffuse.cpp
@@ -32,6 +36,8 @@ add_library(prism_core STATIC
   camera/camera.cpp
   light/light.cpp
   scene/render_scene.cpp
+  scene/transport_spectra.cpp
+  scene/texture_builder.cpp
   scene/scene_builder.cpp
   integrator/integrator.cpp
   integrator/eye_path.cpp
@@ -45,7 +51,18 @@ add_library(prism_core STATIC
 target_include_directories(prism_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(prism_core
   PUBLIC prism_options fmt::fmt embree TBB::tbb
-  PRIVATE OpenEXR::OpenEXR PNG::PNG tinyobjloader::tinyobjloader)
+  PRIVATE OpenEXR::OpenEXR PNG::PNG tinyobjloader::tinyobjloader ${CMAKE_DL_LIBS})
+
+# OpenImageIO sits in a module that prism_core loads on the first image it reads
+# (texture/oiio_reader_module.cpp says why); it lands beside the prism binary.
+add_library(prism_image_reader MODULE texture/oiio_reader_module.cpp)
+target_include_directories(prism_image_reader PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(prism_image_reader PRIVATE prism_options PkgConfig::OpenImageIO)
+set_target_properties(prism_image_reader PROPERTIES PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+add_dependencies(prism_core prism_image_reader)
+target_compile_definitions(prism_core PRIVATE
+  PRISM_IMAGE_READER_NAME="$<TARGET_FILE_NAME:prism_image_reader>"
+  PRISM_IMAGE_READER_BUILD_PATH="$<TARGET_FILE:prism_image_reader>")
 
 add_executable(prism
   cli/main.cpp

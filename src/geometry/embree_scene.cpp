@@ -1,5 +1,9 @@
 #include "geometry/embree_scene.h"
 
+#include <bit>
+
+#include "util/random.h"
+
 #include <mutex>
 #include <utility>
 
@@ -71,6 +75,40 @@ void sphere_occluded(const RTCOccludedFunctionNArguments* args) {
 
 // Embree calls this from inside its C API, where an exception must not pass: the first error is
 // recorded, and check_errors() throws it after the call returns.
+// An intersection filter (Embree calls it for each candidate hit of a cut-out mesh): rejects the
+// hit unless hash(ray) < alpha at the hit, as pbrt-v4 does.
+template <typename Test>
+void alpha_filter(const RTCFilterFunctionNArguments* args) {
+  const auto* test = static_cast<const Test*>(args->geometryUserPtr);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    const unsigned primitive = RTCHitN_primID(args->hit, args->N, i);
+    const float b1 = RTCHitN_u(args->hit, args->N, i), b2 = RTCHitN_v(args->hit, args->N, i), b0 = 1.0f - b1 - b2;
+    const TriangleMesh& m = *test->mesh;
+    const std::uint32_t* tri = &m.indices[3 * std::size_t(primitive)];
+    const Point3 &p0 = m.positions[tri[0]], &p1 = m.positions[tri[1]], &p2 = m.positions[tri[2]];
+    TextureContext c;
+    c.p = Point3(b0 * p0.x + b1 * p1.x + b2 * p2.x, b0 * p0.y + b1 * p1.y + b2 * p2.y, b0 * p0.z + b1 * p1.z + b2 * p2.z);
+    c.n = Normal3(RTCHitN_Ng_x(args->hit, args->N, i), RTCHitN_Ng_y(args->hit, args->N, i), RTCHitN_Ng_z(args->hit, args->N, i));
+    const Point2 uv0 = m.uvs.empty() ? Point2{0, 0} : m.uvs[tri[0]], uv1 = m.uvs.empty() ? Point2{1, 0} : m.uvs[tri[1]],
+                 uv2 = m.uvs.empty() ? Point2{1, 1} : m.uvs[tri[2]];
+    c.uv = {b0 * uv0.x + b1 * uv1.x + b2 * uv2.x, b0 * uv0.y + b1 * uv1.y + b2 * uv2.y};
+    const float a = test->alpha.evaluate(c);
+    if (a >= 1.0f) continue;
+    float u = 1.0f;
+    if (a > 0.0f) {
+      const auto bits = [](float f) { return std::uint64_t(std::bit_cast<std::uint32_t>(f)); };
+      const auto ray = args->ray;
+      const std::uint64_t h = hash_indices(
+          (bits(RTCRayN_org_x(ray, args->N, i)) << 32) | bits(RTCRayN_org_y(ray, args->N, i)),
+          (bits(RTCRayN_org_z(ray, args->N, i)) << 32) | bits(RTCRayN_dir_x(ray, args->N, i)),
+          (bits(RTCRayN_dir_y(ray, args->N, i)) << 32) | bits(RTCRayN_dir_z(ray, args->N, i)));
+      u = float(h >> 40) * 0x1p-24f;
+    }
+    if (u > a) args->valid[i] = 0;
+  }
+}
+
 void record_embree_error(void* user, RTCError code, const char* message) {
   if (code == RTC_ERROR_NONE) return;
   auto& error = *static_cast<EmbreeScene::DeviceError*>(user);
@@ -116,7 +154,7 @@ void EmbreeScene::check_errors() {
   if (!device_error_.message.empty()) throw std::runtime_error(std::exchange(device_error_.message, {}));
 }
 
-unsigned EmbreeScene::add_triangle_mesh(std::shared_ptr<const TriangleMesh> mesh, int prototype) {
+unsigned EmbreeScene::add_triangle_mesh(std::shared_ptr<const TriangleMesh> mesh, int prototype, FloatTexture alpha) {
   Shape shape;
   Bounds3& bounds = prototype >= 0 ? prototypes_.at(std::size_t(prototype)).bounds : bounds_;
   shape.padded_positions.reserve(mesh->positions.size() * 3 + 1);
@@ -130,6 +168,12 @@ unsigned EmbreeScene::add_triangle_mesh(std::shared_ptr<const TriangleMesh> mesh
                              3 * sizeof(float), mesh->positions.size());
   rtcSetSharedGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh->indices.data(), 0,
                              3 * sizeof(std::uint32_t), mesh->triangle_count());
+  if (!alpha.is_constant() || alpha.constant_value() < 1.0f) {
+    shape.alpha = std::make_unique<AlphaTest>(AlphaTest{mesh.get(), std::move(alpha)});
+    rtcSetGeometryUserData(geometry, shape.alpha.get());
+    rtcSetGeometryIntersectFilterFunction(geometry, alpha_filter<AlphaTest>);
+    rtcSetGeometryOccludedFilterFunction(geometry, alpha_filter<AlphaTest>);
+  }
   shape.mesh = std::move(mesh);
   const unsigned id = unsigned(shapes_.size());
   shapes_.push_back(std::move(shape));
@@ -219,6 +263,22 @@ SurfaceHit EmbreeScene::object_space_hit(const Shape& shape, const RTCRayHit& rh
     hit.p_error = gamma(7) * abs_sum;
     hit.ng = normalize(Normal3(cross(p1 - p0, p2 - p0)));
     hit.ns = hit.ng;
+    // (u, v) and their tangents as pbrt-v4's triangles (Sec. 6.5.3): per-vertex uvs, or (0,0),
+    // (1,0), (1,1); a degenerate parametrisation gets any tangents orthogonal to the normal.
+    const Point2 uv0 = m.uvs.empty() ? Point2{0, 0} : m.uvs[tri[0]], uv1 = m.uvs.empty() ? Point2{1, 0} : m.uvs[tri[1]],
+                 uv2 = m.uvs.empty() ? Point2{1, 1} : m.uvs[tri[2]];
+    hit.uv = {b0 * uv0.x + b1 * uv1.x + b2 * uv2.x, b0 * uv0.y + b1 * uv1.y + b2 * uv2.y};
+    const float du02 = uv0.x - uv2.x, dv02 = uv0.y - uv2.y, du12 = uv1.x - uv2.x, dv12 = uv1.y - uv2.y;
+    const Vector3 dp02 = p0 - p2, dp12 = p1 - p2;
+    const float det = du02 * dv12 - dv02 * du12;
+    bool degenerate = std::abs(det) < 1e-9f;
+    if (!degenerate) {
+      const float inv = 1.0f / det;
+      hit.dpdu = inv * (dv12 * dp02 - dv02 * dp12);
+      hit.dpdv = inv * (du02 * dp12 - du12 * dp02);
+      degenerate = !(length_squared(cross(hit.dpdu, hit.dpdv)) > 0.0f);
+    }
+    if (degenerate) coordinate_system(to_vector(hit.ng), hit.dpdu, hit.dpdv);
     if (!m.normals.empty()) {
       const Normal3 &n0 = m.normals[tri[0]], &n1 = m.normals[tri[1]], &n2 = m.normals[tri[2]];
       const Normal3 ns = b0 * n0 + b1 * n1 + b2 * n2;
@@ -235,6 +295,19 @@ SurfaceHit EmbreeScene::object_space_hit(const Shape& shape, const RTCRayHit& rh
     hit.p_error = gamma(5) * Vector3(std::abs(hit.p.x) + std::abs(s.centre.x), std::abs(hit.p.y) + std::abs(s.centre.y),
                                      std::abs(hit.p.z) + std::abs(s.centre.z));
     hit.ng = hit.ns = s.inward_normals ? -Normal3(offset) : Normal3(offset);
+    // (u, v) as pbrt-v4's full spheres (Sec. 6.2.2): u = φ/2π about the object's z axis, v from
+    // the south pole (0) to the north pole (1).
+    constexpr float pi = 3.14159265358979323846f;
+    float x = dot(offset, s.axis_x), y = dot(offset, s.axis_y);
+    const float z = std::clamp(dot(offset, s.axis_z), -1.0f, 1.0f);
+    if (x == 0.0f && y == 0.0f) x = 1e-5f;
+    float phi = std::atan2(y, x);
+    if (phi < 0.0f) phi += 2.0f * pi;
+    const float theta = std::acos(z), sin_theta = std::sqrt(std::max(0.0f, 1.0f - z * z));
+    hit.uv = {phi / (2.0f * pi), 1.0f - theta / pi};
+    const float r = s.radius, cos_phi = std::cos(phi), sin_phi = std::sin(phi);
+    hit.dpdu = (2.0f * pi * r) * (-(y * s.axis_x) + x * s.axis_y);
+    hit.dpdv = (-pi * r) * (z * cos_phi * s.axis_x + z * sin_phi * s.axis_y - sin_theta * s.axis_z);
   }
   return hit;
 }
@@ -278,6 +351,8 @@ std::optional<SurfaceHit> EmbreeScene::intersect(const Ray& ray, float t_max) co
   }
   hit.ng = normalize(T(local.ng));
   hit.ns = normalize(T(local.ns));
+  hit.dpdu = T(local.dpdu);
+  hit.dpdv = T(local.dpdv);
   return hit;
 }
 

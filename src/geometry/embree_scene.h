@@ -23,6 +23,7 @@
 
 #include "geometry/transform.h"
 #include "geometry/vector.h"
+#include "texture/texture.h"
 
 namespace prism {
 
@@ -31,6 +32,7 @@ struct TriangleMesh {
   std::vector<Point3> positions;
   std::vector<Normal3> normals;        // per vertex, optional (empty: flat shading)
   std::vector<std::uint32_t> indices;  // three per triangle
+  std::vector<Point2> uvs;             // per vertex, optional (empty: pbrt-v4's (0,0), (1,0), (1,1) per triangle)
   std::size_t triangle_count() const { return indices.size() / 3; }
 };
 
@@ -38,6 +40,9 @@ struct Sphere {
   Point3 centre;
   float radius = 1.0f;
   bool inward_normals = false;  // ReverseOrientation: the geometric normal points inside
+  // The object's axes in render space (unit): (u, v) are longitude and latitude about `axis_z`,
+  // from `axis_x`, as pbrt-v4 parametrises its spheres in object space.
+  Vector3 axis_x{1.0f, 0.0f, 0.0f}, axis_y{0.0f, 1.0f, 0.0f}, axis_z{0.0f, 0.0f, 1.0f};
 };
 
 struct SurfaceHit {
@@ -47,6 +52,8 @@ struct SurfaceHit {
   Normal3 ng;           // geometric normal, unit: by the triangle's winding, or outward on a sphere;
                         // flipped to the shading normal's side when the mesh has normals (as pbrt-v4)
   Normal3 ns;           // shading normal, unit, same hemisphere as ng
+  Point2 uv;            // surface parameters (texture coordinates), as pbrt-v4 defines them per shape
+  Vector3 dpdu, dpdv;   // ∂p/∂u and ∂p/∂v (render space): the tangents textures and bump maps use
   unsigned geometry = 0;  // shape id
   unsigned primitive = 0;
   int instance = -1;      // the instance hit, or −1
@@ -62,7 +69,9 @@ class EmbreeScene {
   // Each returns the shape id that hits report. The scene keeps the data alive. With a prototype
   // (from create_prototype), the shape goes into it, in the prototype's own space, instead of
   // the scene.
-  unsigned add_triangle_mesh(std::shared_ptr<const TriangleMesh> mesh, int prototype = -1);
+  // alpha (pbrt-v4's shape "alpha"): where it is below 1 the surface is cut out, a hit being kept
+  // with probability alpha (chosen by a hash of the ray), for every ray: camera, shadow, photon.
+  unsigned add_triangle_mesh(std::shared_ptr<const TriangleMesh> mesh, int prototype = -1, FloatTexture alpha = 1.0f);
   unsigned add_sphere(const Sphere& sphere, int prototype = -1);
   int create_prototype();
   // Places the prototype in the scene; returns the instance index hits report.
@@ -87,8 +96,13 @@ class EmbreeScene {
   };
 
  private:
+  struct AlphaTest {
+    const TriangleMesh* mesh;
+    FloatTexture alpha;
+  };
   struct Shape {
     std::shared_ptr<const TriangleMesh> mesh;
+    std::unique_ptr<AlphaTest> alpha;  // set when the mesh is cut out somewhere
     std::unique_ptr<Sphere> sphere;
     std::vector<float> padded_positions;  // Embree reads 16 bytes at the last vertex
   };

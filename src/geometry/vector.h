@@ -42,6 +42,12 @@ struct Point3 : Tuple3<Point3> {
   friend constexpr Vector3 operator-(const Point3& a, const Point3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 };
 
+// Surface (u, v) parameters and texture coordinates.
+struct Point2 {
+  float x = 0.0f, y = 0.0f;
+  friend constexpr bool operator==(const Point2& a, const Point2& b) { return a.x == b.x && a.y == b.y; }
+};
+
 constexpr Vector3 to_vector(const Normal3& n) { return {n.x, n.y, n.z}; }
 constexpr Vector3 to_vector(const Point3& p) { return {p.x, p.y, p.z}; }
 

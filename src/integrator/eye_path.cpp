@@ -50,9 +50,11 @@ void append_spectral_values(const SpectrumOf<W>& L, const W& w, SpectralValues& 
   }
 }
 
-void EyeChain::add(int material_index, const Vector3& wo, const Vector3& wi, float pdf, bool specular) {
+void EyeChain::add(int material_index, const TextureContext& texture, const Vector3& wo, const Vector3& wi, float pdf,
+                   bool specular) {
   ChainVertex& v = vertex[length++];
   v.material = std::uint16_t(material_index);
+  v.texture = texture;
   v.specular = specular;
   v.pdf = pdf;
   v.wo = wo, v.wi = wi;
@@ -63,7 +65,7 @@ SpectrumOf<W> EyeChain::weight(const RenderScene& scene, const W& w) const {
   SpectrumOf<W> weight(1.0f);
   for (int i = 0; i < length; ++i) {
     const ChainVertex& v = vertex[i];
-    const Bsdf<W> bsdf = make_bsdf(scene.materials[v.material], ShadingFrame::identity(), w);
+    const Bsdf<W> bsdf = make_bsdf(scene.materials[v.material], v.texture, ShadingFrame::identity(), w);
     weight *= bsdf.sample_weight_local(v.wo, v.wi, v.pdf, v.specular, TransportMode::radiance);
   }
   return weight;
@@ -106,9 +108,10 @@ bool EyeWalk<W>::next_vertex(Rng& rng, RenderStats& stats) {
     hit_ = scene.geometry.intersect(ray_);
     add_emission(hit_);
     if (!hit_) return false;
-    material_index_ = scene.material_of_geometry[hit_->geometry];
     wo_ = -normalize(ray_.direction);
-    bsdf_.emplace(make_bsdf(scene.materials[std::size_t(material_index_)], ShadingFrame::from_normal(hit_->ns), wavelengths_));
+    material_index_ = scene.material_at(*hit_, wo_);
+    shading_ = scene.shading(material_index_, *hit_);
+    bsdf_.emplace(make_bsdf(scene.materials[std::size_t(material_index_)], shading_.texture, shading_.frame, wavelengths_));
     if (!bsdf_->is_specular()) return true;
     if (depth_ == options_.max_depth || (options_.record_chain && chain_.full())) return false;
     const float u_lobe = rng.uniform();
@@ -134,7 +137,8 @@ bool EyeWalk<W>::take(const BsdfSample<W>& bs, Rng& rng) {
   const Vector3 wi_local = frame.to_local(bs.wi);
   beta_ *= bs.f * (std::abs(wi_local.z) / bs.pdf);
   if (beta_.is_black()) return false;
-  if (options_.record_chain) chain_.add(material_index_, frame.to_local(wo_), wi_local, bs.pdf, bs.specular);
+  if (options_.record_chain)
+    chain_.add(material_index_, shading_.texture, frame.to_local(wo_), wi_local, bs.pdf, bs.specular);
   specular_bounce_ = bs.specular;
   previous_pdf_ = bs.pdf;
   previous_p_ = hit_->p;
@@ -175,7 +179,7 @@ template <typename W>
 VisiblePoint make_visible_point(const EyeWalk<W>& walk) {
   VisiblePoint vp;
   const SurfaceHit& hit = walk.hit();
-  vp.p = hit.p, vp.ns = hit.ns, vp.wo = walk.wo(), vp.material = walk.material_index();
+  vp.p = hit.p, vp.frame = walk.shading().frame, vp.uv = hit.uv, vp.wo = walk.wo(), vp.material = walk.material_index();
   vp.ng = dot(hit.ng, vp.wo) < 0.0f ? -hit.ng : hit.ng;  // facing the viewer's side
   vp.chain = walk.chain();
   if constexpr (is_spectral_v<W>) {

@@ -65,13 +65,15 @@ struct ChainVertex {
   bool specular;
   float pdf;       // the lobe's probability (specular), or the direction's density
   Vector3 wo, wi;  // the vertex's local shading frame
+  TextureContext texture;  // where the material's textures are looked up
 };
 
 struct EyeChain {
   std::uint8_t length = 0;
   ChainVertex vertex[kMaxEyeChain];
   bool full() const { return length == kMaxEyeChain; }
-  void add(int material_index, const Vector3& wo, const Vector3& wi, float pdf, bool specular);
+  void add(int material_index, const TextureContext& texture, const Vector3& wo, const Vector3& wi, float pdf,
+           bool specular);
   // The chain's throughput f·|cos|/pdf at W's wavelengths (radiance: 1/η² on refraction).
   template <typename W>
   SpectrumOf<W> weight(const RenderScene& scene, const W& w) const;
@@ -110,6 +112,7 @@ class EyeWalk {
   Spectrum direct_light(Rng& rng, RenderStats& stats, bool mis) const;
 
   const SurfaceHit& hit() const { return *hit_; }
+  const SurfaceShading& shading() const { return shading_; }  // the current vertex's
   const Bsdf<W>& bsdf() const { return *bsdf_; }  // the current vertex's
   int material_index() const { return material_index_; }
   const Vector3& wo() const { return wo_; }  // towards the camera, world
@@ -132,6 +135,7 @@ class EyeWalk {
   Spectrum beta_{1.0f}, L_{0.0f};
   std::optional<SurfaceHit> hit_;
   int material_index_ = -1;
+  SurfaceShading shading_;
   std::optional<Bsdf<W>> bsdf_;
   Vector3 wo_;
   int depth_ = 0;
@@ -145,8 +149,9 @@ class EyeWalk {
 // viewer, the eye chain before it, and — behind dispersion — the one wavelength it is valid at.
 struct VisiblePoint {
   Point3 p;
-  Normal3 ns;
-  Normal3 ng;  // geometric normal, facing the viewer's side
+  ShadingFrame frame;  // the material's shading frame (frame.n: the shading normal)
+  Normal3 ng;          // geometric normal, facing the viewer's side
+  Point2 uv;
   Vector3 wo;  // towards the camera
   std::int32_t material = 0;
   float lambda_e = 0.0f;  // > 0: behind dispersion, valid at λₑ only
@@ -154,6 +159,7 @@ struct VisiblePoint {
   bool line_e = false;    // λₑ was drawn from a spectral line: pdf_e is a probability
   EyeChain chain;
   bool behind_dispersion() const { return lambda_e > 0.0f; }
+  TextureContext texture() const { return {p, ng, uv}; }
 };
 
 template <typename W>

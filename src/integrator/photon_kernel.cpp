@@ -20,13 +20,14 @@ void PhotonContribution<W>::prepare() {
 
 template <typename W>
 SpectrumOf<W> PhotonContribution<W>::bsdf(const VisiblePoint& vp) {
-  const auto same_side = [&] { return dot(vp.wo, vp.ns) * dot(photon_.wi, vp.ns) > 0.0f; };
+  const Vector3& n = vp.frame.n;
+  const auto same_side = [&] { return dot(vp.wo, n) * dot(photon_.wi, n) > 0.0f; };
   if (vp.material == uniform_material_) return same_side() ? uniform_f_ : SpectrumOf<W>(0.0f);
-  const Bsdf<W> bsdf = make_bsdf(scene_.materials[std::size_t(vp.material)], ShadingFrame::from_normal(vp.ns), w_);
-  if (bsdf.is_direction_independent()) {
-    // Lambertian: the same f for any two directions on one side, kept for the next points of
-    // this material (valid while a material's BSDF is the same all over its surface).
-    const Vector3 n = bsdf.frame().n;
+  const Material& material = scene_.materials[std::size_t(vp.material)];
+  const Bsdf<W> bsdf = make_bsdf(material, vp.texture(), vp.frame, w_);
+  if (bsdf.is_direction_independent() && !is_textured(material)) {
+    // Lambertian and untextured: the same f for any two directions on one side, anywhere on the
+    // material's surfaces; kept for the next points of this material.
     uniform_f_ = bsdf.f(n, n, TransportMode::radiance);
     uniform_material_ = vp.material;
     return same_side() ? uniform_f_ : SpectrumOf<W>(0.0f);
@@ -77,7 +78,7 @@ std::optional<Xyz> PhotonContribution<W>::behind_dispersion(const VisiblePoint& 
   SampledWavelengths<1> we;
   we.lambda[0] = vp.lambda_e, we.pdf[0] = 1.0f;
   const Bsdf<SampledWavelengths<1>> bsdf =
-      make_bsdf(scene_.materials[std::size_t(vp.material)], ShadingFrame::from_normal(vp.ns), we);
+      make_bsdf(scene_.materials[std::size_t(vp.material)], vp.texture(), vp.frame, we);
   float f = bsdf.f(vp.wo, photon_.wi, TransportMode::radiance)[0];
   if (!(f > 0.0f)) return Xyz{};
   if (vp.chain.length > 0) f *= vp.chain.weight(scene_, we)[0];

@@ -166,7 +166,9 @@ void trace(Photon<W> photon, Context& c) {
     const std::optional<SurfaceHit> hit = scene.geometry.intersect(photon.ray);
     if (!hit) return;
     ++c.stats.bounces;
-    const Material& material = scene.materials[std::size_t(scene.material_of_geometry[hit->geometry])];
+    const Vector3 wi_world = -normalize(photon.ray.direction);
+    const int material_index = scene.material_at(*hit, wi_world);
+    const Material& material = scene.materials[std::size_t(material_index)];
     // A dispersive interface (specular: no deposit) separates a multi-wavelength photon's
     // wavelengths, before the material is sampled at all of them.
     if constexpr (is_spectral_v<W> && N > 1) {
@@ -175,8 +177,8 @@ void trace(Photon<W> photon, Context& c) {
         return;
       }
     }
-    const Bsdf<W> bsdf = make_bsdf(material, ShadingFrame::from_normal(hit->ns), photon.wavelengths);
-    const Vector3 wi_world = -normalize(photon.ray.direction);
+    const SurfaceShading shading = scene.shading(material_index, *hit);
+    const Bsdf<W> bsdf = make_bsdf(material, shading.texture, shading.frame, photon.wavelengths);
     if (!bsdf.is_specular()) {
       // wₖ = Φₖ/(pdfₖ·N); RGB channels carry their power as it is.
       std::array<float, N> lambda{}, weight{};

@@ -3,7 +3,7 @@
 #include <cmath>
 
 #include "material/fresnel.h"
-#include "material/instantiate.h"
+#include "spectrum/transports.h"
 
 namespace prism {
 namespace {

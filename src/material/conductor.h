@@ -13,6 +13,7 @@
 
 #include "material/bxdf.h"
 #include "material/trowbridge_reitz.h"
+#include "texture/texture.h"
 
 namespace prism {
 
@@ -32,18 +33,24 @@ struct ConductorBxdf {
 };
 
 struct ConductorMaterial {
-  Spectrum eta, k;
-  float alpha_x = 0.0f, alpha_y = 0.0f;
+  SpectrumTexture eta, k;
+  FloatTexture u_roughness, v_roughness;
+  bool remap_roughness = true;  // α = roughness_to_alpha(roughness), as pbrt-v4's "remaproughness"
   // Below this alpha (on both axes) a conductor is treated as the smooth mirror: the microfacet
   // lobe would be too narrow to sample or evaluate stably in single precision.
   static constexpr float kSmoothAlpha = 1e-3f;
-  bool rough() const { return std::max(alpha_x, alpha_y) >= kSmoothAlpha; }
   bool dispersive() const { return false; }
+  bool textured() const {
+    return !eta.is_constant() || !k.is_constant() || !u_roughness.is_constant() || !v_roughness.is_constant();
+  }
   template <typename W>
   using Bxdf = ConductorBxdf<W>;
   template <typename W>
-  ConductorBxdf<W> bxdf(const W& wavelengths) const {
-    return {eta.sample(wavelengths), k.sample(wavelengths), alpha_x, alpha_y, rough()};
+  ConductorBxdf<W> bxdf(const TextureContext& texture, const W& wavelengths) const {
+    float ax = u_roughness.evaluate(texture), ay = v_roughness.evaluate(texture);
+    if (remap_roughness) ax = roughness_to_alpha(ax), ay = roughness_to_alpha(ay);
+    return {eta.evaluate(texture, wavelengths), k.evaluate(texture, wavelengths), ax, ay,
+            std::max(ax, ay) >= kSmoothAlpha};
   }
 };
 

@@ -1,7 +1,7 @@
 #include "material/dielectric.h"
 
 #include "material/fresnel.h"
-#include "material/instantiate.h"
+#include "spectrum/transports.h"
 
 namespace prism {
 

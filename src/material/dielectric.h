@@ -7,6 +7,7 @@
 // computes anything, and only wavelength 0 carries a non-zero f afterwards. This is the one
 // place a material changes the wavelengths.
 #include "material/bxdf.h"
+#include "texture/texture.h"
 
 namespace prism {
 
@@ -28,10 +29,11 @@ struct DielectricMaterial {
   Spectrum eta;
   // True when eta varies with wavelength (it is not a spectra::Constant).
   bool dispersive() const { return std::get_if<spectra::Constant>(&eta.continuous()) == nullptr; }
+  bool textured() const { return false; }
   template <typename W>
   using Bxdf = DielectricBxdf<W>;
   template <typename W>
-  DielectricBxdf<W> bxdf(const W& wavelengths) const {
+  DielectricBxdf<W> bxdf(const TextureContext&, const W& wavelengths) const {
     return {eta.sample(wavelengths), dispersive()};
   }
 };

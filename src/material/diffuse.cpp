@@ -3,13 +3,13 @@
 #include <algorithm>
 
 #include "geometry/sampling.h"
-#include "material/instantiate.h"
+#include "spectrum/transports.h"
 
 namespace prism {
 
 template <typename W>
-DiffuseBxdf<W> DiffuseMaterial::bxdf(const W& wavelengths) const {
-  SpectrumOf<W> f = reflectance.sample(wavelengths);
+DiffuseBxdf<W> DiffuseMaterial::bxdf(const TextureContext& texture, const W& wavelengths) const {
+  SpectrumOf<W> f = reflectance.evaluate(texture, wavelengths);
   for (int i = 0; i < W::size; ++i) f[i] = std::clamp(f[i], 0.0f, 1.0f) * bxdf::kInvPi;
   return {f};
 }
@@ -32,7 +32,7 @@ std::optional<BsdfSample<W>> DiffuseBxdf<W>::sample(const Vector3& wo, float, st
 
 #define PRISM_DIFFUSE(W) \
   template struct DiffuseBxdf<W>; \
-  template DiffuseBxdf<W> DiffuseMaterial::bxdf<W>(const W&) const;
+  template DiffuseBxdf<W> DiffuseMaterial::bxdf<W>(const TextureContext&, const W&) const;
 PRISM_FOR_EACH_TRANSPORT(PRISM_DIFFUSE)
 
 }  // namespace prism

@@ -2,6 +2,7 @@
 // Material "diffuse": a Lambertian reflector, f = R/π on either side of the surface (two-sided).
 // R is clamped to [0, 1].
 #include "material/bxdf.h"
+#include "texture/texture.h"
 
 namespace prism {
 
@@ -21,12 +22,13 @@ struct DiffuseBxdf {
 };
 
 struct DiffuseMaterial {
-  Spectrum reflectance;
+  SpectrumTexture reflectance;
   bool dispersive() const { return false; }
+  bool textured() const { return !reflectance.is_constant(); }
   template <typename W>
   using Bxdf = DiffuseBxdf<W>;
   template <typename W>
-  DiffuseBxdf<W> bxdf(const W& wavelengths) const;
+  DiffuseBxdf<W> bxdf(const TextureContext& texture, const W& wavelengths) const;
 };
 
 }  // namespace prism

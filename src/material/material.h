@@ -14,7 +14,7 @@
 // W is the transport: SampledWavelengths<N> (spectral) or RgbChannels (RGB), and SpectrumOf<W>
 // the values it carries. Each call dispatches once over the BxDF variant and then loops over the
 // wavelengths: no per-wavelength dispatch. The templates are compiled for the transports of
-// material/instantiate.h; others do not link.
+// spectrum/transports.h; others do not link.
 #include <variant>
 
 #include "material/conductor.h"
@@ -88,10 +88,17 @@ inline bool is_dispersive(const Material& material) {
   return std::visit([](const auto& m) { return m.dispersive(); }, material);
 }
 
-// The Bsdf of `material` at a hit whose shading frame is `frame`, at W's wavelengths.
+// Some parameter varies over the surface (a texture that is not a constant).
+inline bool is_textured(const Material& material) {
+  return std::visit([](const auto& m) { return m.textured(); }, material);
+}
+
+// The Bsdf of `material` at a hit whose textures are looked up at `texture` and whose shading
+// frame is `frame` (shade_surface() in material/shading.h gives both), at W's wavelengths.
 template <typename W>
-Bsdf<W> make_bsdf(const Material& material, const ShadingFrame& frame, const W& wavelengths) {
-  return std::visit([&](const auto& m) { return Bsdf<W>(m.bxdf(wavelengths), frame); }, material);
+Bsdf<W> make_bsdf(const Material& material, const TextureContext& texture, const ShadingFrame& frame,
+                  const W& wavelengths) {
+  return std::visit([&](const auto& m) { return Bsdf<W>(m.bxdf(texture, wavelengths), frame); }, material);
 }
 
 }  // namespace prism

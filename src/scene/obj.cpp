@@ -27,12 +27,15 @@ TriangleMeshData read_obj(const std::filesystem::path& path) {
   // OBJ indexes positions, normals and texture coordinates separately; prism's meshes index
   // vertices, so each distinct (position, normal, uv) triple becomes one vertex.
   std::map<std::tuple<int, int, int>, int> vertex_of;
-  bool all_normals = true;
+  bool all_normals = true, all_uvs = true;
   for (const tinyobj::shape_t& shape : reader.GetShapes())
-    for (const tinyobj::index_t& i : shape.mesh.indices) all_normals = all_normals && i.normal_index >= 0;
+    for (const tinyobj::index_t& i : shape.mesh.indices) {
+      all_normals = all_normals && i.normal_index >= 0;
+      all_uvs = all_uvs && i.texcoord_index >= 0;
+    }
   for (const tinyobj::shape_t& shape : reader.GetShapes()) {
     for (const tinyobj::index_t& i : shape.mesh.indices) {
-      const auto key = std::make_tuple(i.vertex_index, all_normals ? i.normal_index : -1, i.texcoord_index);
+      const auto key = std::make_tuple(i.vertex_index, all_normals ? i.normal_index : -1, all_uvs ? i.texcoord_index : -1);
       auto [it, inserted] = vertex_of.try_emplace(key, int(mesh.p.size()));
       if (inserted) {
         // Indices as size_t before the arithmetic: a huge index must not overflow int.
@@ -45,6 +48,12 @@ TriangleMeshData read_obj(const std::filesystem::path& path) {
             throw InputError(fmt::format("{}: normal index {} out of range", path.string(), i.normal_index));
           const float* n = &attrib.normals[3 * std::size_t(i.normal_index)];
           mesh.n.emplace_back(n[0], n[1], n[2]);
+        }
+        if (all_uvs) {
+          if (2 * std::size_t(i.texcoord_index) + 1 >= attrib.texcoords.size())
+            throw InputError(fmt::format("{}: texture coordinate index {} out of range", path.string(), i.texcoord_index));
+          const float* t = &attrib.texcoords[2 * std::size_t(i.texcoord_index)];
+          mesh.uv.push_back({t[0], t[1]});
         }
       }
       mesh.indices.push_back(it->second);

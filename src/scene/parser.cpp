@@ -528,7 +528,6 @@ class Parser {
       tex.type = read_string(tok, "texture class");
       tex.params = read_parameters(tok, folder);
       tex.render_from_texture = gs_.ctm;
-      warn(where, fmt::format("Texture '{}' (\"{}\"): textures are not supported yet; stored but not used", tex.name, tex.type));
       scene_.textures.push_back(std::move(tex));
     } else if (d == "ObjectBegin") {
       require_world(t, tok);

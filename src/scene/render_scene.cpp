@@ -1,10 +1,33 @@
 #include "scene/render_scene.h"
 
 #include <algorithm>
+#include <bit>
 
 #include "spectrum/cie.h"
+#include "util/random.h"
 
 namespace prism {
+
+int RenderScene::material_at(const SurfaceHit& hit, const Vector3& wo) const {
+  int reference = material_of_geometry[hit.geometry];
+  // A mix of mixes resolves one level per step; the builder refuses cycles.
+  while (reference <= mix_reference(0)) {
+    const MaterialMix& mix = material_mixes[std::size_t(mix_reference(0) - reference)];
+    const float amount = mix.amount.evaluate({hit.p, hit.ng, hit.uv});
+    if (amount <= 0.0f) {
+      reference = mix.materials[0];
+    } else if (amount >= 1.0f) {
+      reference = mix.materials[1];
+    } else {
+      const auto bits = [](float f) { return std::uint64_t(std::bit_cast<std::uint32_t>(f)); };
+      const std::uint64_t h = hash_indices((bits(hit.p.x) << 32) | bits(hit.p.y), (bits(hit.p.z) << 32) | bits(wo.x),
+                                           (bits(wo.y) << 32) | bits(wo.z));
+      const float u = float(h >> 40) * 0x1p-24f;
+      reference = mix.materials[amount < u ? 0 : 1];
+    }
+  }
+  return reference;
+}
 
 void RenderScene::finalize() {
   geometry.commit();

@@ -12,6 +12,7 @@
 #include "geometry/embree_scene.h"
 #include "light/light.h"
 #include "material/material.h"
+#include "material/shading.h"
 #include "spectrum/wavelength_sampling.h"
 
 namespace prism {
@@ -30,10 +31,22 @@ struct FilmSettings {
 // and integrators carry them as RgbChannels.
 enum class Transport { spectral, rgb };
 
+// pbrt-v4's "mix" material: at each hit, one of two materials, the second with probability
+// `amount` (chosen by a hash of the point and direction, so a hit seen twice chooses the same).
+struct MaterialMix {
+  std::array<int, 2> materials;  // material references, as RenderScene::material_of_geometry
+  FloatTexture amount;
+};
+
 struct RenderScene {
   EmbreeScene geometry;
   std::vector<Material> materials;
-  std::vector<int> material_of_geometry;    // by Embree geometry id
+  std::vector<NormalPerturbation> normal_perturbations;  // by material: bump or normal map
+  std::vector<MaterialMix> material_mixes;
+  // By Embree geometry id: a material reference, an index into materials, or mix_reference(i) for
+  // material_mixes[i]; resolve it at a hit with material_at().
+  std::vector<int> material_of_geometry;
+  static constexpr int mix_reference(std::size_t mix) { return -2 - int(mix); }
   std::vector<int> area_light_of_geometry;  // index into lights, or −1
   std::vector<Light> lights;
   std::vector<int> infinite_lights;  // indices of the infinite lights, seen by rays that escape (set by finalize)
@@ -43,6 +56,13 @@ struct RenderScene {
   FilmSettings film;
   Transport transport = Transport::spectral;
   bool rgb() const { return transport == Transport::rgb; }
+
+  // The index into materials of the material at `hit`, seen from direction wo (mixes resolved).
+  int material_at(const SurfaceHit& hit, const Vector3& wo) const;
+  // The texture context and shading frame of materials[material] at `hit`.
+  SurfaceShading shading(int material, const SurfaceHit& hit) const {
+    return shade_surface(hit, normal_perturbations[std::size_t(material)]);
+  }
 
   // Commits the geometry and builds the light sampler; call once everything is added.
   void finalize();

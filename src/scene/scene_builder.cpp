@@ -2,11 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <fmt/format.h>
 
 #include "scene/obj.h"
 #include "scene/ply.h"
+#include "scene/texture_builder.h"
+#include "scene/transport_spectra.h"
 #include "spectrum/cie.h"
 #include "spectrum/color_space.h"
 #include "spectrum/named_spectra.h"
@@ -20,28 +23,6 @@ void report_unused(const EntityBase& e, const Warn& warn) {
   e.params.report_unused([&](const FileLocation& where, const std::string& message) {
     warn(fmt::format("{}: {} (of \"{}\")", where.to_string(), message, e.type));
   });
-}
-
-// The paper's RGB rendering (docs/integrators.md, "RGB mode"): every spectrum reduced to linear
-// sRGB before transport (Spectrum::rgb_channels, read by RgbChannels).
-enum class Usage { reflectance, emission, index_of_refraction };
-
-Spectrum rgb_mode_spectrum(const Rgb& c) { return Spectrum::rgb_channels(c.r, c.g, c.b); }
-
-Spectrum for_mode(const Spectrum& s, Usage usage, bool rgb_mode) {
-  if (!rgb_mode) return s;
-  const RgbColorSpace& srgb = RgbColorSpace::srgb();
-  switch (usage) {
-    case Usage::reflectance:  // the RGB of the reflected light under the reference white
-      return rgb_mode_spectrum(srgb.rgb_from_xyz(reflectance_to_xyz(s, srgb.illuminant())));
-    case Usage::emission: {  // the emission's own linear sRGB; negative components (outside the gamut) clamped
-      const Rgb c = srgb.rgb_from_xyz(spectrum_to_xyz(s));
-      return rgb_mode_spectrum({std::max(c.r, 0.0f), std::max(c.g, 0.0f), std::max(c.b, 0.0f)});
-    }
-    case Usage::index_of_refraction:  // one index, at the helium d line: RGB rendering has no dispersion
-      return Spectrum::constant(s(587.5618f));
-  }
-  return s;
 }
 
 [[noreturn]] void unsupported(const EntityBase& e, const char* kind, const char* supported) {
@@ -70,41 +51,111 @@ Spectrum emission(const EntityBase& light, const char* name, const char* photome
   return s.scaled(scale);
 }
 
-Material make_material(const MaterialEntity& m, bool rgb, const Warn& warn) {
+// pbrt-v4's "roughness" fallback for "uroughness" and "vroughness".
+std::array<FloatTexture, 2> roughness_parameters(const ParameterList& p, TextureBuilder& textures, const char* prefix = "") {
+  const std::string r = std::string(prefix) + "roughness", u = std::string(prefix) + "uroughness",
+                    v = std::string(prefix) + "vroughness";
+  const FloatTexture both = textures.float_parameter(p, r, 0.0f);
+  return {p.has(u) ? textures.float_parameter(p, u, 0.0f) : both, p.has(v) ? textures.float_parameter(p, v, 0.0f) : both};
+}
+
+Material make_material(const MaterialEntity& m, TextureBuilder& textures, bool rgb, const Warn& warn) {
   Material material;
-  const auto spectrum = [&](const char* name, SpectrumKind kind, Spectrum fallback, Usage usage) {
-    return for_mode(m.params.get_spectrum(name, kind).value_or(std::move(fallback)), usage, rgb);
-  };
+  const ParameterList& p = m.params;
   if (m.type == "diffuse") {
-    material = DiffuseMaterial{spectrum("reflectance", SpectrumKind::reflectance, Spectrum::constant(0.5f), Usage::reflectance)};
+    material = DiffuseMaterial{textures.spectrum_parameter(p, "reflectance", SpectrumKind::reflectance, Spectrum::constant(0.5f))};
   } else if (m.type == "conductor") {
     // In RGB mode η and k are reduced like reflectances (their colour under the white), as
     // RGB renderers such as pbrt-v3 did.
-    ConductorMaterial c{spectrum("eta", SpectrumKind::unbounded, named_spectrum("metal-Cu-eta"), Usage::reflectance),
-                        spectrum("k", SpectrumKind::unbounded, named_spectrum("metal-Cu-k"), Usage::reflectance)};
+    ConductorMaterial c;
+    c.eta = textures.spectrum_parameter(p, "eta", SpectrumKind::unbounded, named_spectrum("metal-Cu-eta"));
+    c.k = textures.spectrum_parameter(p, "k", SpectrumKind::unbounded, named_spectrum("metal-Cu-k"));
     // GGX roughness as pbrt-v4: u/v default to "roughness", remapped to α = √roughness unless
     // "remaproughness" is false.
-    const float roughness = m.params.get_float("roughness", 0.0f);
-    const float u = m.params.get_float("uroughness", roughness), v = m.params.get_float("vroughness", roughness);
-    const bool remap = m.params.get_bool("remaproughness", true);
-    c.alpha_x = remap ? roughness_to_alpha(u) : u;
-    c.alpha_y = remap ? roughness_to_alpha(v) : v;
-    if (m.params.has("reflectance"))
-      throw InputError(m.params.find("reflectance")->where, "conductor \"reflectance\" is not supported yet; give eta and k");
+    const auto [u, v] = roughness_parameters(p, textures);
+    c.u_roughness = u, c.v_roughness = v;
+    c.remap_roughness = p.get_bool("remaproughness", true);
+    if (p.has("reflectance"))
+      throw InputError(p.find("reflectance")->where, "conductor \"reflectance\" is not supported yet; give eta and k");
     material = std::move(c);
   } else if (m.type == "dielectric") {
-    if (m.params.get_float("roughness", 0.0f) > 0.0f)
+    if (p.get_float("roughness", 0.0f) > 0.0f)
       warn(fmt::format("{}: dielectric roughness is not supported yet; rendered smooth", m.where.to_string()));
-    Spectrum eta = spectrum("eta", SpectrumKind::unbounded, Spectrum::constant(1.5f), Usage::index_of_refraction);
+    Spectrum eta = spectrum_for_transport(p.get_spectrum("eta", SpectrumKind::unbounded).value_or(Spectrum::constant(1.5f)),
+                                          SpectrumUsage::index_of_refraction, rgb);
     if (!(eta.min_value() > 0.0f))
-      throw InputError(m.params.has("eta") ? m.params.find("eta")->where : m.where,
+      throw InputError(p.has("eta") ? p.find("eta")->where : m.where,
                        "dielectric \"eta\": expected an index of refraction above 0 at every wavelength");
     material = DielectricMaterial{std::move(eta)};
   } else {
-    unsupported(m, "material", "diffuse, conductor, dielectric, interface");
+    unsupported(m, "material", "diffuse, conductor, dielectric, mix, interface");
   }
-  report_unused(m, warn);
   return material;
+}
+
+// "float displacement" (a bump map) and "string normalmap", which every pbrt-v4 material takes.
+NormalPerturbation make_normal_perturbation(const MaterialEntity& m, TextureBuilder& textures) {
+  NormalPerturbation n;
+  n.displacement = textures.float_parameter(m.params, "displacement", 0.0f);
+  n.normal_map = textures.normal_map(m.params, "normalmap");
+  return n;
+}
+
+bool is_interface(const MaterialEntity& m) { return m.type == "interface" || m.type.empty(); }
+
+// Every material statement's reference (RenderScene::material_of_geometry), its material and
+// mixes built; "interface" is −1.
+std::vector<int> build_materials(RenderScene& scene, const SceneDescription& d, TextureBuilder& textures, const Warn& warn) {
+  std::vector<int> reference(d.materials.size(), -1);
+  std::map<std::string, std::size_t> named;
+  std::vector<std::size_t> mixes;
+  for (std::size_t i = 0; i < d.materials.size(); ++i) {
+    const MaterialEntity& m = d.materials[i];
+    if (!m.name.empty()) named[m.name] = i;
+    if (is_interface(m)) continue;
+    if (m.type == "mix") {
+      reference[i] = RenderScene::mix_reference(mixes.size());
+      mixes.push_back(i);
+      continue;
+    }
+    reference[i] = int(scene.materials.size());
+    scene.materials.push_back(make_material(m, textures, scene.rgb(), warn));
+    scene.normal_perturbations.push_back(make_normal_perturbation(m, textures));
+  }
+  for (const std::size_t i : mixes) {
+    const MaterialEntity& m = d.materials[i];
+    const std::vector<std::string> names = m.params.get_strings("materials");
+    const FileLocation where = m.params.has("materials") ? m.params.find("materials")->where : m.where;
+    if (names.size() != 2) throw InputError(where, "mix: expected \"string materials\" with two material names");
+    MaterialMix mix;
+    for (std::size_t k = 0; k < 2; ++k) {
+      const auto it = named.find(names[k]);
+      if (it == named.end()) throw InputError(where, fmt::format("mix: no material named \"{}\"", names[k]));
+      if (is_interface(d.materials[it->second]))
+        throw InputError(where, fmt::format("mix: \"{}\" is an interface, which cannot be mixed", names[k]));
+      mix.materials[k] = reference[it->second];
+    }
+    mix.amount = textures.float_parameter(m.params, "amount", 0.5f);
+    scene.material_mixes.push_back(std::move(mix));
+  }
+  // A mix that contains itself would never resolve to a material.
+  for (std::size_t k = 0; k < scene.material_mixes.size(); ++k) {
+    std::vector<int> stack{RenderScene::mix_reference(k)};
+    std::vector<int> seen;
+    while (!stack.empty()) {
+      const int r = stack.back();
+      stack.pop_back();
+      if (r > RenderScene::mix_reference(0)) continue;
+      const MaterialMix& mix = scene.material_mixes[std::size_t(RenderScene::mix_reference(0) - r)];
+      for (const int child : mix.materials) {
+        if (child == RenderScene::mix_reference(k))
+          throw InputError(d.materials[mixes[k]].where, "mix: the material contains itself (a cycle of mixes)");
+        if (std::find(seen.begin(), seen.end(), child) == seen.end()) seen.push_back(child), stack.push_back(child);
+      }
+    }
+  }
+  for (const MaterialEntity& m : d.materials) report_unused(m, warn);
+  return reference;
 }
 
 std::shared_ptr<TriangleMesh> make_mesh(const ShapeEntity& shape, const Transform& render_from_object,
@@ -114,7 +165,7 @@ std::shared_ptr<TriangleMesh> make_mesh(const ShapeEntity& shape, const Transfor
     data.p = shape.params.get_point3s("P");
     data.n = shape.params.get_normals("N");
     data.indices = shape.params.get_ints("indices");
-    shape.params.get_point2s("uv");
+    data.uv = shape.params.get_point2s("uv");
     if (data.indices.empty() && data.p.size() == 3) data.indices = {0, 1, 2};
   } else {
     const std::filesystem::path path = shape.params.get_filename("filename");
@@ -127,12 +178,19 @@ std::shared_ptr<TriangleMesh> make_mesh(const ShapeEntity& shape, const Transfor
     throw InputError(shape.where, fmt::format("{}: expected \"point3 P\" and a multiple of 3 \"integer indices\"", shape.type));
   if (!data.n.empty() && data.n.size() != data.p.size())
     throw InputError(shape.where, fmt::format("{}: expected one normal per vertex", shape.type));
+  if (!data.uv.empty() && data.uv.size() != data.p.size())
+    throw InputError(shape.where, fmt::format("{}: expected one \"uv\" per vertex", shape.type));
   const auto finite = [](const auto& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
   for (std::size_t i = 0; i < data.p.size(); ++i)
     if (!finite(data.p[i]) || (i < data.n.size() && !finite(data.n[i])))
       throw InputError(shape.where, fmt::format("{}: vertex {} is not finite (NaN or infinite)", shape.type, i));
   auto mesh = std::make_shared<TriangleMesh>();
   for (const Point3& p : data.p) mesh->positions.push_back(render_from_object(p));
+  for (const auto& uv : data.uv) {
+    if (!std::isfinite(uv[0]) || !std::isfinite(uv[1]))
+      throw InputError(shape.where, fmt::format("{}: a \"uv\" is not finite (NaN or infinite)", shape.type));
+    mesh->uvs.push_back({uv[0], uv[1]});
+  }
   for (const Normal3& n : data.n) {
     // A zero normal (scanned meshes have some) stays zero rather than NaN: the interpolated
     // normal of its triangles then leans on the other vertices, or falls back to the face's.
@@ -151,18 +209,20 @@ std::shared_ptr<TriangleMesh> make_mesh(const ShapeEntity& shape, const Transfor
   return mesh;
 }
 
-// Materials as built: their index in RenderScene::materials, or −1 for "interface" (a boundary
-// between media, which prism does not have: such shapes are not added at all).
+// Materials as built: references as RenderScene::material_of_geometry, or −1 for "interface" (a
+// boundary between media, which prism does not have: such shapes are not added at all).
 void add_shape(RenderScene& scene, const SceneDescription& d, const ShapeEntity& shape, const Transform& render_from_object,
-               const std::vector<int>& material_index, int prototype, const Warn& warn) {
+               const std::vector<int>& material_index, int prototype, TextureBuilder& textures, const Warn& warn) {
   const int material = material_index[std::size_t(std::max(shape.material, 0))];
-  if (material < 0) {
+  if (material == -1) {
     if (shape.area_light >= 0) throw InputError(shape.where, "an \"interface\" shape cannot be an area light");
     for (const Parameter& p : shape.params.parameters()) p.used = true;  // deliberately not built, not unread
     return;
   }
   unsigned geometry = 0;
   if (shape.type == "sphere") {
+    if (shape.params.has("alpha"))
+      throw InputError(shape.params.find("alpha")->where, "sphere \"alpha\" is not supported yet; cut-outs work on meshes");
     const float radius = shape.params.get_float("radius", 1.0f);
     if (!(radius > 0.0f))
       throw InputError(shape.params.has("radius") ? shape.params.find("radius")->where : shape.where,
@@ -177,11 +237,13 @@ void add_shape(RenderScene& scene, const SceneDescription& d, const ShapeEntity&
         shape.params.get_float(p, 0.0f);  // read, so that it is reported here rather than as unused
         warn(fmt::format("{}: sphere \"{}\" is not supported; a full sphere is rendered", shape.where.to_string(), p));
       }
-    geometry = scene.geometry.add_sphere(
-        {render_from_object(Point3(0, 0, 0)), radius * sx, shape.reverse_orientation != render_from_object.swaps_handedness()},
-        prototype);
+    Sphere sphere{render_from_object(Point3(0, 0, 0)), radius * sx,
+                  shape.reverse_orientation != render_from_object.swaps_handedness()};
+    sphere.axis_x = ex / sx, sphere.axis_y = ey / sy, sphere.axis_z = ez / sz;
+    geometry = scene.geometry.add_sphere(sphere, prototype);
   } else if (shape.type == "trianglemesh" || shape.type == "plymesh" || shape.type == "objmesh") {
-    geometry = scene.geometry.add_triangle_mesh(make_mesh(shape, render_from_object, d.base_folder), prototype);
+    geometry = scene.geometry.add_triangle_mesh(make_mesh(shape, render_from_object, d.base_folder), prototype,
+                                                textures.float_parameter(shape.params, "alpha", 1.0f));
   } else {
     unsupported(shape, "shape", "sphere, trianglemesh, plymesh, objmesh");
   }
@@ -196,7 +258,7 @@ void add_shape(RenderScene& scene, const SceneDescription& d, const ShapeEntity&
     // k_e = π·area (·2 when two-sided) needs the area: build the light, then scale it.
     DiffuseAreaLight light = make_area_light(Spectrum::constant(0.0f), two_sided, geometry, scene.geometry);
     const float k_e = float(std::numbers::pi) * light.area * (two_sided ? 2.0f : 1.0f);
-    light.radiance = for_mode(emission(a, "L", "power", k_e), Usage::emission, scene.rgb());
+    light.radiance = spectrum_for_transport(emission(a, "L", "power", k_e), SpectrumUsage::emission, scene.rgb());
     report_unused(a, warn);
     scene.area_light_of_geometry.back() = int(scene.lights.size());
     scene.lights.push_back(std::move(light));
@@ -209,7 +271,7 @@ Light make_light(const LightEntity& l, bool rgb, const Warn& warn) {
   Light light;
   if (l.type == "point") {
     const Point3 from = l.params.get_point3("from", Point3(0, 0, 0));
-    light = PointLight{t(from), for_mode(emission(l, "I", "power", 4.0f * pi), Usage::emission, rgb)};
+    light = PointLight{t(from), spectrum_for_transport(emission(l, "I", "power", 4.0f * pi), SpectrumUsage::emission, rgb)};
   } else if (l.type == "spot") {
     const Point3 from = l.params.get_point3("from", Point3(0, 0, 0)), to = l.params.get_point3("to", Point3(0, 0, 1));
     const float cone = l.params.get_float("coneangle", 30.0f), delta = l.params.get_float("conedelta", 5.0f);
@@ -221,7 +283,7 @@ Light make_light(const LightEntity& l, bool rgb, const Warn& warn) {
     spot.cos_falloff_end = std::cos(cone * pi / 180.0f);
     spot.cos_falloff_start = std::cos(std::max(0.0f, cone - delta) * pi / 180.0f);
     const float k_e = 2.0f * pi * (1.0f - 0.5f * (spot.cos_falloff_start + spot.cos_falloff_end));
-    spot.intensity = for_mode(emission(l, "I", "power", k_e), Usage::emission, rgb);
+    spot.intensity = spectrum_for_transport(emission(l, "I", "power", k_e), SpectrumUsage::emission, rgb);
     light = std::move(spot);
   } else if (l.type == "distant") {
     const Point3 from = l.params.get_point3("from", Point3(0, 0, 0)), to = l.params.get_point3("to", Point3(0, 0, 1));
@@ -229,13 +291,13 @@ Light make_light(const LightEntity& l, bool rgb, const Warn& warn) {
     if (!(length(w) > 0.0f)) throw InputError(l.where, "distant light: \"from\" and \"to\" coincide");
     DistantLight distant;
     distant.w_to_light = normalize(w);
-    distant.radiance = for_mode(emission(l, "L", "illuminance", 1.0f), Usage::emission, rgb);
+    distant.radiance = spectrum_for_transport(emission(l, "L", "illuminance", 1.0f), SpectrumUsage::emission, rgb);
     light = std::move(distant);
   } else if (l.type == "infinite") {
     if (l.params.has("filename"))
       throw InputError(l.params.find("filename")->where, "infinite light: image maps are not supported yet; give \"L\"");
     UniformInfiniteLight infinite;
-    infinite.radiance = for_mode(emission(l, "L", "illuminance", pi), Usage::emission, rgb);
+    infinite.radiance = spectrum_for_transport(emission(l, "L", "illuminance", pi), SpectrumUsage::emission, rgb);
     light = std::move(infinite);
   } else {
     unsupported(l, "light", "point, spot, distant, infinite (and area lights through AreaLightSource)");
@@ -294,19 +356,11 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const
   scene->camera.emplace(d.camera->camera_from_world, cs, scene->film.width, scene->film.height);
 
   // Materials, shapes (with their area lights), instances, lights.
-  std::vector<int> material_index;
-  for (const MaterialEntity& m : d.materials) {
-    if (m.type == "interface") {
-      material_index.push_back(-1);
-      report_unused(m, warn);
-      continue;
-    }
-    material_index.push_back(int(scene->materials.size()));
-    scene->materials.push_back(make_material(m, rgb, warn));
-  }
+  TextureBuilder textures(d, rgb, warn);
+  const std::vector<int> material_index = build_materials(*scene, d, textures, warn);
   if (scene->materials.size() > 65535)  // eye chains store material indices in 16 bits
     throw InputError(d.materials.back().where, "more than 65535 materials");
-  for (const ShapeEntity& shape : d.shapes) add_shape(*scene, d, shape, shape.render_from_object, material_index, -1, warn);
+  for (const ShapeEntity& shape : d.shapes) add_shape(*scene, d, shape, shape.render_from_object, material_index, -1, textures, warn);
   // Each instanced object becomes one Embree prototype, placed by every use.
   for (const InstanceDefinition& def : d.instances) {
     int prototype = -1;
@@ -315,11 +369,12 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const
       if (prototype < 0) {
         prototype = scene->geometry.create_prototype();
         for (const ShapeEntity& shape : def.shapes)
-          add_shape(*scene, d, shape, shape.render_from_object, material_index, prototype, warn);
+          add_shape(*scene, d, shape, shape.render_from_object, material_index, prototype, textures, warn);
       }
       scene->geometry.add_instance(prototype, use.render_from_instance);
     }
   }
+  textures.finish();
   for (const LightEntity& l : d.lights) scene->lights.push_back(make_light(l, rgb, warn));
   scene->finalize();
   return scene;

@@ -52,7 +52,7 @@ struct MaterialEntity : EntityBase {
 
 struct AreaLightEntity : EntityBase {};
 
-// Stored so that nothing is dropped; prism does not build textures yet.
+// Built by the scene builder's TextureBuilder (scene/texture_builder.h).
 struct TextureEntity : EntityBase {
   std::string name;        // Texture "name" …
   std::string value_type;  // "float" or "spectrum"

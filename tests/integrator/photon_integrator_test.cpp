@@ -196,7 +196,9 @@ class PhotonMapIntegrator : public ::testing::TestWithParam<Case> {};
 
 TEST_P(PhotonMapIntegrator, ConvergesAsPhotonsGrow) {
   const Case& c = GetParam();
-  const Errors coarse = render_photon_map_with(c.scene, "\"integer photons\" 5000 \"integer causticphotons\" 5000 \"bool finalgather\" false", 32);
+  // 1000 photons: with 5000 the error at 32 spp is already close to the eye paths' own noise, and
+  // which of the two is lower then depends on the random streams.
+  const Errors coarse = render_photon_map_with(c.scene, "\"integer photons\" 1000 \"integer causticphotons\" 1000 \"bool finalgather\" false", 32);
   const Errors fine = render_photon_map_with(c.scene, "\"integer photons\" 100000 \"integer causticphotons\" 100000 \"bool finalgather\" false", 32);
   EXPECT_LT(std::abs(fine.mean), 0.07) << c.scene;
   EXPECT_LT(fine.block_rms, 1.6 * c.block_rms_bound) << c.scene;
@@ -222,14 +224,14 @@ TEST(PhotonIntegrators, SpectralFilmInTheFurnace) {
       LookAt 0 0 0  0 0 1  0 1 0
       Camera "perspective" "float fov" 60
       Film "spectral" "integer xresolution" 8 "integer yresolution" 8 "integer nbuckets" 8 "float lambdamin" 400 "float lambdamax" 720
-      Integrator )" + integrator + R"( "integer maxdepth" 60 "integer photonsperiteration" 20000 "integer iterations" 8
+      Integrator )" + integrator + R"( "integer maxdepth" 60 "integer photonsperiteration" 20000 "integer iterations" 16
         "integer photons" 1000000 "integer causticphotons" 0 "float initialradius" 0.5 "float maxdist" 2
         "bool directlighting" false
       WorldBegin
       AreaLightSource "diffuse" "spectrum L" "stdillum-E" "bool twosided" true
       Material "diffuse" "float reflectance" 0.5
       Shape "sphere" "float radius" 5
-    )", "furnace.pbrt"), "", {.samples_per_pixel = 16, .seed = 1}, kIgnoreWarnings);
+    )", "furnace.pbrt"), "", {.samples_per_pixel = 32, .seed = 1}, kIgnoreWarnings);
     RenderStats stats;
     const Film film = built.render(stats, built.scene->film.spectral);
     const SpectralImage spectral = film.to_spectral_image();
@@ -239,7 +241,8 @@ TEST(PhotonIntegrators, SpectralFilmInTheFurnace) {
       double sum = 0.0;
       for (float v : spectral.channels[b]) sum += v;
       // 10%: the light seen directly is sampled at the camera's visual-importance wavelengths,
-      // few of which fall in the outer buckets (measured errors: ≤ 3.5% sppm, ≤ 8% photonmap).
+      // few of which fall in the outer buckets (at 16 spp the outermost bucket's error ranged
+      // over 2–10% with the random streams at 8 passes or 16 spp; twice as many halve its variance).
       EXPECT_NEAR(sum / 64.0, expected, 0.1 * expected) << integrator << " bucket " << b;
     }
   }

@@ -7,7 +7,7 @@ namespace prism::testing {
 
 template <typename W>
 Bsdf<W> local_bsdf(const Material& m, const W& w) {
-  return make_bsdf(m, ShadingFrame::identity(), w);
+  return make_bsdf(m, TextureContext{}, ShadingFrame::identity(), w);
 }
 template <typename W>
 SpectrumOf<W> evaluate(const Material& m, const Vector3& wo, const Vector3& wi, const W& w, TransportMode mode) {

@@ -143,7 +143,7 @@ TEST(Lambertian, WhiteFurnaceWithImportanceSampling) {
       if (!s) continue;
       for (int i = 0; i < 4; ++i) sum[i] += s->f[i] * std::abs(s->wi.z) / s->pdf;
     }
-    const bool white = std::holds_alternative<spectra::Constant>(std::get<DiffuseMaterial>(m).reflectance.continuous());
+    const bool white = std::holds_alternative<spectra::Constant>(std::get<DiffuseMaterial>(m).reflectance.constant_value().continuous());
     for (int i = 0; i < 4; ++i)
       EXPECT_NEAR(sum[i] / kSamples, white ? 1.0 : reflectance(w.lambda[i]), 1e-4) << w.lambda[i];
   }

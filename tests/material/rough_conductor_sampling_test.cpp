@@ -70,7 +70,7 @@ struct Estimate {
 
 // F ≈ 1 at every angle: a nearly perfect conductor (a huge extinction coefficient).
 ConductorMaterial white_conductor(float alpha_x, float alpha_y) {
-  return ConductorMaterial{Spectrum::constant(1.0f), Spectrum::constant(1e4f), alpha_x, alpha_y};
+  return ConductorMaterial{Spectrum::constant(1.0f), Spectrum::constant(1e4f), alpha_x, alpha_y, false};
 }
 
 }  // namespace
@@ -130,7 +130,7 @@ class RoughConductorSampling : public ::testing::TestWithParam<std::tuple<Vector
 TEST_P(RoughConductorSampling, ChiSquareAgainstPdf) {
   const Vector3 wo = normalize(std::get<0>(GetParam()));
   const auto [ax, ay] = std::get<1>(GetParam());
-  const Material m = ConductorMaterial{Spectrum::constant(0.2f), Spectrum::constant(3.0f), ax, ay};
+  const Material m = ConductorMaterial{Spectrum::constant(0.2f), Spectrum::constant(3.0f), ax, ay, false};
   auto w = visible_wavelengths();
   constexpr int kTheta = 18, kPhi = 36, kSub = 10, kSamples = 1000000;
   const double d_theta = (kPi / 2.0) / kTheta, d_phi = (2.0 * kPi) / kPhi;
@@ -270,7 +270,7 @@ TEST(RoughConductorLimit, ApproachesTheMirror) {
   const double cone = std::cos(3.0 * kPi / 180.0);  // 3°
   double previous_outside = 1.0;
   for (float alpha : {0.2f, 0.05f, 0.01f, 0.002f}) {
-    const Material m = ConductorMaterial{eta, k, alpha, alpha};
+    const Material m = ConductorMaterial{eta, k, alpha, alpha, false};
     ASSERT_FALSE(is_specular(m));
     auto w = visible_wavelengths();
     std::mt19937 rng(6502);

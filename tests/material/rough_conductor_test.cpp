@@ -41,7 +41,7 @@ Vector3 spherical(float theta, float phi) {
 }
 
 ConductorMaterial gold(float alpha_x, float alpha_y) {
-  return ConductorMaterial{named_spectrum("metal-Au-eta"), named_spectrum("metal-Au-k"), alpha_x, alpha_y};
+  return ConductorMaterial{named_spectrum("metal-Au-eta"), named_spectrum("metal-Au-k"), alpha_x, alpha_y, false};
 }
 
 TEST(RoughConductor, RoughnessToAlphaIsPbrtV4sSquareRoot) {
@@ -58,7 +58,7 @@ TEST(RoughConductor, IsSpecularOnlyWhenEffectivelySmooth) {
   EXPECT_FALSE(is_specular(gold(1e-3f, 0.0f)));
   EXPECT_FALSE(is_specular(gold(0.2f, 0.2f)));
   EXPECT_FALSE(is_specular(gold(0.0f, 0.3f)));  // smooth along one axis only: still a lobe
-  EXPECT_FALSE((ConductorMaterial{Spectrum::constant(0.2f), Spectrum::constant(3.0f)}.rough()));
+  EXPECT_TRUE(testing::is_specular(ConductorMaterial{Spectrum::constant(0.2f), Spectrum::constant(3.0f)}));
 }
 
 // Below kSmoothAlpha the conductor is the mirror, bit for bit.

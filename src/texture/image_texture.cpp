@@ -1,0 +1,196 @@
+#include "texture/image_texture.h"
+
+#include <dlfcn.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+
+#include "texture/image_reader_module.h"
+#include "util/memory.h"
+
+namespace prism {
+
+std::optional<ColorEncoding> ColorEncoding::parse(const std::string& text) {
+  if (text == "linear") return ColorEncoding{Kind::linear, 1.0f};
+  if (text == "sRGB") return ColorEncoding{Kind::srgb, 1.0f};
+  if (text.rfind("gamma ", 0) == 0) {
+    try {
+      std::size_t used = 0;
+      const float g = std::stof(text.substr(6), &used);
+      if (used == text.size() - 6 && g > 0.0f && std::isfinite(g)) return ColorEncoding{Kind::gamma, g};
+    } catch (const std::exception&) {
+    }
+  }
+  return std::nullopt;
+}
+
+float ColorEncoding::to_linear(float v) const {
+  switch (kind) {
+    case Kind::linear: return v;
+    case Kind::srgb:  // IEC 61966-2-1
+      return v <= 0.04045f ? v / 12.92f : std::pow((v + 0.055f) / 1.055f, 2.4f);
+    case Kind::gamma: return std::pow(v, gamma);
+  }
+  return v;
+}
+
+std::string ColorEncoding::name() const {
+  switch (kind) {
+    case Kind::linear: return "linear";
+    case Kind::srgb: return "sRGB";
+    case Kind::gamma: return fmt::format("gamma {}", gamma);
+  }
+  return "linear";
+}
+
+TextureImage::TextureImage(int width, int height, int channels, std::vector<float> texels)
+    : width_(width), height_(height), channels_(channels), texels_(std::move(texels)) {}
+
+float TextureImage::texel(int x, int y, int channel, WrapMode wrap) const {
+  switch (wrap) {
+    case WrapMode::repeat:
+      x = ((x % width_) + width_) % width_;
+      y = ((y % height_) + height_) % height_;
+      break;
+    case WrapMode::clamp:
+      x = std::clamp(x, 0, width_ - 1);
+      y = std::clamp(y, 0, height_ - 1);
+      break;
+    case WrapMode::black:
+      if (x < 0 || x >= width_ || y < 0 || y >= height_) return 0.0f;
+      break;
+  }
+  return texels_[(std::size_t(y) * std::size_t(width_) + std::size_t(x)) * std::size_t(channels_) + std::size_t(channel)];
+}
+
+namespace {
+// Texel index of a coordinate, kept in int range for wild texture coordinates.
+int texel_floor(float v) { return int(std::clamp(std::floor(v), -1e9f, 1e9f)); }
+}  // namespace
+
+float TextureImage::bilerp(Point2 st, int channel, WrapMode wrap) const {
+  const float x = st.x * float(width_) - 0.5f, y = st.y * float(height_) - 0.5f;
+  if (!std::isfinite(x) || !std::isfinite(y)) return 0.0f;
+  const int xi = texel_floor(x), yi = texel_floor(y);
+  const float dx = x - float(xi), dy = y - float(yi);
+  return (1 - dx) * (1 - dy) * texel(xi, yi, channel, wrap) + dx * (1 - dy) * texel(xi + 1, yi, channel, wrap) +
+         (1 - dx) * dy * texel(xi, yi + 1, channel, wrap) + dx * dy * texel(xi + 1, yi + 1, channel, wrap);
+}
+
+float TextureImage::nearest(Point2 st, int channel, WrapMode wrap) const {
+  const float x = st.x * float(width_) - 0.5f, y = st.y * float(height_) - 0.5f;
+  if (!std::isfinite(x) || !std::isfinite(y)) return 0.0f;
+  return texel(texel_floor(std::round(x)), texel_floor(std::round(y)), channel, wrap);
+}
+
+namespace {
+
+// The image reader module, loaded on first use: beside the executable, or where the build put it.
+struct ImageReader {
+  PrismReadImage read = nullptr;
+  PrismFreeImage free = nullptr;
+};
+
+const ImageReader& image_reader() {
+  static const ImageReader reader = [] {
+    std::vector<std::filesystem::path> candidates;
+    std::error_code ec;
+    const auto executable = std::filesystem::read_symlink("/proc/self/exe", ec);
+    if (!ec) candidates.push_back(executable.parent_path() / PRISM_IMAGE_READER_NAME);
+    candidates.emplace_back(PRISM_IMAGE_READER_BUILD_PATH);
+    std::string failures;
+    for (const auto& path : candidates) {
+      if (void* module = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL)) {
+        ImageReader r{reinterpret_cast<PrismReadImage>(dlsym(module, "prism_read_image")),
+                      reinterpret_cast<PrismFreeImage>(dlsym(module, "prism_free_image"))};
+        if (r.read && r.free) return r;
+      }
+      const char* why = dlerror();
+      failures += fmt::format("; {}: {}", path.string(), why ? why : "not a prism image reader");
+    }
+    throw std::runtime_error("cannot load prism's image reader module" + failures);
+  }();
+  return reader;
+}
+
+}  // namespace
+
+TextureImage read_image(const std::filesystem::path& path, const ColorEncoding& encoding) {
+  const std::string file = path.string();
+  if (!std::filesystem::exists(path)) throw InputError(fmt::format("{}: no such image file", file));
+  const ImageReader& reader = image_reader();
+  char error[512] = "";
+  PrismImageInfo info{};
+  info.probe_only = 1;
+  float* raw = nullptr;
+  if (!reader.read(file.c_str(), &info, &raw, error, sizeof error))
+    throw InputError(fmt::format("{}: cannot read the image: {}", file, error));
+  const int width = info.width, height = info.height, file_channels = info.channels;
+  if (file_channels == 2)
+    throw InputError(fmt::format("{}: expected a grey, RGB or RGBA image, found {} channels", file, file_channels));
+  const std::size_t texels = std::size_t(width) * std::size_t(height) * std::size_t(file_channels);
+  check_fits_in_memory(texels * sizeof(float), fmt::format("the image {} ({}×{})", file, width, height));
+  info.probe_only = 0;
+  if (!reader.read(file.c_str(), &info, &raw, error, sizeof error) || info.width != width || info.height != height ||
+      info.channels != file_channels)
+    throw InputError(fmt::format("{}: cannot read the image: {}", file, error));
+  const std::vector<float> data(raw, raw + texels);
+  reader.free(raw);
+  const bool integer_texels = info.integer_texels != 0;
+  // Keep grey, RGB, or RGBA whose alpha matters (pbrt-v4 drops an alpha that is 1 everywhere).
+  int channels = file_channels == 1 ? 1 : 3;
+  if (file_channels >= 4) {
+    const int alpha = info.alpha_channel >= 0 ? info.alpha_channel : 3;
+    for (std::size_t i = 0; i < std::size_t(width) * std::size_t(height); ++i)
+      if (data[i * std::size_t(file_channels) + std::size_t(alpha)] != 1.0f) {
+        channels = 4;
+        break;
+      }
+  }
+  std::vector<float> kept(std::size_t(width) * std::size_t(height) * std::size_t(channels));
+  for (std::size_t i = 0; i < std::size_t(width) * std::size_t(height); ++i)
+    for (int c = 0; c < channels; ++c) {
+      float v = data[i * std::size_t(file_channels) + std::size_t(c)];
+      // Colour channels of integer images are encoded; alpha is always linear.
+      if (integer_texels && c < 3) v = encoding.to_linear(std::clamp(v, 0.0f, 1.0f));
+      if (!std::isfinite(v)) v = 0.0f;
+      kept[i * std::size_t(channels) + std::size_t(c)] = v;
+    }
+  return TextureImage(width, height, channels, std::move(kept));
+}
+
+std::shared_ptr<const TextureImage> ImageCache::get(const std::filesystem::path& path, const ColorEncoding& encoding) {
+  auto& slot = images_[{path.lexically_normal().string(), encoding.name()}];
+  if (!slot) slot = std::make_shared<const TextureImage>(read_image(path, encoding));
+  return slot;
+}
+
+Rgb ImageLookup::rgb(const TextureContext& c) const {
+  Point2 st = mapping.map(c);
+  st.y = 1.0f - st.y;
+  const auto channel = [&](int ch) {
+    const int k = image->channels() == 1 ? 0 : ch;
+    return point_filter ? image->nearest(st, k, wrap) : image->bilerp(st, k, wrap);
+  };
+  Rgb v{scale * channel(0), scale * channel(1), scale * channel(2)};
+  if (invert) v = {1.0f - v.r, 1.0f - v.g, 1.0f - v.b};
+  return {std::max(v.r, 0.0f), std::max(v.g, 0.0f), std::max(v.b, 0.0f)};
+}
+
+float ImageLookup::value(const TextureContext& c) const {
+  Point2 st = mapping.map(c);
+  st.y = 1.0f - st.y;
+  float v = 0.0f;
+  if (point_filter) {
+    v = image->nearest(st, 0, wrap);
+  } else if (image->channels() == 3) {
+    v = (image->bilerp(st, 0, wrap) + image->bilerp(st, 1, wrap) + image->bilerp(st, 2, wrap)) / 3.0f;
+  } else {
+    v = image->bilerp(st, image->channels() == 4 ? 3 : 0, wrap);
+  }
+  v *= scale;
+  return invert ? std::max(0.0f, 1.0f - v) : v;
+}
+
+}  // namespace prism

@@ -1,0 +1,85 @@
+#pragma once
+// Image textures ("imagemap"), as pbrt-v4's: images read through OpenImageIO (PNG, JPEG, TGA,
+// TIFF, EXR, PFM, HDR, …), 8- and 16-bit texels decoded by the texture's "encoding" (sRGB,
+// linear or "gamma γ"; pbrt-v4's default: sRGB for PNG, linear otherwise), looked up at
+// (s, 1 − t) with the "wrap" mode, bilinearly (or the nearest texel for "filter" "point").
+//
+// prism point-samples textures (texture.h): with no ray footprint, pbrt-v4's bilinear,
+// trilinear and EWA filters all reduce to a bilinear lookup in the full-resolution image, which
+// is what prism does for each of them. The pixel filter and supersampling antialias.
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "spectrum/color_space.h"
+#include "texture/mapping.h"
+#include "util/error.h"
+
+namespace prism {
+
+enum class WrapMode { repeat, black, clamp };
+
+// How 8- and 16-bit texels map to linear values.
+struct ColorEncoding {
+  enum class Kind { linear, srgb, gamma } kind = Kind::linear;
+  float gamma = 1.0f;
+  // "linear", "sRGB" or "gamma G"; nullopt otherwise.
+  static std::optional<ColorEncoding> parse(const std::string& text);
+  float to_linear(float encoded) const;  // encoded in [0, 1]
+  std::string name() const;
+};
+
+// A decoded image: linear float texels, 1 channel (grey) or 3 (RGB; an alpha channel that is 1
+// everywhere is dropped), or 4 (RGB and a meaningful alpha), row 0 at the top.
+class TextureImage {
+ public:
+  TextureImage(int width, int height, int channels, std::vector<float> texels);
+  int width() const { return width_; }
+  int height() const { return height_; }
+  int channels() const { return channels_; }
+  float texel(int x, int y, int channel, WrapMode wrap) const;
+  // Bilinear interpolation at continuous coordinates st ∈ [0, 1]² (texel centres at (i + ½)/n).
+  float bilerp(Point2 st, int channel, WrapMode wrap) const;
+  float nearest(Point2 st, int channel, WrapMode wrap) const;
+
+ private:
+  int width_, height_, channels_;
+  std::vector<float> texels_;
+};
+
+// Reads `path` (InputError naming it when it is missing, unreadable or truncated).
+TextureImage read_image(const std::filesystem::path& path, const ColorEncoding& encoding);
+
+// Each file read once per encoding, however many textures use it.
+class ImageCache {
+ public:
+  std::shared_ptr<const TextureImage> get(const std::filesystem::path& path, const ColorEncoding& encoding);
+
+ private:
+  std::map<std::pair<std::string, std::string>, std::shared_ptr<const TextureImage>> images_;
+};
+
+// The lookup shared by the float and spectrum image textures.
+struct ImageLookup {
+  TextureMapping2D mapping;
+  std::shared_ptr<const TextureImage> image;
+  WrapMode wrap = WrapMode::repeat;
+  bool point_filter = false;
+  float scale = 1.0f;
+  bool invert = false;
+
+  // RGB (grey images repeated) at the context, scaled, inverted and clamped to ≥ 0 as pbrt-v4.
+  Rgb rgb(const TextureContext& c) const;
+  // A float as pbrt-v4's float image textures: the grey channel, the RGB average, or alpha.
+  float value(const TextureContext& c) const;
+};
+
+struct FloatImageTexture {
+  ImageLookup lookup;
+  float value(const TextureContext& c) const { return lookup.value(c); }
+};
+
+}  // namespace prism

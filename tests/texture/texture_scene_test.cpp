@@ -1,0 +1,177 @@
+// Textures as scene files use them: bound to material parameters, read from image files, and
+// the errors a bad texture gives.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include "film/image_io.h"
+#include "integrator/integrator.h"
+#include "scene/parser.h"
+#include "scene/scene_builder.h"
+#include "../integrator/render_support.h"
+
+namespace prism {
+namespace {
+
+std::filesystem::path temp_folder() {
+  const auto folder = std::filesystem::temp_directory_path() / ("prism-texture-test-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(folder);
+  return folder;
+}
+
+// A 2×1 PNG whose left texel is `left` and right texel `right` (linear grey).
+std::filesystem::path two_texel_png(const std::string& name, float left, float right) {
+  Image image(2, 1);
+  image.set_pixel(0, 0, {left, left, left});
+  image.set_pixel(1, 0, {right, right, right});
+  const auto path = temp_folder() / name;
+  write_png(path, image);
+  return path;
+}
+
+// A quad facing the camera, lit by a uniform sky, seen by a 16×8 camera; `material` is the
+// quad's. pbrt's camera space is left-handed: looking down −z with +y up, world +x (u = 1) is on
+// the image's left.
+std::string quad_scene(const std::string& textures, const std::string& material) {
+  return R"(
+    LookAt 0 0 1.2  0 0 0  0 1 0
+    Camera "perspective" "float fov" 45
+    Film "rgb" "integer xresolution" 16 "integer yresolution" 8
+    Sampler "independent" "integer pixelsamples" 16
+    Integrator "path" "integer maxdepth" 1
+    WorldBegin
+    LightSource "infinite" "rgb L" [1 1 1]
+    )" + textures + "\n" + material + R"(
+    Shape "trianglemesh" "point3 P" [-1 -0.5 0  1 -0.5 0  1 0.5 0  -1 0.5 0]
+      "point2 uv" [0 0 1 0 1 1 0 1] "integer indices" [0 1 2 0 2 3]
+  )";
+}
+
+std::string error_of(const std::string& text) {
+  try {
+    const SceneDescription d = parse_scene_string(text, temp_folder() / "scene.pbrt");
+    const auto scene = build_render_scene(d, [](const std::string&) {});
+    create_integrator(d, *scene, [](const std::string&) {});
+    return "";
+  } catch (const InputError& e) {
+    return e.what();
+  }
+}
+
+// Mean luminance of the left and right halves of the film.
+std::pair<double, double> halves(const Film& film) {
+  double left = 0.0, right = 0.0;
+  const Image image = film.to_image(RgbColorSpace::srgb());
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x) {
+      const Rgb c = image.pixel(x, y);
+      (x < image.width() / 2 ? left : right) += (c.r + c.g + c.b) / 3.0;
+    }
+  const double n = 0.5 * image.width() * image.height();
+  return {left / n, right / n};
+}
+
+Film render(const std::string& text, const std::string& mode = "") {
+  const SceneDescription d = parse_scene_string(text, temp_folder() / "scene.pbrt");
+  const auto s = testing::build_with_integrator(d, mode);
+  RenderStats stats;
+  return s.render(stats);
+}
+
+TEST(TextureScene, CheckerboardReflectance) {
+  // Two checks across the quad: u < 0.5 reflects 0.8, u ≥ 0.5 reflects 0.2.
+  const std::string text = quad_scene(
+      R"(Texture "checks" "spectrum" "checkerboard" "float uscale" 2 "float vscale" 1 "rgb tex1" [.8 .8 .8] "rgb tex2" [.2 .2 .2])",
+      R"(Material "diffuse" "texture reflectance" "checks")");
+  for (const std::string mode : {"", "rgb"}) {
+    const auto [left, right] = halves(render(text, mode));
+    EXPECT_NEAR(right / left, 4.0, 0.2) << mode;
+  }
+}
+
+TEST(TextureScene, ImageScalesReflectance) {
+  const auto png = two_texel_png("halves.png", 1.0f, 0.25f);
+  const std::string text = quad_scene(
+      fmt::format(R"(Texture "img" "float" "imagemap" "string filename" "{}" "string filter" "point"
+                     Texture "refl" "spectrum" "scale" "rgb tex" [.8 .8 .8] "texture scale" "img")",
+                  png.string()),
+      R"(Material "diffuse" "texture reflectance" "refl")");
+  const auto [left, right] = halves(render(text));
+  // PNG texels are sRGB-encoded: 0.25 survives the 8-bit round trip to within 1%.
+  EXPECT_NEAR(right / left, 4.0, 0.15);
+}
+
+TEST(TextureScene, MixMaterialChoosesByAmount) {
+  const std::string materials = R"(
+    MakeNamedMaterial "bright" "string type" "diffuse" "rgb reflectance" [.9 .9 .9]
+    MakeNamedMaterial "dark" "string type" "diffuse" "rgb reflectance" [.1 .1 .1]
+    MakeNamedMaterial "half" "string type" "mix" "string materials" ["dark" "bright"] "float amount" AMOUNT
+    NamedMaterial "half")";
+  const auto with_amount = [&](const std::string& amount) {
+    std::string m = materials;
+    m.replace(m.find("AMOUNT"), 6, amount);
+    std::string scene = quad_scene("", m);
+    scene.replace(scene.find("pixelsamples\" 16"), 17, "pixelsamples\" 64");
+    const auto [left, right] = halves(render(scene));
+    return 0.5 * (left + right);
+  };
+  const double dark = with_amount("0"), bright = with_amount("1"), half = with_amount("0.5");
+  EXPECT_NEAR(bright / dark, 9.0, 0.3);
+  EXPECT_NEAR(half, 0.5 * (dark + bright), 0.05 * half);
+}
+
+TEST(TextureScene, AlphaCutsOutForCameraAndShadowRays) {
+  // One quad with holes where u < 0.5 (the image's right): there the camera sees the sky itself
+  // (radiance 1); elsewhere the quad, which reflects 0.5 of it.
+  const auto [left, right] = halves(render(quad_scene(
+      R"(Texture "holes" "float" "checkerboard" "float uscale" 2 "float vscale" 1 "float tex1" 0 "float tex2" 1)",
+      R"(Material "diffuse" "rgb reflectance" [.5 .5 .5]
+         Shape "trianglemesh" "point3 P" [-1 -0.5 0.1  1 -0.5 0.1  1 0.5 0.1  -1 0.5 0.1]
+           "point2 uv" [0 0 1 0 1 1 0 1] "integer indices" [0 1 2 0 2 3] "texture alpha" "holes")")));
+  EXPECT_NEAR(right, 1.0, 0.02);
+  EXPECT_NEAR(left, 0.5, 0.02);
+  // A quad cut out everywhere (alpha 0) in front of the quad: camera and shadow rays pass it, so
+  // the image is that of the quad alone.
+  const auto [plain_left, plain_right] = halves(render(quad_scene("", R"(Material "diffuse" "rgb reflectance" [.5 .5 .5])")));
+  const auto [hidden_left, hidden_right] = halves(render(quad_scene("", R"(Material "diffuse" "rgb reflectance" [.5 .5 .5]
+      Shape "trianglemesh" "point3 P" [-2 -1 0.5  2 -1 0.5  2 1 0.5  -2 1 0.5] "integer indices" [0 1 2 0 2 3] "float alpha" 0)")));
+  EXPECT_NEAR(hidden_left, plain_left, 1e-6);
+  EXPECT_NEAR(hidden_right, plain_right, 1e-6);
+}
+
+TEST(TextureScene, BadTexturesAreErrorsWithTheirLocation) {
+  std::ofstream(temp_folder() / "truncated.png") << "\x89PNG\r\n";
+  struct Case {
+    std::string textures, material, expected;
+  } cases[] = {
+      {R"(Texture "t" "float" "imagemap" "string filename" "missing.png")", R"(Material "diffuse")",
+       "missing.png: no such image file"},
+      {R"(Texture "t" "float" "imagemap" "string filename" "truncated.png")", R"(Material "diffuse")",
+       "truncated.png: cannot read the image"},
+      {R"(Texture "f" "float" "constant" "float value" 0.5)", R"(Material "diffuse" "texture reflectance" "f")",
+       "\"f\" is a float texture; a spectrum texture is expected here"},
+      {"", R"(Material "diffuse" "texture reflectance" "nothing")", "no spectrum texture named \"nothing\""},
+      {R"(Texture "a" "float" "scale" "texture tex" "b"
+          Texture "b" "float" "scale" "texture tex" "a")",
+       R"(Material "conductor" "texture roughness" "a")", "cycle"},
+      {R"(Texture "p" "spectrum" "ptex" "string filename" "x.ptx")", R"(Material "diffuse")", "ptex"},
+      {R"(Texture "c" "float" "checkerboard" "integer dimension" 4)", R"(Material "diffuse")", "expected 2 or 3"},
+      {R"(Texture "w" "float" "imagemap" "string filename" "missing.png" "string wrap" "mirror")", R"(Material "diffuse")",
+       "expected repeat, black or clamp"},
+      {R"(Texture "t" "float" "constant"
+          Texture "t" "float" "constant")", R"(Material "diffuse")", "defined twice"},
+      {"", R"(MakeNamedMaterial "m" "string type" "mix" "string materials" ["m" "m"]
+              NamedMaterial "m")", "cycle of mixes"},
+  };
+  for (const Case& c : cases) {
+    const std::string e = error_of(quad_scene(c.textures, c.material));
+    EXPECT_NE(e.find(c.expected), std::string::npos) << e;
+    EXPECT_NE(e.find("scene.pbrt:"), std::string::npos) << e;
+  }
+}
+
+}  // namespace
+}  // namespace prism
