@@ -270,7 +270,7 @@ TEST(Parser, IgnoredDirectivesWarn) {
   EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:3: Option 'disablepixeljitter' ignored"));
   EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:4: Accelerator \"bvh\" ignored"));
   EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:6: Attribute \"shape\" ignored"));
-  EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:7: Texture 'checks'"));
+  EXPECT_FALSE(has_warning(s, "/scenes/s.pbrt:7:"));  // textures are built, not ignored
   EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:8: ActiveTransform EndTime"));
   EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:9: TransformTimes ignored"));
   EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:11: WorldEnd (pbrt-v3) ignored"));

@@ -35,7 +35,7 @@ std::filesystem::path two_texel_png(const std::string& name, float left, float r
 // A quad facing the camera, lit by a uniform sky, seen by a 16×8 camera; `material` is the
 // quad's. pbrt's camera space is left-handed: looking down −z with +y up, world +x (u = 1) is on
 // the image's left.
-std::string quad_scene(const std::string& textures, const std::string& material) {
+std::string quad_scene(const std::string& textures, const std::string& material, const std::string& quad_parameters = "") {
   return R"(
     LookAt 0 0 1.2  0 0 0  0 1 0
     Camera "perspective" "float fov" 45
@@ -46,8 +46,7 @@ std::string quad_scene(const std::string& textures, const std::string& material)
     LightSource "infinite" "rgb L" [1 1 1]
     )" + textures + "\n" + material + R"(
     Shape "trianglemesh" "point3 P" [-1 -0.5 0  1 -0.5 0  1 0.5 0  -1 0.5 0]
-      "point2 uv" [0 0 1 0 1 1 0 1] "integer indices" [0 1 2 0 2 3]
-  )";
+      "point2 uv" [0 0 1 0 1 1 0 1] "integer indices" [0 1 2 0 2 3] )" + quad_parameters + "\n";
 }
 
 std::string error_of(const std::string& text) {
@@ -128,9 +127,7 @@ TEST(TextureScene, AlphaCutsOutForCameraAndShadowRays) {
   // (radiance 1); elsewhere the quad, which reflects 0.5 of it.
   const auto [left, right] = halves(render(quad_scene(
       R"(Texture "holes" "float" "checkerboard" "float uscale" 2 "float vscale" 1 "float tex1" 0 "float tex2" 1)",
-      R"(Material "diffuse" "rgb reflectance" [.5 .5 .5]
-         Shape "trianglemesh" "point3 P" [-1 -0.5 0.1  1 -0.5 0.1  1 0.5 0.1  -1 0.5 0.1]
-           "point2 uv" [0 0 1 0 1 1 0 1] "integer indices" [0 1 2 0 2 3] "texture alpha" "holes")")));
+      R"(Material "diffuse" "rgb reflectance" [.5 .5 .5])", R"("texture alpha" "holes")")));
   EXPECT_NEAR(right, 1.0, 0.02);
   EXPECT_NEAR(left, 0.5, 0.02);
   // A quad cut out everywhere (alpha 0) in front of the quad: camera and shadow rays pass it, so
