@@ -1,8 +1,7 @@
-# prism_core: the one library the command line, the tests and the benchmarks link.
-add_library(prism_core STATIC
+# The spectral set-up code the RGB table generator needs (the sRGB space, D65, the CMFs and the
+# exact sigmoid fit of rgb_to_spectrum.cpp); prism_core compiles the same files.
+set(PRISM_SPECTRUM_FIT_SOURCES
   util/error.cpp
-  util/atomic_file.cpp
-  util/memory.cpp
   spectrum/data/cie_tables.cpp
   spectrum/data/optical_constants.cpp
   spectrum/data/lamp_tables.cpp
@@ -13,6 +12,33 @@ add_library(prism_core STATIC
   spectrum/rgb_to_spectrum.cpp
   spectrum/named_spectra.cpp
   spectrum/spectrum_io.cpp
+)
+
+# prism_rgb_table_generator fits the RGB → sigmoid-coefficient table (rgb_spectrum_table.h) at
+# build time. It compiles its own copy of the fit sources without prism_options, so that the
+# sanitizer and fuzz builds do not instrument it, and always with -O2, so that generation stays
+# a few seconds in every configuration.
+set(PRISM_RGB_TABLE_RESOLUTION 64 CACHE STRING "Resolution R of the RGB → spectrum table (3·R³ cells)")
+add_executable(prism_rgb_table_generator spectrum/rgb_table_generator.cpp ${PRISM_SPECTRUM_FIT_SOURCES})
+target_include_directories(prism_rgb_table_generator PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(prism_rgb_table_generator PRIVATE -O2)
+target_link_libraries(prism_rgb_table_generator PRIVATE fmt::fmt)
+set(PRISM_RGB_TABLE_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/generated/rgb_table_srgb.cpp)
+add_custom_command(
+  OUTPUT ${PRISM_RGB_TABLE_SOURCE} ${PRISM_RGB_TABLE_SOURCE}.bin
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/generated
+  COMMAND prism_rgb_table_generator ${PRISM_RGB_TABLE_RESOLUTION} ${PRISM_RGB_TABLE_SOURCE}
+  DEPENDS prism_rgb_table_generator
+  COMMENT "Fitting the sRGB → sigmoid-coefficient table (R = ${PRISM_RGB_TABLE_RESOLUTION})"
+  VERBATIM)
+
+# prism_core: the one library the command line, the tests and the benchmarks link.
+add_library(prism_core STATIC
+  ${PRISM_SPECTRUM_FIT_SOURCES}
+  ${PRISM_RGB_TABLE_SOURCE}
+  util/atomic_file.cpp
+  util/memory.cpp
+  spectrum/rgb_spectrum_table.cpp
   spectrum/wavelength_sampling.cpp
   geometry/transform.cpp
   material/fresnel.cpp

@@ -17,7 +17,8 @@ prism_test(spectrum_test unit
   spectrum/cie_test.cpp
   spectrum/named_spectra_test.cpp
   spectrum/spectrum_io_test.cpp
-  spectrum/rgb_to_spectrum_test.cpp)
+  spectrum/rgb_to_spectrum_test.cpp
+  spectrum/rgb_spectrum_table_test.cpp)
 prism_test(wavelength_sampling_test stat spectrum/wavelength_sampling_test.cpp)
 prism_test(image_io_test unit film/image_io_test.cpp film/film_test.cpp)
 target_link_libraries(image_io_test PRIVATE OpenEXR::OpenEXR)

@@ -112,24 +112,31 @@ const ReflectanceToRgb& model_for(const RgbColorSpace& cs) {
 
 }  // namespace
 
-spectra::SigmoidPolynomial fit_sigmoid_polynomial(const Rgb& rgb, const RgbColorSpace& cs) {
+SigmoidFit fit_sigmoid_polynomial(const Rgb& rgb, const RgbColorSpace& cs, const spectra::SigmoidPolynomial& start) {
   const ReflectanceToRgb& model = model_for(cs);
   const Vec3 target{std::clamp(rgb.r, 0.0f, 1.0f), std::clamp(rgb.g, 0.0f, 1.0f), std::clamp(rgb.b, 0.0f, 1.0f)};
-  // Continuation: walk the target from the colour of c = 0 (a flat ½) to `rgb`, each solve
-  // starting from the previous one, so that saturated colours are reached without divergence.
-  Vec3 c{0.0, 0.0, 0.0};
-  if (newton(model, target, c, 30) > 1e-7) {
-    c = {0.0, 0.0, 0.0};
-    const Vec3 start = model.evaluate(c, nullptr);
+  Vec3 c{start.c[0], start.c[1], start.c[2]};
+  double error = newton(model, target, c, 30);
+  if (error > 1e-7) {
+    // Continuation: walk the target from the colour of c = 0 (a flat ½) to `rgb`, each solve
+    // starting from the previous one, so that saturated colours are reached without divergence.
+    Vec3 from_grey{0.0, 0.0, 0.0};
+    const Vec3 grey = model.evaluate(from_grey, nullptr);
     constexpr int kSteps = 16;
+    double grey_error = 0.0;
     for (int s = 1; s <= kSteps; ++s) {
       const double a = double(s) / kSteps;
-      const Vec3 t{start[0] + a * (target[0] - start[0]), start[1] + a * (target[1] - start[1]),
-                   start[2] + a * (target[2] - start[2])};
-      newton(model, t, c, s == kSteps ? 200 : 20);
+      const Vec3 t{grey[0] + a * (target[0] - grey[0]), grey[1] + a * (target[1] - grey[1]),
+                   grey[2] + a * (target[2] - grey[2])};
+      grey_error = newton(model, t, from_grey, s == kSteps ? 200 : 20);
     }
+    if (grey_error < error) c = from_grey, error = grey_error;
   }
-  return spectra::SigmoidPolynomial{{float(c[0]), float(c[1]), float(c[2])}};
+  return {spectra::SigmoidPolynomial{{float(c[0]), float(c[1]), float(c[2])}}, float(error)};
+}
+
+spectra::SigmoidPolynomial fit_sigmoid_polynomial(const Rgb& rgb, const RgbColorSpace& cs) {
+  return fit_sigmoid_polynomial(rgb, cs, spectra::SigmoidPolynomial{}).polynomial;
 }
 
 Spectrum rgb_reflectance_spectrum(const Rgb& rgb, const RgbColorSpace& cs) {

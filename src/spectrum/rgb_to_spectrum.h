@@ -16,6 +16,15 @@ namespace prism {
 // a residual of 1e-7 or after its iteration budget.
 spectra::SigmoidPolynomial fit_sigmoid_polynomial(const Rgb& rgb, const RgbColorSpace& cs);
 
+// The same solve, started from `start` (e.g. the fit of a neighbouring colour, which makes it a
+// few Newton steps) and falling back to the continuation from grey when that does not converge.
+// `residual` is the largest RGB error left, max |rgb(c) − rgb|.
+struct SigmoidFit {
+  spectra::SigmoidPolynomial polynomial;
+  float residual = 0.0f;
+};
+SigmoidFit fit_sigmoid_polynomial(const Rgb& rgb, const RgbColorSpace& cs, const spectra::SigmoidPolynomial& start);
+
 // A reflectance spectrum in [0, 1] whose colour under cs's white is `rgb` (clamped to [0, 1]).
 // Greys become constant spectra.
 Spectrum rgb_reflectance_spectrum(const Rgb& rgb, const RgbColorSpace& cs = RgbColorSpace::srgb());
