@@ -16,12 +16,13 @@ set(PRISM_SPECTRUM_FIT_SOURCES
 
 # prism_rgb_table_generator fits the RGB → sigmoid-coefficient table (rgb_spectrum_table.h) at
 # build time. It compiles its own copy of the fit sources without prism_options, so that the
-# sanitizer and fuzz builds do not instrument it, and always with -O2, so that generation stays
-# a few seconds in every configuration.
+# sanitizer and fuzz builds do not instrument it, and always optimised, so that generation
+# stays about 10 s of one core in every configuration (the warnings are prism_options' own).
 set(PRISM_RGB_TABLE_RESOLUTION 64 CACHE STRING "Resolution R of the RGB → spectrum table (3·R³ cells)")
 add_executable(prism_rgb_table_generator spectrum/rgb_table_generator.cpp ${PRISM_SPECTRUM_FIT_SOURCES})
 target_include_directories(prism_rgb_table_generator PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_options(prism_rgb_table_generator PRIVATE -O2)
+target_compile_options(prism_rgb_table_generator PRIVATE -O3 -fno-math-errno
+  -Wall -Wextra -Wpedantic -Wshadow -Wno-unused-parameter)
 target_link_libraries(prism_rgb_table_generator PRIVATE fmt::fmt)
 set(PRISM_RGB_TABLE_SOURCE ${CMAKE_CURRENT_BINARY_DIR}/generated/rgb_table_srgb.cpp)
 add_custom_command(

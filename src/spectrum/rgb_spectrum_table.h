@@ -21,6 +21,7 @@
 // and 1 where the coefficients change fastest. Each cell holds the 3 polynomial coefficients.
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "spectrum/color_space.h"
 #include "spectrum/sampled_spectrum.h"
@@ -53,20 +54,26 @@ class RgbToSpectrumTable {
   spectra::SigmoidPolynomial operator()(const Rgb& rgb) const {
     const float v[3] = {unit_clamp(rgb.r), unit_clamp(rgb.g), unit_clamp(rgb.b)};
     if (v[0] == v[1] && v[1] == v[2]) return constant(v[0]);
-    const int maxc = v[0] > v[1] ? (v[0] > v[2] ? 0 : 2) : (v[1] > v[2] ? 1 : 2);
+    // The largest component (of equals the later one, as pbrt-v4), by arithmetic rather than
+    // branches: which component is largest changes unpredictably from texel to texel.
+    const int max01 = int(!(v[0] > v[1]));
+    const int maxc = 2 + (max01 - 2) * int(v[max01] > v[2]);
+    static constexpr int kNext[3] = {1, 2, 0}, kAfterNext[3] = {2, 0, 1};
     const float z = v[maxc];  // > 0: the components differ and none is negative
     const int R = resolution_;
-    const float x = v[(maxc + 1) % 3] * float(R - 1) / z;
-    const float y = v[(maxc + 2) % 3] * float(R - 1) / z;
+    const float to_grid = float(R - 1) / z;
+    const float x = v[kNext[maxc]] * to_grid, y = v[kAfterNext[maxc]] * to_grid;
     const int xi = std::min(int(x), R - 2), yi = std::min(int(y), R - 2);
-    // The z interval: the last node <= z (binary search; nodes increase from 0 to 1).
-    int lo = 0, hi = R - 1;
-    while (hi - lo > 1) {
-      const int mid = (lo + hi) / 2;
-      (z_nodes_[mid] <= z ? lo : hi) = mid;
+    // The z interval: the last of nodes 0 … R−2 that is <= z (nodes increase from 0 to 1).
+    // Branch-free binary search: texels' z are unpredictable, so branches would mispredict.
+    int lo = 0;
+    for (int n = R - 1; n > 1;) {
+      const int half = n / 2;
+      lo = z_nodes_[lo + half] <= z ? lo + half : lo;
+      n -= half;
     }
     const float dx = x - float(xi), dy = y - float(yi);
-    const float dz = (z - z_nodes_[lo]) / (z_nodes_[lo + 1] - z_nodes_[lo]);
+    const float dz = (z - z_nodes_[lo]) * inverse_z_steps_[std::size_t(lo)];
     const float* c000 = coefficients_ + cell_index(maxc, lo, yi, xi, R);
     // Strides of one step in x, y, z.
     const int sx = 3, sy = 3 * R, sz = 3 * R * R;
@@ -107,6 +114,7 @@ class RgbToSpectrumTable {
 
   int resolution_;
   const float* z_nodes_;
+  std::vector<float> inverse_z_steps_;  // 1 / (z_{k+1} − z_k): a multiplication per lookup, not a division
   const float* coefficients_;
   const RgbColorSpace* color_space_;
   spectra::Tabulated illuminant_;
@@ -142,7 +150,8 @@ class RgbUnboundedSpectrum {
     const Rgb p{positive(rgb.r), positive(rgb.g), positive(rgb.b)};
     const float m = p.max_component();
     scale_ = std::isfinite(m) ? 2.0f * m : 0.0f;
-    polynomial_ = scale_ > 0.0f ? table({p.r / scale_, p.g / scale_, p.b / scale_}) : RgbToSpectrumTable::constant(0.0f);
+    const float inverse = scale_ > 0.0f ? 1.0f / scale_ : 0.0f;
+    polynomial_ = scale_ > 0.0f ? table({p.r * inverse, p.g * inverse, p.b * inverse}) : RgbToSpectrumTable::constant(0.0f);
   }
 
   float operator()(float lambda_nm) const { return scale_ * polynomial_(lambda_nm); }

@@ -87,8 +87,11 @@ struct SigmoidPolynomial {
   static constexpr float kLambdaOrigin = 360.0f;
   static constexpr float kLambdaScale = 1.0f / 470.0f;
   static float sigmoid(float x) {
-    if (std::isinf(x)) return x > 0.0f ? 1.0f : 0.0f;
-    return 0.5f + x / (2.0f * std::sqrt(1.0f + x * x));
+    // Clamping instead of testing for ±∞ keeps loops over wavelengths free of branches (they
+    // vectorise): beyond 1e18 the result is 0 or 1 exactly, since 1 + x² rounds to x² and
+    // √(x²) = |x| in binary floating point. NaN stays NaN.
+    const float y = std::clamp(x, -1e18f, 1e18f);
+    return 0.5f + y / (2.0f * std::sqrt(1.0f + y * y));
   }
   float operator()(float lambda_nm) const {
     const float t = (lambda_nm - kLambdaOrigin) * kLambdaScale;
