@@ -46,6 +46,14 @@ Spectrum low_pressure_sodium() {
   });
 }
 
+// A transparent crystal's index from its dispersion formula, at 1 nm over the formula's range and
+// held at the end values outside it.
+Spectrum from_formula(const data::DispersionFormula& f) {
+  std::vector<float> values;
+  for (float l = f.lambda_min_nm; l <= f.lambda_max_nm; l += 1.0f) values.push_back(float(f.n(double(l) * 1e-3)));
+  return Spectrum::tabulated(f.lambda_min_nm, 1.0f, std::move(values), Extrapolation::clamp);
+}
+
 using Registry = std::map<std::string, std::function<Spectrum()>, std::less<>>;
 
 const Registry& registry() {
@@ -63,6 +71,10 @@ const Registry& registry() {
     m["stdillum-D50"] = [] { return from_table(data::cie_d50); };
     m["stdillum-D65"] = [] { return from_table(data::cie_d65); };
     m["stdillum-E"] = [] { return Spectrum::constant(1.0f); };
+    // The ACES white (SMPTE ST 2065-1; Academy TB-2018-001): CIE daylight at a nominal 6000 K
+    // on the pre-1968 temperature scale, i.e. 6000 · 1.4388/1.4380 K (the change of c₂), whose
+    // chromaticity is ACES's (0.32168, 0.33767).
+    m["illum-acesD60"] = [] { return cie_daylight(6000.0f * 1.4388f / 1.4380f); };
     for (int i = 0; i < 12; ++i)
       m[fmt::format("stdillum-F{}", i + 1)] = [i] { return from_table(data::cie_f[std::size_t(i)]); };
     for (int i = 0; i < int(data::cie_led_b.size()); ++i)
@@ -72,18 +84,25 @@ const Registry& registry() {
     const std::pair<const char*, const data::SellmeierCoefficients*> glasses[] = {
         {"glass-BK7", &data::glass_bk7},   {"glass-BAF10", &data::glass_baf10}, {"glass-FK51A", &data::glass_fk51a},
         {"glass-LASF9", &data::glass_lasf9}, {"glass-SF5", &data::glass_sf5},   {"glass-SF10", &data::glass_sf10},
-        {"glass-SF11", &data::glass_sf11}, {"glass-fused-silica", &data::glass_fused_silica}};
+        {"glass-SF11", &data::glass_sf11}, {"glass-fused-silica", &data::glass_fused_silica},
+        // pbrt-v4's names for the same three SCHOTT glasses.
+        {"glass-F5", &data::glass_sf5}, {"glass-F10", &data::glass_sf10}, {"glass-F11", &data::glass_sf11}};
     // (No structured bindings captured in lambdas: clang before 16 rejects them.)
     for (const auto& glass : glasses) {
       const data::SellmeierCoefficients* g = glass.second;
       m[glass.first] = [g] { return from_sellmeier(*g); };
     }
     const std::pair<const char*, const data::ComplexIndexTable*> metals[] = {
-        {"Au", &data::metal_au}, {"Ag", &data::metal_ag}, {"Cu", &data::metal_cu}, {"Al", &data::metal_al}};
+        {"Au", &data::metal_au}, {"Ag", &data::metal_ag}, {"Cu", &data::metal_cu}, {"Al", &data::metal_al},
+        {"CuZn", &data::metal_cuzn}};
     for (const auto& metal : metals) {
       const data::ComplexIndexTable* t = metal.second;
       m[fmt::format("metal-{}-eta", metal.first)] = [t] { return from_table(t->eta); };
       m[fmt::format("metal-{}-k", metal.first)] = [t] { return from_table(t->k); };
+    }
+    for (const data::DispersionFormula* crystal : {&data::dielectric_mgo, &data::dielectric_tio2}) {
+      m[fmt::format("metal-{}-eta", crystal->name)] = [crystal] { return from_formula(*crystal); };
+      m[fmt::format("metal-{}-k", crystal->name)] = [] { return Spectrum::constant(0.0f); };
     }
     return m;
   }();
@@ -119,6 +138,29 @@ std::optional<Spectrum> find_named_spectrum(std::string_view name) {
   const auto it = registry().find(name);
   if (it == registry().end()) return std::nullopt;
   return *cached(it->first, it->second);
+}
+
+Spectrum cie_daylight(float cct) {
+  if (!(cct >= 4000.0f && cct <= 25000.0f))
+    throw InputError(fmt::format("CIE daylight at {} K: the CIE defines it for 4000-25000 K", cct));
+  // The daylight locus (CIE 015, daylight illuminants of any correlated colour temperature T):
+  // x_D = −4.6070e9/T³ + 2.9678e6/T² + 0.09911e3/T + 0.244063 up to 7000 K,
+  // x_D = −2.0064e9/T³ + 1.9018e6/T² + 0.24748e3/T + 0.237040 above, y_D = −3 x_D² + 2.870 x_D − 0.275;
+  // then S = S0 + M1 S1 + M2 S2 with M = 0.0241 + 0.2562 x_D − 0.7341 y_D,
+  // M1 = (−1.3515 − 1.7703 x_D + 5.9114 y_D)/M, M2 = (0.0300 − 31.4424 x_D + 30.0717 y_D)/M,
+  // M1 and M2 rounded to three decimals as the CIE prescribes (which reproduces its D65 table).
+  const double t = cct;
+  const double x = t <= 7000.0 ? -4.6070e9 / (t * t * t) + 2.9678e6 / (t * t) + 0.09911e3 / t + 0.244063
+                               : -2.0064e9 / (t * t * t) + 1.9018e6 / (t * t) + 0.24748e3 / t + 0.237040;
+  const double y = -3.0 * x * x + 2.870 * x - 0.275;
+  const double M = 0.0241 + 0.2562 * x - 0.7341 * y;
+  const double M1 = std::round((-1.3515 - 1.7703 * x + 5.9114 * y) / M * 1000.0) / 1000.0;
+  const double M2 = std::round((0.0300 - 31.4424 * x + 30.0717 * y) / M * 1000.0) / 1000.0;
+  const auto& [S0, S1, S2] = data::cie_daylight_components;
+  std::vector<float> values;
+  for (std::size_t i = 0; i < S0.values.size(); ++i)
+    values.push_back(float(S0.values[i] + M1 * S1.values[i] + M2 * S2.values[i]));
+  return Spectrum::tabulated(S0.lambda_start, S0.lambda_step, std::move(values));
 }
 
 Spectrum named_spectrum(std::string_view name) {

@@ -613,10 +613,57 @@ constexpr float kCieLedB5[81] = {
     0.274687339940602f,
 };
 
+// CIE daylight components S0, S1, S2 (relative spectral power), 300-830 nm at 5 nm:
+// CIE 15.2-1986 "Colorimetry", Table 1.2 (the CIE defines them at 10 nm; the 5 nm entries are
+// the means of their neighbours). Transcribed from the plain-text copies CIEs0.txt, CIEs1.txt
+// and CIEs2.txt in GitHub eseguraca6/slacecodes, matfiles/matlab_files/MZDDE/CIE/ (commit
+// 70916dd7376fab0ca0221f1925445a21f5049648); the named-spectra test checks that they rebuild
+// the CIE D65 table above. They give CIE daylight of any correlated colour temperature.
+constexpr float kCieDaylightS0[] = {
+    0.04f, 3.02f, 6.00f, 17.80f, 29.60f, 42.45f, 55.30f, 56.30f, 57.30f, 59.55f,
+    61.80f, 61.65f, 61.50f, 65.15f, 68.80f, 66.10f, 63.40f, 64.60f, 65.80f, 80.30f,
+    94.80f, 99.80f, 104.80f, 105.35f, 105.90f, 101.35f, 96.80f, 105.35f, 113.90f, 119.75f,
+    125.60f, 125.55f, 125.50f, 123.40f, 121.30f, 121.30f, 121.30f, 117.40f, 113.50f, 113.30f,
+    113.10f, 111.95f, 110.80f, 108.65f, 106.50f, 107.65f, 108.80f, 107.05f, 105.30f, 104.85f,
+    104.40f, 102.20f, 100.00f, 98.00f, 96.00f, 95.55f, 95.10f, 92.10f, 89.10f, 89.80f,
+    90.50f, 90.40f, 90.30f, 89.35f, 88.40f, 86.20f, 84.00f, 84.55f, 85.10f, 83.50f,
+    81.90f, 82.25f, 82.60f, 83.75f, 84.90f, 83.10f, 81.30f, 76.60f, 71.90f, 73.10f,
+    74.30f, 75.35f, 76.40f, 69.85f, 63.30f, 67.50f, 71.70f, 74.35f, 77.00f, 71.10f,
+    65.20f, 56.45f, 47.70f, 58.15f, 68.60f, 66.80f, 65.00f, 65.50f, 66.00f, 63.50f,
+    61.00f, 57.15f, 53.30f, 56.10f, 58.90f, 60.40f, 61.90f,
+};
+constexpr float kCieDaylightS1[] = {
+    0.02f, 2.26f, 4.50f, 13.45f, 22.40f, 32.20f, 42.00f, 41.30f, 40.60f, 41.10f,
+    41.60f, 39.80f, 38.00f, 40.20f, 42.40f, 40.45f, 38.50f, 36.75f, 35.00f, 39.20f,
+    43.40f, 44.85f, 46.30f, 45.10f, 43.90f, 40.50f, 37.10f, 36.90f, 36.70f, 36.30f,
+    35.90f, 34.25f, 32.60f, 30.25f, 27.90f, 26.10f, 24.30f, 22.20f, 20.10f, 18.15f,
+    16.20f, 14.70f, 13.20f, 10.90f, 8.60f, 7.35f, 6.10f, 5.15f, 4.20f, 3.05f,
+    1.90f, 0.95f, 0.00f, -0.80f, -1.60f, -2.55f, -3.50f, -3.50f, -3.50f, -4.65f,
+    -5.80f, -6.50f, -7.20f, -7.90f, -8.60f, -9.05f, -9.50f, -10.20f, -10.90f, -10.80f,
+    -10.70f, -11.35f, -12.00f, -13.00f, -14.00f, -13.80f, -13.60f, -12.80f, -12.00f, -12.65f,
+    -13.30f, -13.10f, -12.90f, -11.75f, -10.60f, -11.10f, -11.60f, -11.90f, -12.20f, -11.20f,
+    -10.20f, -9.00f, -7.80f, -9.50f, -11.20f, -10.80f, -10.40f, -10.50f, -10.60f, -10.15f,
+    -9.70f, -9.00f, -8.30f, -8.80f, -9.30f, -9.55f, -9.80f,
+};
+constexpr float kCieDaylightS2[] = {
+    0.00f, 1.00f, 2.00f, 3.00f, 4.00f, 6.25f, 8.50f, 8.15f, 7.80f, 7.25f,
+    6.70f, 6.00f, 5.30f, 5.70f, 6.10f, 4.55f, 3.00f, 2.10f, 1.20f, 0.05f,
+    -1.10f, -0.80f, -0.50f, -0.60f, -0.70f, -0.95f, -1.20f, -1.90f, -2.60f, -2.75f,
+    -2.90f, -2.85f, -2.80f, -2.70f, -2.60f, -2.60f, -2.60f, -2.20f, -1.80f, -1.65f,
+    -1.50f, -1.40f, -1.30f, -1.25f, -1.20f, -1.10f, -1.00f, -0.75f, -0.50f, -0.40f,
+    -0.30f, -0.15f, 0.00f, 0.10f, 0.20f, 0.35f, 0.50f, 1.30f, 2.10f, 2.65f,
+    3.20f, 3.65f, 4.10f, 4.40f, 4.70f, 4.90f, 5.10f, 5.90f, 6.70f, 7.00f,
+    7.30f, 7.95f, 8.60f, 9.20f, 9.80f, 10.00f, 10.20f, 9.25f, 8.30f, 8.95f,
+    9.60f, 9.05f, 8.50f, 7.75f, 7.00f, 7.30f, 7.60f, 7.80f, 8.00f, 7.35f,
+    6.70f, 5.95f, 5.20f, 6.30f, 7.40f, 7.10f, 6.80f, 6.90f, 7.00f, 6.70f,
+    6.40f, 5.95f, 5.50f, 5.80f, 6.10f, 6.30f, 6.50f,
+};
+
 static_assert(std::size(kCie1931X) == 471 && std::size(kCie1931Y) == 471 && std::size(kCie1931Z) == 471);
 static_assert(std::size(kCieD65) == 107 && std::size(kCieD50) == 107);
 static_assert(std::size(kCieF1) == 81 && std::size(kCieF12) == 81);
 static_assert(std::size(kCieLedB1) == 81 && std::size(kCieLedB5) == 81);
+static_assert(std::size(kCieDaylightS0) == 107 && std::size(kCieDaylightS1) == 107 && std::size(kCieDaylightS2) == 107);
 
 }  // namespace
 
@@ -625,6 +672,9 @@ constinit const RegularTable cie1931_y{360.0f, 1.0f, kCie1931Y};
 constinit const RegularTable cie1931_z{360.0f, 1.0f, kCie1931Z};
 constinit const RegularTable cie_d65{300.0f, 5.0f, kCieD65};
 constinit const RegularTable cie_d50{300.0f, 5.0f, kCieD50};
+constinit const std::array<RegularTable, 3> cie_daylight_components{{
+    {300.0f, 5.0f, kCieDaylightS0}, {300.0f, 5.0f, kCieDaylightS1}, {300.0f, 5.0f, kCieDaylightS2},
+}};
 constinit const std::array<RegularTable, 12> cie_f{{
     {380.0f, 5.0f, kCieF1},  {380.0f, 5.0f, kCieF2},  {380.0f, 5.0f, kCieF3},
     {380.0f, 5.0f, kCieF4},  {380.0f, 5.0f, kCieF5},  {380.0f, 5.0f, kCieF6},

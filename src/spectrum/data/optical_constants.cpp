@@ -250,6 +250,58 @@ constexpr float al_k[] = {
 static_assert(std::size(al_lambda_nm) == 297 && std::size(al_eta) == 297 &&
               std::size(al_k) == 297);
 
+// CuZn (brass, 70% Cu / 30% Zn): 95 samples, 210-2500 nm (every row of the source from 210 to
+// 1000 nm, then every 100 nm to 2500 nm: the source's 10 nm rows vary smoothly there).
+// M. R. Querry, "Optical constants", Contractor Report CRDC-CR-85034 (1985),
+// https://apps.dtic.mil/sti/citations/ADA158623. Room temperature.
+// Transcribed from refractiveindex.info database (CC0), GitHub
+// polyanskiy/refractiveindex.info-database, database/data/other/alloys/Cu-Zn/nk/Querry-Cu70Zn30.yml
+// (commit 37773dce8128ccabcd9d5108d9958d6041244661).
+constexpr float cuzn_lambda_nm[] = {
+    210.0f, 220.0f, 230.0f, 240.0f, 250.0f, 260.0f, 270.0f, 280.0f,
+    290.0f, 300.0f, 310.0f, 320.0f, 330.0f, 340.0f, 350.0f, 360.0f,
+    370.0f, 380.0f, 390.0f, 400.0f, 410.0f, 420.0f, 430.0f, 440.0f,
+    450.0f, 460.0f, 470.0f, 480.0f, 490.0f, 500.0f, 510.0f, 520.0f,
+    530.0f, 540.0f, 550.0f, 560.0f, 570.0f, 580.0f, 590.0f, 600.0f,
+    610.0f, 620.0f, 630.0f, 640.0f, 650.0f, 660.0f, 670.0f, 680.0f,
+    690.0f, 700.0f, 710.0f, 720.0f, 730.0f, 740.0f, 750.0f, 760.0f,
+    770.0f, 780.0f, 790.0f, 800.0f, 810.0f, 820.0f, 830.0f, 840.0f,
+    850.0f, 860.0f, 870.0f, 880.0f, 890.0f, 900.0f, 910.0f, 920.0f,
+    930.0f, 940.0f, 950.0f, 960.0f, 970.0f, 980.0f, 990.0f, 1000.0f,
+    1100.0f, 1200.0f, 1300.0f, 1400.0f, 1500.0f, 1600.0f, 1700.0f, 1800.0f,
+    1900.0f, 2000.0f, 2100.0f, 2200.0f, 2300.0f, 2400.0f, 2500.0f,
+};
+constexpr float cuzn_eta[] = {
+    1.140f, 1.179f, 1.227f, 1.271f, 1.301f, 1.315f, 1.323f, 1.336f,
+    1.358f, 1.388f, 1.419f, 1.446f, 1.473f, 1.494f, 1.504f, 1.503f,
+    1.497f, 1.487f, 1.471f, 1.445f, 1.405f, 1.350f, 1.278f, 1.191f,
+    1.094f, 0.994f, 0.900f, 0.816f, 0.745f, 0.686f, 0.639f, 0.602f,
+    0.573f, 0.549f, 0.527f, 0.505f, 0.484f, 0.468f, 0.460f, 0.450f,
+    0.452f, 0.449f, 0.445f, 0.444f, 0.444f, 0.445f, 0.444f, 0.444f,
+    0.445f, 0.446f, 0.448f, 0.450f, 0.452f, 0.455f, 0.457f, 0.458f,
+    0.460f, 0.464f, 0.469f, 0.473f, 0.478f, 0.481f, 0.483f, 0.486f,
+    0.490f, 0.494f, 0.500f, 0.507f, 0.515f, 0.523f, 0.531f, 0.538f,
+    0.546f, 0.555f, 0.563f, 0.572f, 0.580f, 0.588f, 0.596f, 0.603f,
+    0.675f, 0.761f, 0.844f, 0.942f, 1.044f, 1.158f, 1.288f, 1.398f,
+    1.547f, 1.711f, 1.878f, 2.028f, 2.182f, 2.324f, 2.456f,
+};
+constexpr float cuzn_k[] = {
+    1.314f, 1.381f, 1.442f, 1.482f, 1.512f, 1.544f, 1.586f, 1.637f,
+    1.688f, 1.731f, 1.764f, 1.789f, 1.807f, 1.815f, 1.815f, 1.815f,
+    1.818f, 1.818f, 1.813f, 1.805f, 1.794f, 1.786f, 1.784f, 1.797f,
+    1.829f, 1.883f, 1.957f, 2.046f, 2.145f, 2.250f, 2.358f, 2.464f,
+    2.568f, 2.668f, 2.765f, 2.860f, 2.958f, 3.059f, 3.159f, 3.253f,
+    3.345f, 3.434f, 3.522f, 3.609f, 3.695f, 3.778f, 3.860f, 3.943f,
+    4.025f, 4.106f, 4.186f, 4.266f, 4.346f, 4.424f, 4.501f, 4.579f,
+    4.657f, 4.737f, 4.814f, 4.890f, 4.965f, 5.039f, 5.115f, 5.192f,
+    5.269f, 5.346f, 5.423f, 5.500f, 5.575f, 5.650f, 5.724f, 5.797f,
+    5.870f, 5.944f, 6.016f, 6.087f, 6.158f, 6.228f, 6.298f, 6.367f,
+    7.074f, 7.760f, 8.459f, 9.128f, 9.810f, 10.483f, 11.138f, 11.796f,
+    12.459f, 13.101f, 13.725f, 14.324f, 14.909f, 15.522f, 16.114f,
+};
+static_assert(std::size(cuzn_lambda_nm) == 95 && std::size(cuzn_eta) == 95 &&
+              std::size(cuzn_k) == 95);
+
 }  // namespace
 
 constexpr ComplexIndexTable metal_au{
@@ -278,6 +330,38 @@ constexpr ComplexIndexTable metal_al{
     {al_lambda_nm, al_eta},
     {al_lambda_nm, al_k},
     "McPeak et al. 2015, ACS Photonics 2, 326 (refractiveindex.info main/Al/McPeak.yml)",
+};
+
+constexpr ComplexIndexTable metal_cuzn{
+    "CuZn",
+    {cuzn_lambda_nm, cuzn_eta},
+    {cuzn_lambda_nm, cuzn_k},
+    "Querry 1985, CRDC-CR-85034 (refractiveindex.info other/alloys/Cu-Zn/Querry-Cu70Zn30.yml)",
+};
+
+// Transparent crystals pbrt-v4 lists among its metals, as dispersion formulas of the
+// refractiveindex.info database (CC0; "formula 4" there is
+// n^2 = C1 + C2 lambda^C3 / (lambda^2 - C4^C5) + C6 lambda^C7 / (lambda^2 - C8^C9) + C10 lambda^C11 + C12 lambda^C13,
+// lambda in um). Neither source gives an extinction coefficient: both are transparent over
+// their range, so k = 0.
+// MgO: R. E. Stephens and I. H. Malitson, "Index of refraction of magnesium oxide",
+// J. Res. Natl. Bur. Stand. 49, 249-252 (1952), doi:10.6028/jres.049.025; 23.3 C, the formula
+// for the whole transmission range 0.36-5.4 um (database/data-nk/main/MgO/Stephens.yml,
+// commit 5f69b9115a04d5ae68b4dfc945ec92ed38a157fd):
+// n^2 = 2.956362 + 0.02195770 / (lambda^2 - 0.01428322) - 0.01062387 lambda^2 - 0.0000204968 lambda^4.
+constexpr DispersionFormula dielectric_mgo{
+    "MgO", 2.956362, 0.02195770, 0.01428322, -0.01062387, -0.0000204968, 360.0f, 5400.0f,
+    "Stephens & Malitson 1952, J. Res. NBS 49, 249 (refractiveindex.info main/MgO/Stephens.yml)",
+};
+// TiO2 (rutile, ordinary ray): J. R. Devore, "Refractive indices of rutile and sphalerite",
+// J. Opt. Soc. Am. 41, 416-419 (1951), doi:10.1364/JOSA.41.000416; room temperature, valid
+// 0.43-1.53 um (database/data-nk/main/TiO2/Devore-o.yml, commit
+// 96dcbbe845b94a9135564ea923f1390150e6eca0): n^2 = 5.913 + 0.2441 / (lambda^2 - 0.0803).
+// Below 430 nm rutile approaches its absorption edge (about 3 eV) and the formula's pole at
+// 283 nm; the index is held at its 430 nm value there instead.
+constexpr DispersionFormula dielectric_tio2{
+    "TiO2", 5.913, 0.2441, 0.0803, 0.0, 0.0, 430.0f, 1530.0f,
+    "Devore 1951, J. Opt. Soc. Am. 41, 416 (refractiveindex.info main/TiO2/Devore-o.yml)",
 };
 
 // SCHOTT optical glass, Sellmeier coefficients from the SCHOTT Zemax catalogue
