@@ -7,8 +7,9 @@
 //  - Constant colours in scene files are upsampled once, at scene load, by the exact solve of
 //    rgb_to_spectrum.h (rgb_reflectance_spectrum, rgb_illuminant_spectrum): it has no
 //    interpolation error and its cost (well under a millisecond per colour) does not matter there.
-//  - Per-texel colours (image textures) go through this table: a lookup is a few ns (trilinear
-//    interpolation of coefficients), where a solve would cost about 100 µs per texel and sample.
+//  - Per-texel colours (image textures) go through this table: a lookup and the evaluation at 4
+//    wavelengths take tens of ns (bench/spectrum_bench.cpp, BM_RgbTexelToSampledSpectrum), where
+//    a solve costs about 25 µs (BM_FitSigmoidPolynomial).
 //    The table is fitted by the build (rgb_table_generator.cpp, with the same solver) and its
 //    accuracy against the exact solve is measured by tests/spectrum/rgb_spectrum_table_test.cpp
 //    and written down in docs/rgb-spectrum-table.md.
@@ -61,8 +62,8 @@ class RgbToSpectrumTable {
     static constexpr int kNext[3] = {1, 2, 0}, kAfterNext[3] = {2, 0, 1};
     const float z = v[maxc];  // > 0: the components differ and none is negative
     const int R = resolution_;
-    const float to_grid = float(R - 1) / z;
-    const float x = v[kNext[maxc]] * to_grid, y = v[kAfterNext[maxc]] * to_grid;
+    // (R − 1)·v / z rather than v · ((R − 1) / z): the quotient stays finite for any z > 0.
+    const float x = float(R - 1) * v[kNext[maxc]] / z, y = float(R - 1) * v[kAfterNext[maxc]] / z;
     const int xi = std::min(int(x), R - 2), yi = std::min(int(y), R - 2);
     // The z interval: the last of nodes 0 … R−2 that is <= z (nodes increase from 0 to 1).
     // Branch-free binary search: texels' z are unpredictable, so branches would mispredict.
@@ -150,8 +151,7 @@ class RgbUnboundedSpectrum {
     const Rgb p{positive(rgb.r), positive(rgb.g), positive(rgb.b)};
     const float m = p.max_component();
     scale_ = std::isfinite(m) ? 2.0f * m : 0.0f;
-    const float inverse = scale_ > 0.0f ? 1.0f / scale_ : 0.0f;
-    polynomial_ = scale_ > 0.0f ? table({p.r * inverse, p.g * inverse, p.b * inverse}) : RgbToSpectrumTable::constant(0.0f);
+    polynomial_ = scale_ > 0.0f ? table({p.r / scale_, p.g / scale_, p.b / scale_}) : RgbToSpectrumTable::constant(0.0f);
   }
 
   float operator()(float lambda_nm) const { return scale_ * polynomial_(lambda_nm); }

@@ -3,9 +3,10 @@
 // Efficient Spectral Upsampling"): a reflectance is the sigmoid of a quadratic in λ, whose three
 // coefficients are solved so that its colour under the colour space's white is the given RGB.
 //
-// prism solves each RGB value exactly when a scene is loaded (Gauss–Newton from grey with
-// continuation; well under a millisecond) instead of interpolating a precomputed coefficient
-// table: scenes hold constant colours, and the direct solve has no table interpolation error.
+// prism solves each constant RGB value of a scene exactly when the scene is loaded (Newton from
+// grey with continuation; well under a millisecond): the direct solve has no table interpolation
+// error. Colours that change per texel use the precomputed coefficient table of
+// rgb_spectrum_table.h instead, which the build fits with this same solver.
 #include "spectrum/color_space.h"
 #include "spectrum/spectrum.h"
 

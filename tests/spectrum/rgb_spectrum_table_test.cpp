@@ -183,7 +183,7 @@ TEST(RgbSpectrumTable, GreysAreFlat) {
 
 TEST(RgbSpectrumTable, EdgeCasesAreFinite) {
   const std::vector<Rgb> edges = {{0, 0, 0}, {1, 1, 1}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 0}, {0, 1, 1},
-                                  {1, 0, 1}, {1e-8f, 0, 0}, {1, 1e-8f, 1e-8f}, {0.5f, 0.5f, 0.5000001f},
+                                  {1, 0, 1}, {1e-8f, 0, 0}, {1e-40f, 0, 0}, {1e-38f, 1e-39f, 0}, {1, 1e-8f, 1e-8f}, {0.5f, 0.5f, 0.5000001f},
                                   {NAN, 0.5f, 0.2f}, {-1, 2, 0.3f}, {1e30f, 0, 1}, {INFINITY, 1, 1}};
   SampledWavelengths<4> w;
   for (int i = 0; i < 4; ++i) w.lambda[i] = 360.0f + 117.5f * float(i), w.pdf[i] = 1.0f;
