@@ -3,9 +3,10 @@
 // Efficient Spectral Upsampling"): a reflectance is the sigmoid of a quadratic in λ, whose three
 // coefficients are solved so that its colour under the colour space's white is the given RGB.
 //
-// prism solves each RGB value exactly when a scene is loaded (Gauss–Newton from grey with
-// continuation; well under a millisecond) instead of interpolating a precomputed coefficient
-// table: scenes hold constant colours, and the direct solve has no table interpolation error.
+// prism solves each constant RGB value of a scene exactly when the scene is loaded (Newton from
+// grey with continuation; well under a millisecond): the direct solve has no table interpolation
+// error. Colours that change per texel use the precomputed coefficient table of
+// rgb_spectrum_table.h instead, which the build fits with this same solver.
 #include "spectrum/color_space.h"
 #include "spectrum/spectrum.h"
 
@@ -15,6 +16,15 @@ namespace prism {
 // Greys and colours on the cube's faces need ever larger coefficients; the solve stops at
 // a residual of 1e-7 or after its iteration budget.
 spectra::SigmoidPolynomial fit_sigmoid_polynomial(const Rgb& rgb, const RgbColorSpace& cs);
+
+// The same solve, started from `start` (e.g. the fit of a neighbouring colour, which makes it a
+// few Newton steps) and falling back to the continuation from grey when that does not converge.
+// `residual` is the largest RGB error left, max |rgb(c) − rgb|.
+struct SigmoidFit {
+  spectra::SigmoidPolynomial polynomial;
+  float residual = 0.0f;
+};
+SigmoidFit fit_sigmoid_polynomial(const Rgb& rgb, const RgbColorSpace& cs, const spectra::SigmoidPolynomial& start);
 
 // A reflectance spectrum in [0, 1] whose colour under cs's white is `rgb` (clamped to [0, 1]).
 // Greys become constant spectra.
