@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "geometry/vector.h"
+#include "spectrum/rgb_to_spectrum.h"
 #include "spectrum/spectrum.h"
 #include "util/error.h"
 
@@ -27,13 +28,6 @@ const char* parameter_type_name(ParameterType type);
 // "float", "integer", "bool", "string", "point2", "vector2", "point3"/"point", "vector3"/"vector",
 // "normal3"/"normal", "rgb"/"color", "blackbody", "spectrum", "texture"; nullopt otherwise.
 std::optional<ParameterType> parse_parameter_type(std::string_view name);
-
-// How an "rgb" value becomes a spectrum.
-enum class SpectrumKind {
-  reflectance,  // in [0, 1]: rgb_reflectance_spectrum (components > 1 are an error)
-  unbounded,    // ≥ 0, e.g. a scattering coefficient: rgb_reflectance_spectrum(rgb / m) scaled by m = max(r, g, b)
-  illuminant,   // emission: rgb_illuminant_spectrum
-};
 
 struct Parameter {
   ParameterType type = ParameterType::float_;

@@ -214,7 +214,11 @@ SpectrumTexture TextureBuilder::build_spectrum(const TextureEntity& t, SpectrumK
   if (t.type == "bilerp")
     return make_spectrum_texture(BilerpTexture<SpectrumTexture>{make_mapping_2d(t), tex("v00", 0.0f), tex("v01", 1.0f),
                                                                 tex("v10", 0.0f), tex("v11", 1.0f)});
-  unsupported_texture(t, "constant, scale, mix, directionmix, checkerboard, dots, bilerp");
+  if (t.type == "imagemap") return make_spectrum_texture(SpectrumImageTexture{make_image_lookup(t, *images_), kind});
+  if (t.type == "marble")
+    return make_spectrum_texture(MarbleTexture{make_mapping_3d(t), p.get_float("roughness", 0.5f), p.get_int("octaves", 8),
+                                               p.get_float("scale", 1.0f), p.get_float("variation", 0.2f), kind});
+  unsupported_texture(t, "constant, scale, mix, directionmix, checkerboard, dots, bilerp, imagemap, marble");
 }
 
 std::shared_ptr<const TextureImage> TextureBuilder::normal_map(const ParameterList& params, const std::string& name) {

@@ -12,6 +12,13 @@
 
 namespace prism {
 
+// How an RGB value becomes a spectrum, by what the spectrum is.
+enum class SpectrumKind {
+  reflectance,  // in [0, 1]: components > 1 are an error in a scene file, clamped in a texture
+  unbounded,    // ≥ 0, e.g. an index of refraction: a reflectance of rgb / m scaled by m = max(r, g, b)
+  illuminant,   // emission: the colour space's illuminant times an unbounded spectrum
+};
+
 // Coefficients whose spectrum reflects `rgb` (each component in [0, 1]) under cs's white.
 // Greys and colours on the cube's faces need ever larger coefficients; the solve stops at
 // a residual of 1e-7 or after its iteration budget.

@@ -16,6 +16,7 @@
 
 #include "spectrum/color_space.h"
 #include "texture/mapping.h"
+#include "texture/rgb_texel.h"
 #include "util/error.h"
 
 namespace prism {
@@ -80,6 +81,16 @@ struct ImageLookup {
 struct FloatImageTexture {
   ImageLookup lookup;
   float value(const TextureContext& c) const { return lookup.value(c); }
+};
+
+// An RGB (or grey) image as a spectrum of the kind its use needs (texture/rgb_texel.h).
+struct SpectrumImageTexture {
+  ImageLookup lookup;
+  SpectrumKind kind = SpectrumKind::reflectance;
+  template <typename W>
+  SpectrumOf<W> value(const TextureContext& c, const W& w) const {
+    return rgb_texel_spectrum(lookup.rgb(c), kind, w);
+  }
 };
 
 }  // namespace prism

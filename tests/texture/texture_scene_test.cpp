@@ -103,6 +103,38 @@ TEST(TextureScene, ImageScalesReflectance) {
   EXPECT_NEAR(right / left, 4.0, 0.15);
 }
 
+// Mean linear sRGB of the left and right halves.
+std::pair<Rgb, Rgb> half_colours(const Film& film) {
+  const Image image = film.to_image(RgbColorSpace::srgb());
+  Rgb left, right;
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x) {
+      const Rgb c = image.pixel(x, y);
+      Rgb& h = x < image.width() / 2 ? left : right;
+      h.r += c.r, h.g += c.g, h.b += c.b;
+    }
+  return {left, right};
+}
+
+TEST(TextureScene, RgbImageBecomesReflectanceSpectra) {
+  // Texel 0 (u < 0.5, the image's right) red, texel 1 green; both modes keep the colours.
+  Image image(2, 1);
+  image.set_pixel(0, 0, {0.7f, 0.05f, 0.05f});
+  image.set_pixel(1, 0, {0.05f, 0.6f, 0.05f});
+  const auto path = temp_folder() / "red-green.png";
+  write_png(path, image);
+  const std::string text = quad_scene(
+      fmt::format(R"(Texture "img" "spectrum" "imagemap" "string filename" "{}" "string filter" "point")", path.string()),
+      R"(Material "diffuse" "texture reflectance" "img")");
+  for (const std::string mode : {"", "rgb"}) {
+    const auto [green_side, red_side] = half_colours(render(text, mode));
+    EXPECT_GT(red_side.r, 5.0f * red_side.g) << mode;
+    EXPECT_GT(green_side.g, 5.0f * green_side.r) << mode;
+    // The reflected sky keeps the texel's colour: red/green ratios within a few percent of 0.7/0.6.
+    EXPECT_NEAR(red_side.r / green_side.g, 0.7 / 0.6, 0.06) << mode;
+  }
+}
+
 TEST(TextureScene, MixMaterialChoosesByAmount) {
   const std::string materials = R"(
     MakeNamedMaterial "bright" "string type" "diffuse" "rgb reflectance" [.9 .9 .9]

@@ -117,6 +117,20 @@ TEST(Textures, DotsAreInsideOrOutside) {
   EXPECT_LT(inside, n * n * 2 / 5);
 }
 
+TEST(Textures, MarbleIsAReflectance) {
+  const MarbleTexture marble;
+  SampledWavelengths<4> w;
+  for (int i = 0; i < 4; ++i) w.lambda[i] = 420.0f + 80.0f * float(i), w.pdf[i] = 1.0f;
+  float lo = 1.0f, hi = 0.0f;
+  for (int i = 0; i < 500; ++i) {
+    const SampledSpectrum<4> v = marble.value(at_point(0.1f * float(i), 0.37f * float(i % 17), 0.0f), w);
+    lo = std::min(lo, v.min_value()), hi = std::max(hi, v.max_value());
+  }
+  EXPECT_GE(lo, 0.0f);
+  EXPECT_LE(hi, 1.0f);
+  EXPECT_GT(hi - lo, 0.2f);  // veins: dark blue-grey against pale grey
+}
+
 TEST(ImageTexture, BilinearWrapAndFlip) {
   // 2×1 grey image: texel 0 = 0, texel 1 = 1. Texel centres at s = 0.25 and 0.75.
   auto image = std::make_shared<const TextureImage>(2, 1, 1, std::vector<float>{0.0f, 1.0f});
