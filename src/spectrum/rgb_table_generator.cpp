@@ -1,12 +1,13 @@
 // prism_rgb_table_generator: fits the table of Jakob–Hanika sigmoid coefficients that
 // RgbToSpectrumTable interpolates (see rgb_spectrum_table.h for the layout), for the sRGB colour
-// space under its white, and writes it as a C++ source file compiled into prism_core.
+// space under its white, and writes it as a binary file and the C++ source file that embeds it
+// in prism_core.
 // The build runs it once; every fit is rgb_to_spectrum.cpp's fit_sigmoid_polynomial, warm-started
 // from a neighbouring cell so that each cell costs a few Newton steps.
 // Usage: prism_rgb_table_generator RESOLUTION OUTPUT.cpp   (also writes OUTPUT.cpp.bin)
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <algorithm>
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -44,8 +45,9 @@ int run(int resolution, const std::string& output) {
           rgb[(maxc + 1) % 3] = x * b;
           rgb[(maxc + 2) % 3] = y * b;
           const SigmoidFit fit = fit_sigmoid_polynomial({rgb[0], rgb[1], rgb[2]}, cs, from);
-          // Black (z = 0) and the brightest faces can only be approached: the fit stops at its
-          // iteration budget there, which the table's interpolation does not mind.
+          // A few cells (12 of 3·64³) end at the fit's iteration budget instead of its 1e-7
+          // residual; white (1, 1, 1), which only an infinite coefficient reaches, keeps the
+          // largest residual, 2.2e-4 (exact greys do not read the table). They are reported.
           if (fit.residual > 1e-5f) ++unconverged;
           if (k > 0) worst_residual = std::max(worst_residual, fit.residual);
           float* cell = &coefficients[RgbToSpectrumTable::cell_index(maxc, k, j, row_i, R)];
@@ -62,7 +64,7 @@ int run(int resolution, const std::string& output) {
     }
   }
 
-  // The floats go to OUTPUT.bin (z nodes, then coefficients, native byte order: the generator
+  // The floats go to OUTPUT.cpp.bin (z nodes, then coefficients, native byte order: the generator
   // runs on the machine that builds prism_core), which OUTPUT.cpp embeds with the assembler's
   // .incbin: a 9 MB array as C++ source would take the compiler a gigabyte and many seconds.
   const std::string binary = output + ".bin";
