@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <tuple>
+#include <utility>
 #include <fmt/format.h>
 
 #include "scene/obj.h"
@@ -75,6 +77,15 @@ Material make_material(const MaterialEntity& m, bool rgb, const Warn& warn) {
   const auto spectrum = [&](const char* name, SpectrumKind kind, Spectrum fallback, Usage usage) {
     return for_mode(m.params.get_spectrum(name, kind).value_or(std::move(fallback)), usage, rgb);
   };
+  // GGX roughness as pbrt-v4 reads it: PREFIXuroughness and PREFIXvroughness default to
+  // PREFIXroughness (default 0), remapped to α = √roughness unless "remaproughness" is false.
+  const auto alphas = [&](const std::string& prefix) {
+    const bool remap = m.params.get_bool("remaproughness", true);
+    const float roughness = m.params.get_float(prefix + "roughness", 0.0f);
+    const float u = m.params.get_float(prefix + "uroughness", roughness);
+    const float v = m.params.get_float(prefix + "vroughness", roughness);
+    return remap ? std::pair{roughness_to_alpha(u), roughness_to_alpha(v)} : std::pair{u, v};
+  };
   if (m.type == "diffuse") {
     material = DiffuseMaterial{spectrum("reflectance", SpectrumKind::reflectance, Spectrum::constant(0.5f), Usage::reflectance)};
   } else if (m.type == "conductor") {
@@ -82,24 +93,18 @@ Material make_material(const MaterialEntity& m, bool rgb, const Warn& warn) {
     // RGB renderers such as pbrt-v3 did.
     ConductorMaterial c{spectrum("eta", SpectrumKind::unbounded, named_spectrum("metal-Cu-eta"), Usage::reflectance),
                         spectrum("k", SpectrumKind::unbounded, named_spectrum("metal-Cu-k"), Usage::reflectance)};
-    // GGX roughness as pbrt-v4: u/v default to "roughness", remapped to α = √roughness unless
-    // "remaproughness" is false.
-    const float roughness = m.params.get_float("roughness", 0.0f);
-    const float u = m.params.get_float("uroughness", roughness), v = m.params.get_float("vroughness", roughness);
-    const bool remap = m.params.get_bool("remaproughness", true);
-    c.alpha_x = remap ? roughness_to_alpha(u) : u;
-    c.alpha_y = remap ? roughness_to_alpha(v) : v;
+    std::tie(c.alpha_x, c.alpha_y) = alphas("");
     if (m.params.has("reflectance"))
       throw InputError(m.params.find("reflectance")->where, "conductor \"reflectance\" is not supported yet; give eta and k");
     material = std::move(c);
   } else if (m.type == "dielectric") {
-    if (m.params.get_float("roughness", 0.0f) > 0.0f)
-      warn(fmt::format("{}: dielectric roughness is not supported yet; rendered smooth", m.where.to_string()));
     Spectrum eta = spectrum("eta", SpectrumKind::unbounded, Spectrum::constant(1.5f), Usage::index_of_refraction);
     if (!(eta.min_value() > 0.0f))
       throw InputError(m.params.has("eta") ? m.params.find("eta")->where : m.where,
                        "dielectric \"eta\": expected an index of refraction above 0 at every wavelength");
-    material = DielectricMaterial{std::move(eta)};
+    DielectricMaterial d{std::move(eta)};
+    std::tie(d.alpha_x, d.alpha_y) = alphas("");
+    material = std::move(d);
   } else {
     unsupported(m, "material", "diffuse, conductor, dielectric, interface");
   }
