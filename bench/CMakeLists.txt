@@ -1,4 +1,4 @@
 find_package(benchmark REQUIRED)
-add_executable(prism_bench spectrum_bench.cpp render_bench.cpp photon_bench.cpp)
+add_executable(prism_bench spectrum_bench.cpp render_bench.cpp photon_bench.cpp material_bench.cpp)
 target_link_libraries(prism_bench PRIVATE prism_core benchmark::benchmark_main)
 target_compile_definitions(prism_bench PRIVATE PRISM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -20,6 +20,8 @@ add_library(prism_core STATIC
   material/diffuse.cpp
   material/conductor.cpp
   material/dielectric.cpp
+  material/coated_diffuse.cpp
+  material/coated_conductor.cpp
   geometry/embree_scene.cpp
   scene/tokenizer.cpp
   scene/parameters.cpp

@@ -10,6 +10,8 @@
 //    GGX visible normals (TrowbridgeReitz). Two-sided like the mirror: wo and wi on the same
 //    side of the surface, either side.
 #include <algorithm>
+#include <cmath>
+#include <optional>
 
 #include "material/bxdf.h"
 #include "material/trowbridge_reitz.h"
@@ -34,6 +36,9 @@ struct ConductorBxdf {
 struct ConductorMaterial {
   Spectrum eta, k;
   float alpha_x = 0.0f, alpha_y = 0.0f;
+  // pbrt-v4's artist mode ("reflectance"): when given, η = 1 and k = 2√r / √(1 − r) with r
+  // clamped to [0, 0.9999], whose normal-incidence reflectance is r; eta and k are then unused.
+  std::optional<Spectrum> reflectance = std::nullopt;
   // Below this alpha (on both axes) a conductor is treated as the smooth mirror: the microfacet
   // lobe would be too narrow to sample or evaluate stably in single precision.
   static constexpr float kSmoothAlpha = 1e-3f;
@@ -43,6 +48,14 @@ struct ConductorMaterial {
   using Bxdf = ConductorBxdf<W>;
   template <typename W>
   ConductorBxdf<W> bxdf(const W& wavelengths) const {
+    if (reflectance) {
+      SpectrumOf<W> r = reflectance->sample(wavelengths), e(1.0f), kk(0.0f);
+      for (int i = 0; i < W::size; ++i) {
+        const float c = std::clamp(r[i], 0.0f, 0.9999f);
+        kk[i] = 2.0f * std::sqrt(c) / std::sqrt(1.0f - c);
+      }
+      return {e, kk, alpha_x, alpha_y, rough()};
+    }
     return {eta.sample(wavelengths), k.sample(wavelengths), alpha_x, alpha_y, rough()};
   }
 };

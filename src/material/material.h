@@ -17,6 +17,8 @@
 // material/instantiate.h; others do not link.
 #include <variant>
 
+#include "material/coated_conductor.h"
+#include "material/coated_diffuse.h"
 #include "material/conductor.h"
 #include "material/dielectric.h"
 #include "material/diffuse.h"
@@ -24,7 +26,8 @@
 
 namespace prism {
 
-using Material = std::variant<DiffuseMaterial, ConductorMaterial, DielectricMaterial>;
+using Material = std::variant<DiffuseMaterial, ConductorMaterial, DielectricMaterial, CoatedDiffuseMaterial,
+                              CoatedConductorMaterial>;
 
 // The BxDFs of the materials, one variant alternative per material.
 template <typename W, typename MaterialVariant>

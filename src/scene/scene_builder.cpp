@@ -94,8 +94,8 @@ Material make_material(const MaterialEntity& m, bool rgb, const Warn& warn) {
     ConductorMaterial c{spectrum("eta", SpectrumKind::unbounded, named_spectrum("metal-Cu-eta"), Usage::reflectance),
                         spectrum("k", SpectrumKind::unbounded, named_spectrum("metal-Cu-k"), Usage::reflectance)};
     std::tie(c.alpha_x, c.alpha_y) = alphas("");
-    if (m.params.has("reflectance"))
-      throw InputError(m.params.find("reflectance")->where, "conductor \"reflectance\" is not supported yet; give eta and k");
+    if (m.params.has("reflectance"))  // pbrt-v4's artist mode: eta and k follow from it
+      c.reflectance = spectrum("reflectance", SpectrumKind::reflectance, Spectrum::constant(0.0f), Usage::reflectance);
     material = std::move(c);
   } else if (m.type == "dielectric") {
     Spectrum eta = spectrum("eta", SpectrumKind::unbounded, Spectrum::constant(1.5f), Usage::index_of_refraction);
@@ -105,8 +105,36 @@ Material make_material(const MaterialEntity& m, bool rgb, const Warn& warn) {
     DielectricMaterial d{std::move(eta)};
     std::tie(d.alpha_x, d.alpha_y) = alphas("");
     material = std::move(d);
+  } else if (m.type == "coateddiffuse") {
+    CoatedDiffuseMaterial c;
+    c.reflectance = spectrum("reflectance", SpectrumKind::reflectance, Spectrum::constant(0.5f), Usage::reflectance);
+    std::tie(c.alpha_x, c.alpha_y) = alphas("");
+    c.thickness = m.params.get_float("thickness", c.thickness);
+    c.eta = spectrum("eta", SpectrumKind::unbounded, Spectrum::constant(1.5f), Usage::index_of_refraction);
+    c.albedo = spectrum("albedo", SpectrumKind::reflectance, Spectrum::constant(0.0f), Usage::reflectance);
+    c.g = m.params.get_float("g", c.g);
+    c.max_depth = m.params.get_int("maxdepth", c.max_depth);
+    c.n_samples = m.params.get_int("nsamples", c.n_samples);
+    material = std::move(c);
+  } else if (m.type == "coatedconductor") {
+    CoatedConductorMaterial c;
+    std::tie(c.interface_alpha_x, c.interface_alpha_y) = alphas("interface.");
+    c.interface_eta = spectrum("interface.eta", SpectrumKind::unbounded, Spectrum::constant(1.5f), Usage::index_of_refraction);
+    c.thickness = m.params.get_float("thickness", c.thickness);
+    c.g = m.params.get_float("g", c.g);
+    c.albedo = spectrum("albedo", SpectrumKind::reflectance, Spectrum::constant(0.0f), Usage::reflectance);
+    c.max_depth = m.params.get_int("maxdepth", c.max_depth);
+    c.n_samples = m.params.get_int("nsamples", c.n_samples);
+    if (m.params.has("reflectance")) {
+      c.conductor.reflectance = spectrum("reflectance", SpectrumKind::reflectance, Spectrum::constant(0.0f), Usage::reflectance);
+    } else {
+      c.conductor.eta = spectrum("conductor.eta", SpectrumKind::unbounded, named_spectrum("metal-Cu-eta"), Usage::reflectance);
+      c.conductor.k = spectrum("conductor.k", SpectrumKind::unbounded, named_spectrum("metal-Cu-k"), Usage::reflectance);
+    }
+    std::tie(c.conductor.alpha_x, c.conductor.alpha_y) = alphas("conductor.");
+    material = std::move(c);
   } else {
-    unsupported(m, "material", "diffuse, conductor, dielectric, interface");
+    unsupported(m, "material", "diffuse, conductor, dielectric, coateddiffuse, coatedconductor, interface");
   }
   report_unused(m, warn);
   return material;

@@ -1,0 +1,40 @@
+#pragma once
+// Material "coatedconductor" (pbrt-v4's CoatedConductorMaterial): a dielectric coating
+// (interface.eta, interface.*roughness) over a conductor (conductor.eta and conductor.k, or
+// `reflectance` in pbrt-v4's artist mode; conductor.*roughness), with the medium slab of
+// "coateddiffuse" between them; the layered random walk of layered.h. The conductor's η + ik is
+// relative to the coating: divided by the coating's η (as pbrt-v4 does). Defaults are pbrt-v4's.
+//
+// Flags: specular when coating and conductor are both smooth and the slab holds no medium (every
+// walk leaves in the mirror direction); diffuse with a scattering medium; glossy otherwise.
+#include <optional>
+
+#include "material/conductor.h"
+#include "material/dielectric.h"
+#include "material/layered.h"
+#include "spectrum/named_spectra.h"
+
+namespace prism {
+
+template <typename W>
+using CoatedConductorBxdf = LayeredBxdf<W, DielectricBxdf<W>, ConductorBxdf<W>>;
+
+struct CoatedConductorMaterial {
+  float interface_alpha_x = 0.0f, interface_alpha_y = 0.0f;
+  Spectrum interface_eta = Spectrum::constant(1.5f);
+  float thickness = 0.01f;
+  float g = 0.0f;
+  Spectrum albedo = Spectrum::constant(0.0f);
+  int max_depth = 10;
+  int n_samples = 1;
+  // The conductor, as ConductorMaterial (its reflectance: artist mode).
+  ConductorMaterial conductor{named_spectrum("metal-Cu-eta"), named_spectrum("metal-Cu-k")};
+
+  bool dispersive() const { return DielectricMaterial{interface_eta}.dispersive(); }
+  template <typename W>
+  using Bxdf = CoatedConductorBxdf<W>;
+  template <typename W>
+  CoatedConductorBxdf<W> bxdf(const W& wavelengths) const;
+};
+
+}  // namespace prism

@@ -1,0 +1,28 @@
+#include "material/coated_diffuse.h"
+
+#include <algorithm>
+
+#include "material/instantiate.h"
+#include "material/layered_impl.h"
+
+namespace prism {
+
+// Values at the path's wavelengths: reflectance and albedo clamped to [0, 1], η = 0 read as 1
+// (as pbrt-v4 does), thickness at least a tiny positive slab.
+template <typename W>
+CoatedDiffuseBxdf<W> CoatedDiffuseMaterial::bxdf(const W& wavelengths) const {
+  DielectricBxdf<W> top = DielectricMaterial{eta, alpha_x, alpha_y}.bxdf(wavelengths);
+  for (int i = 0; i < W::size; ++i)
+    if (top.eta[i] == 0.0f) top.eta[i] = 1.0f;
+  const DiffuseBxdf<W> base = DiffuseMaterial{reflectance}.bxdf(wavelengths);
+  SpectrumOf<W> a = albedo.sample(wavelengths);
+  for (int i = 0; i < W::size; ++i) a[i] = std::clamp(a[i], 0.0f, 1.0f);
+  return {top, base, std::max(thickness, 1e-7f), a, g, std::max(max_depth, 1), std::max(n_samples, 1)};
+}
+
+#define PRISM_COATED_DIFFUSE(W)                                                   \
+  template struct LayeredBxdf<W, DielectricBxdf<W>, DiffuseBxdf<W>>;             \
+  template CoatedDiffuseBxdf<W> CoatedDiffuseMaterial::bxdf<W>(const W&) const;
+PRISM_FOR_EACH_TRANSPORT(PRISM_COATED_DIFFUSE)
+
+}  // namespace prism

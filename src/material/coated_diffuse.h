@@ -1,0 +1,37 @@
+#pragma once
+// Material "coateddiffuse" (pbrt-v4's CoatedDiffuseMaterial): a dielectric coating of index eta,
+// smooth or rough (GGX alphas as the dielectric's), over a Lambertian base of `reflectance`,
+// with a slab of `thickness` between them holding a medium of single-scattering `albedo` and
+// Henyey–Greenstein asymmetry `g`; the layered random walk (layered.h) with `max_depth` events
+// and `n_samples` walks per f()/pdf() estimate. Defaults are pbrt-v4's.
+//
+// Flags: diffuse (pbrt-v4 says Reflection | Diffuse, plus Specular for a smooth coat): visible
+// points are made on it and next-event estimation is done there, while a smooth coat's mirror
+// reflection comes back from sample() as a specular sample (its f()/pdf() exclude it).
+#include "material/diffuse.h"
+#include "material/dielectric.h"
+#include "material/layered.h"
+
+namespace prism {
+
+template <typename W>
+using CoatedDiffuseBxdf = LayeredBxdf<W, DielectricBxdf<W>, DiffuseBxdf<W>>;
+
+struct CoatedDiffuseMaterial {
+  Spectrum reflectance = Spectrum::constant(0.5f);
+  float alpha_x = 0.0f, alpha_y = 0.0f;  // the coating's, after roughness_to_alpha()
+  float thickness = 0.01f;
+  Spectrum eta = Spectrum::constant(1.5f);
+  Spectrum albedo = Spectrum::constant(0.0f);
+  float g = 0.0f;
+  int max_depth = 10;
+  int n_samples = 1;
+
+  bool dispersive() const { return DielectricMaterial{eta}.dispersive(); }
+  template <typename W>
+  using Bxdf = CoatedDiffuseBxdf<W>;
+  template <typename W>
+  CoatedDiffuseBxdf<W> bxdf(const W& wavelengths) const;
+};
+
+}  // namespace prism

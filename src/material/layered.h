@@ -1,0 +1,83 @@
+#pragma once
+// LayeredBxdf<W, Top, Bottom>: a dielectric interface (Top, smooth or rough) over an opaque base
+// (Bottom: Lambertian for "coateddiffuse", a conductor for "coatedconductor"), with a slab of
+// homogeneous medium between them: `thickness` in mean free paths (σt = 1), single-scattering
+// albedo σs/σt and a Henyey–Greenstein phase function of asymmetry g. Two-sided: a pair of
+// directions below the surface is mirrored above it. Reflection only (the base is opaque).
+//
+// The stochastic estimators of Guo, Hašan, Yan and Zhao 2018, "Position-free Monte Carlo
+// simulation for arbitrary layered BSDFs" (ACM TOG 37(6)), in the form of pbrt-v4 Sec. 14.3:
+//  - sample() follows one random walk: into the top (its reflection is returned as it is), then
+//    through the medium (free flights, HG scattering), bouncing between base and top until it
+//    leaves through the top or max_depth events have happened. Its weight f·|cos|/pdf is the
+//    walk's throughput, an unbiased estimate.
+//  - f() and pdf() are estimates from n_samples walks driven by an Rng seeded from the two
+//    directions (deterministic, as in pbrt-v4): at every vertex inside the slab (base bounce or
+//    medium scattering), the ways of leaving towards wi straight through the top, by two
+//    strategies MIS-combined (power heuristic): a direction sampled from wi's side of the top,
+//    and the vertex's own sampled direction. pdf() runs the walk of sample() and adds up the
+//    density of its leaving at wi, so that its mean is the density sample() draws with (the χ²
+//    tests rely on it; pbrt-v4 instead approximates it for MIS alone). The walk has no Russian
+//    roulette, for that reason: its continuation would depend on throughput.
+//  - The delta part: a smooth top's mirror reflection, and with a smooth conductor below it
+//    (and a smooth top) the walks that stay specular, which all leave in the mirror direction.
+//    f()/pdf() exclude it (bxdf.h); specular_f_cos() is its expected weight, in closed form
+//    (the series R + T² F τ² Σ (R F τ²)^j, cut where the walk's max_depth cuts it); a specular
+//    sample returns f = that weight over |cos| and pdf = its hero value over the walk's hero
+//    weight, so that f·|cos|/pdf at the hero is the walk's own weight and every re-weighting at
+//    other wavelengths (eye chains) has the right mean.
+//  - sample() returns pdf = pdf()'s estimate for a non-specular direction (what MIS compares
+//    with next-event estimation), f = weight·pdf/|cos| so that f·|cos|/pdf is the walk's weight.
+//
+// Not covered exactly: a smooth top over a smooth conductor with a scattering medium (albedo >
+// 0): light that leaves a medium scattering event by the base's mirror and then the top is
+// missed by f() and pdf() (as by pbrt-v4's estimator), though sample() produces it.
+//
+// Dispersion: the walk's directions depend on the top's η, so with a dispersive η sample()
+// keeps the hero wavelength alone (as the dielectric does; see dielectric.h for why there), and
+// f() runs one walk per wavelength at that wavelength's η.
+#include <algorithm>
+#include <cstdint>
+
+#include "material/bxdf.h"
+
+namespace prism {
+
+template <typename W, typename Top, typename Bottom>
+struct LayeredBxdf {
+  Top top;  // a DielectricBxdf<W>: its eta, rough, is_dispersive are read
+  Bottom bottom;
+  float thickness = 0.01f;
+  SpectrumOf<W> albedo;
+  float g = 0.0f;
+  int max_depth = 10;
+  int n_samples = 1;
+
+  bool has_medium() const { return !albedo.is_black(); }
+  bool bottom_specular() const { return bottom.flags() == BxdfFlags::specular; }
+  BxdfFlags flags() const {
+    if (!top.rough && bottom_specular() && !has_medium()) return BxdfFlags::specular;
+    if (bottom.flags() == BxdfFlags::diffuse || has_medium()) return BxdfFlags::diffuse;
+    return BxdfFlags::glossy;
+  }
+  bool direction_independent() const { return false; }
+  SpectrumOf<W> f(const Vector3& wo, const Vector3& wi, TransportMode mode) const;
+  float pdf(const Vector3& wo, const Vector3& wi) const;
+  std::optional<BsdfSample<W>> sample(const Vector3& wo, float u_lobe, std::array<float, 2> u, W& wavelengths,
+                                      TransportMode mode) const;
+  SpectrumOf<W> specular_f_cos(const Vector3& wo, const Vector3& wi, TransportMode mode) const;
+
+  // The estimates of f and pdf from n_samples walks for wo, wi above the surface, with the
+  // top `t` (a non-dispersive copy of the top at one η).
+  struct Estimate {
+    SpectrumOf<W> f;
+    float pdf = 0.0f;
+  };
+  Estimate estimate(const Vector3& wo, const Vector3& wi, TransportMode mode, const Top& t) const;
+  // The top with the η of wavelength k at every wavelength, no longer dispersive.
+  Top top_at(int k) const;
+  // The expected weight of the delta lobe for wo above the surface (see above).
+  SpectrumOf<W> delta_weight(const Vector3& wo) const;
+};
+
+}  // namespace prism
