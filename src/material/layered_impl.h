@@ -69,11 +69,11 @@ Top LayeredBxdf<W, Top, Bottom>::top_at(int k) const {
 template <typename W, typename Top, typename Bottom>
 auto LayeredBxdf<W, Top, Bottom>::estimate(const Vector3& wo, const Vector3& wi, TransportMode mode, const Top& t) const
     -> Estimate {
-  using Spectrum = SpectrumOf<W>;
+  using Values = SpectrumOf<W>;
   using layered::transmittance;
   const TransportMode adjoint = mode == TransportMode::radiance ? TransportMode::importance : TransportMode::radiance;
   // The top's own (non-delta) reflection, once per walk so that the sum is divided by n_samples.
-  Spectrum f = t.f(wo, wi, mode) * float(n_samples);
+  Values f = t.f(wo, wi, mode) * float(n_samples);
   double pdf = double(t.pdf(wo, wi)) * n_samples;
   const bool medium = has_medium();
   const float eta = t.eta[0];
@@ -86,7 +86,7 @@ auto LayeredBxdf<W, Top, Bottom>::estimate(const Vector3& wo, const Vector3& wi,
     // of the top, its weight for f (the top's f(wi → inside)/pdf in the adjoint mode) and for
     // the density: how densely a walk arriving along w_exit leaves at wi.
     Vector3 w_exit{};
-    Spectrum exit_f_over_pdf(0.0f);
+    Values exit_f_over_pdf(0.0f);
     float exit_pdf = 0.0f, exit_density = 0.0f;
     bool has_exit = false;
     if (!t.rough) {
@@ -107,7 +107,7 @@ auto LayeredBxdf<W, Top, Bottom>::estimate(const Vector3& wo, const Vector3& wi,
     }
     // The ways out from a vertex at height z whose directions have (non-delta) density
     // vertex_pdf and value vertex_f(w) (base: f·|cos|; medium: albedo·phase), by w_exit.
-    const auto leave_by_exit = [&](float z, float vertex_pdf, const Spectrum& vertex_f, const Spectrum& beta) {
+    const auto leave_by_exit = [&](float z, float vertex_pdf, const Values& vertex_f, const Values& beta) {
       if (!has_exit) return;
       const float tr = transmittance(thickness - z, w_exit);
       const float wt = t.rough ? layered::power_heuristic(exit_pdf, vertex_pdf) : 1.0f;
@@ -120,7 +120,7 @@ auto LayeredBxdf<W, Top, Bottom>::estimate(const Vector3& wo, const Vector3& wi,
     };
     // … and by the vertex's own sampled direction w (its density vertex_pdf; specular: 0), with
     // beta the throughput after it.
-    const auto leave_by_vertex = [&](float z, const Vector3& w, float vertex_pdf, bool specular, const Spectrum& beta) {
+    const auto leave_by_vertex = [&](float z, const Vector3& w, float vertex_pdf, bool specular, const Values& beta) {
       if (!t.rough || !(w.z > 0.0f)) return;  // a smooth top's way out is w_exit's alone
       const float tr = transmittance(thickness - z, w);
       const float wt = specular ? 1.0f : layered::power_heuristic(vertex_pdf, t.pdf(wi, -w));
@@ -128,7 +128,7 @@ auto LayeredBxdf<W, Top, Bottom>::estimate(const Vector3& wo, const Vector3& wi,
       pdf += double(medium ? tr : 1.0f) * t.pdf(-w, wi) * wt;
     };
 
-    Spectrum beta = wos->f * (std::abs(wos->wi.z) / wos->pdf);
+    Values beta = wos->f * (std::abs(wos->wi.z) / wos->pdf);
     Vector3 w = wos->wi;  // the direction of travel
     float z = thickness;
     for (int depth = 0; depth < max_depth; ++depth) {
@@ -224,7 +224,7 @@ SpectrumOf<W> LayeredBxdf<W, Top, Bottom>::specular_f_cos(const Vector3& wo, con
 template <typename W, typename Top, typename Bottom>
 std::optional<BsdfSample<W>> LayeredBxdf<W, Top, Bottom>::sample(const Vector3& wo_in, float u_lobe, std::array<float, 2> u,
                                                                  W& wavelengths, TransportMode mode) const {
-  using Spectrum = SpectrumOf<W>;
+  using Values = SpectrumOf<W>;
   if (wo_in.z == 0.0f) return std::nullopt;
   if (top.is_dispersive && !wavelengths.secondaries_terminated()) wavelengths.keep_only_first();
   const bool flip = wo_in.z < 0.0f;
@@ -235,13 +235,13 @@ std::optional<BsdfSample<W>> LayeredBxdf<W, Top, Bottom>::sample(const Vector3& 
   // The walk's own random numbers after the first event: a stream from the caller's numbers.
   Rng rng(hash_indices(std::bit_cast<std::uint32_t>(u_lobe), std::bit_cast<std::uint32_t>(u[0]),
                        std::bit_cast<std::uint32_t>(u[1])));
-  const auto finish = [&](const Vector3& wi, Spectrum weight, bool specular) -> std::optional<BsdfSample<W>> {
+  const auto finish = [&](const Vector3& wi, Values weight, bool specular) -> std::optional<BsdfSample<W>> {
     if (top.is_dispersive)
       for (int k = 1; k < W::size; ++k) weight[k] = 0.0f;
     const float cos_i = std::abs(wi.z);
     if (!(cos_i > 0.0f) || weight.is_black()) return std::nullopt;
     if (specular) {
-      const Spectrum d = delta_weight(wo);
+      const Values d = delta_weight(wo);
       if (!(d[0] > 0.0f) || !(weight[0] > 0.0f)) return std::nullopt;
       return BsdfSample<W>{out(wi), d / cos_i, d[0] / weight[0], true};
     }
@@ -253,7 +253,7 @@ std::optional<BsdfSample<W>> LayeredBxdf<W, Top, Bottom>::sample(const Vector3& 
 
   const auto ts0 = t.sample(wo, u_lobe, u, lambda, mode);
   if (!ts0 || !(ts0->pdf > 0.0f)) return std::nullopt;
-  Spectrum beta = ts0->f * (std::abs(ts0->wi.z) / ts0->pdf);
+  Values beta = ts0->f * (std::abs(ts0->wi.z) / ts0->pdf);
   if (ts0->wi.z > 0.0f) return finish(ts0->wi, beta, ts0->specular);  // the top's reflection
   bool specular = ts0->specular;
   Vector3 w = ts0->wi;

@@ -114,7 +114,9 @@ TEST_P(LayeredSampling, SampleWeightsMatchF) {
     Estimate by_sample, by_f;
     for (int j = 0; j < 40000; ++j) {
       const auto s = sample(c.material, wo, u(rng), {u(rng), u(rng)}, w, TransportMode::radiance);
-      if (s && !s->specular && j % 16 == 0) ASSERT_EQ(s->pdf, std::max(pdf(c.material, wo, s->wi, w), 1e-20f));
+      if (s && !s->specular && j % 16 == 0) {
+        ASSERT_EQ(s->pdf, std::max(pdf(c.material, wo, s->wi, w), 1e-20f));
+      }
       const double weight = s ? s->f[2] * std::abs(s->wi.z) / s->pdf : 0.0;
       ASSERT_TRUE(std::isfinite(weight));
       by_sample.add(weight);

@@ -85,7 +85,9 @@ TEST_P(RoughDielectricSampling, WeightsAreFCosOverPdf) {
       const float f = evaluate(m, wo, s->wi, w, mode)[2], p = pdf(m, wo, s->wi, w);
       ASSERT_NEAR(s->pdf, p, 1e-4f * p);
       ASSERT_NEAR(s->f[2], f, 1e-4f * f);
-      if (mode == TransportMode::importance) ASSERT_LE(s->f[0] * std::abs(s->wi.z) / s->pdf, 1.0f + 1e-4f);
+      if (mode == TransportMode::importance) {
+        ASSERT_LE(s->f[0] * std::abs(s->wi.z) / s->pdf, 1.0f + 1e-4f);
+      }
     }
     EXPECT_GT(taken, 10000);
   }
@@ -137,7 +139,9 @@ TEST_P(RoughDielectricFurnace, AlbedoIsAtMostOne) {
       const double se = std::hypot(by_sample.standard_error(), by_evaluate.standard_error());
       EXPECT_NEAR(by_sample.mean(), by_evaluate.mean(), 4.5 * se) << r.alpha_x << " side " << side;
       EXPECT_LE(by_sample.mean(), 1.0 + 4.5 * by_sample.standard_error());
-      if (r.alpha_x == 0.05f && theta_o < 1.2) EXPECT_GT(by_sample.mean(), 0.97) << "side " << side;
+      if (r.alpha_x == 0.05f && theta_o < 1.2) {
+        EXPECT_GT(by_sample.mean(), 0.97) << "side " << side;
+      }
       EXPECT_GT(by_sample.mean(), 0.5) << r.alpha_x;  // lossy, not broken
     }
   }
