@@ -10,6 +10,8 @@
 //    GGX visible normals (TrowbridgeReitz). Two-sided like the mirror: wo and wi on the same
 //    side of the surface, either side.
 #include <algorithm>
+#include <cmath>
+#include <optional>
 
 #include "material/bxdf.h"
 #include "material/trowbridge_reitz.h"
@@ -34,23 +36,32 @@ struct ConductorBxdf {
 
 struct ConductorMaterial {
   SpectrumTexture eta, k;
-  FloatTexture u_roughness, v_roughness;
-  bool remap_roughness = true;  // α = roughness_to_alpha(roughness), as pbrt-v4's "remaproughness"
+  Roughness roughness;
+  // pbrt-v4's artist mode ("reflectance"): when given, η = 1 and k = 2√r / √(1 − r) with r
+  // clamped to [0, 0.9999], whose normal-incidence reflectance is r; eta and k are then unused.
+  std::optional<SpectrumTexture> reflectance = std::nullopt;
   // Below this alpha (on both axes) a conductor is treated as the smooth mirror: the microfacet
   // lobe would be too narrow to sample or evaluate stably in single precision.
   static constexpr float kSmoothAlpha = 1e-3f;
   bool dispersive() const { return false; }
   bool textured() const {
-    return !eta.is_constant() || !k.is_constant() || !u_roughness.is_constant() || !v_roughness.is_constant();
+    return !eta.is_constant() || !k.is_constant() || roughness.textured() || (reflectance && !reflectance->is_constant());
   }
   template <typename W>
   using Bxdf = ConductorBxdf<W>;
   template <typename W>
   ConductorBxdf<W> bxdf(const TextureContext& texture, const W& wavelengths) const {
-    float ax = u_roughness.evaluate(texture), ay = v_roughness.evaluate(texture);
-    if (remap_roughness) ax = roughness_to_alpha(ax), ay = roughness_to_alpha(ay);
-    return {eta.evaluate(texture, wavelengths), k.evaluate(texture, wavelengths), ax, ay,
-            std::max(ax, ay) >= kSmoothAlpha};
+    const auto [ax, ay] = roughness.alphas(texture);
+    const bool rough = std::max(ax, ay) >= kSmoothAlpha;
+    if (reflectance) {
+      SpectrumOf<W> r = reflectance->evaluate(texture, wavelengths), e(1.0f), kk(0.0f);
+      for (int i = 0; i < W::size; ++i) {
+        const float c = std::clamp(r[i], 0.0f, 0.9999f);
+        kk[i] = 2.0f * std::sqrt(c) / std::sqrt(1.0f - c);
+      }
+      return {e, kk, ax, ay, rough};
+    }
+    return {eta.evaluate(texture, wavelengths), k.evaluate(texture, wavelengths), ax, ay, rough};
   }
 };
 

@@ -15,6 +15,7 @@
 #include <array>
 
 #include "geometry/vector.h"
+#include "texture/texture.h"
 
 namespace prism {
 
@@ -23,6 +24,20 @@ namespace prism {
 // linear in the apparent blur, alpha is the distribution's slope scale. Without the remap a
 // scene's roughness is used as alpha directly. Negative roughness is treated as 0.
 float roughness_to_alpha(float roughness);
+
+// A material's GGX roughness as pbrt-v4's parameters give it: u and v roughness (textures, along
+// the shading frame's s and t axes), remapped to α by roughness_to_alpha() unless "remaproughness"
+// is false. Roughness::alpha() makes one from α values directly.
+struct Roughness {
+  FloatTexture u, v;
+  bool remap = true;
+  static Roughness alpha(float alpha_x, float alpha_y) { return {alpha_x, alpha_y, false}; }
+  std::array<float, 2> alphas(const TextureContext& c) const {
+    const float x = u.evaluate(c), y = v.evaluate(c);
+    return remap ? std::array<float, 2>{roughness_to_alpha(x), roughness_to_alpha(y)} : std::array<float, 2>{x, y};
+  }
+  bool textured() const { return !u.is_constant() || !v.is_constant(); }
+};
 
 struct TrowbridgeReitz {
   static constexpr float kMinAlpha = 1e-4f;

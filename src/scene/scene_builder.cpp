@@ -4,6 +4,8 @@
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <tuple>
+#include <utility>
 #include <fmt/format.h>
 
 #include "scene/obj.h"
@@ -51,46 +53,73 @@ Spectrum emission(const EntityBase& light, const char* name, const char* photome
   return s.scaled(scale);
 }
 
-// pbrt-v4's "roughness" fallback for "uroughness" and "vroughness".
-std::array<FloatTexture, 2> roughness_parameters(const ParameterList& p, TextureBuilder& textures, const char* prefix = "") {
-  const std::string r = std::string(prefix) + "roughness", u = std::string(prefix) + "uroughness",
-                    v = std::string(prefix) + "vroughness";
-  const FloatTexture both = textures.float_parameter(p, r, 0.0f);
-  return {p.has(u) ? textures.float_parameter(p, u, 0.0f) : both, p.has(v) ? textures.float_parameter(p, v, 0.0f) : both};
+// GGX roughness as pbrt-v4 reads it: PREFIXuroughness and PREFIXvroughness default to
+// PREFIXroughness (default 0), remapped to α = √roughness unless "remaproughness" is false.
+Roughness roughness_parameters(const ParameterList& p, TextureBuilder& textures, const std::string& prefix = "") {
+  const std::string u = prefix + "uroughness", v = prefix + "vroughness";
+  const FloatTexture both = textures.float_parameter(p, prefix + "roughness", 0.0f);
+  return {p.has(u) ? textures.float_parameter(p, u, 0.0f) : both, p.has(v) ? textures.float_parameter(p, v, 0.0f) : both,
+          p.get_bool("remaproughness", true)};
 }
 
-Material make_material(const MaterialEntity& m, TextureBuilder& textures, bool rgb, const Warn& warn) {
-  Material material;
+// An index of refraction: a float or a spectrum (which disperses), never a texture (as pbrt-v4).
+Spectrum index_of_refraction(const MaterialEntity& m, const std::string& name, bool rgb) {
   const ParameterList& p = m.params;
-  if (m.type == "diffuse") {
-    material = DiffuseMaterial{textures.spectrum_parameter(p, "reflectance", SpectrumKind::reflectance, Spectrum::constant(0.5f))};
-  } else if (m.type == "conductor") {
-    // In RGB mode η and k are reduced like reflectances (their colour under the white), as
-    // RGB renderers such as pbrt-v3 did.
-    ConductorMaterial c;
-    c.eta = textures.spectrum_parameter(p, "eta", SpectrumKind::unbounded, named_spectrum("metal-Cu-eta"));
-    c.k = textures.spectrum_parameter(p, "k", SpectrumKind::unbounded, named_spectrum("metal-Cu-k"));
-    // GGX roughness as pbrt-v4: u/v default to "roughness", remapped to α = √roughness unless
-    // "remaproughness" is false.
-    const auto [u, v] = roughness_parameters(p, textures);
-    c.u_roughness = u, c.v_roughness = v;
-    c.remap_roughness = p.get_bool("remaproughness", true);
-    if (p.has("reflectance"))
-      throw InputError(p.find("reflectance")->where, "conductor \"reflectance\" is not supported yet; give eta and k");
-    material = std::move(c);
-  } else if (m.type == "dielectric") {
-    if (p.get_float("roughness", 0.0f) > 0.0f)
-      warn(fmt::format("{}: dielectric roughness is not supported yet; rendered smooth", m.where.to_string()));
-    Spectrum eta = spectrum_for_transport(p.get_spectrum("eta", SpectrumKind::unbounded).value_or(Spectrum::constant(1.5f)),
-                                          SpectrumUsage::index_of_refraction, rgb);
-    if (!(eta.min_value() > 0.0f))
-      throw InputError(p.has("eta") ? p.find("eta")->where : m.where,
-                       "dielectric \"eta\": expected an index of refraction above 0 at every wavelength");
-    material = DielectricMaterial{std::move(eta)};
-  } else {
-    unsupported(m, "material", "diffuse, conductor, dielectric, mix, interface");
+  Spectrum eta = spectrum_for_transport(p.get_spectrum(name, SpectrumKind::unbounded).value_or(Spectrum::constant(1.5f)),
+                                        SpectrumUsage::index_of_refraction, rgb);
+  if (!(eta.min_value() > 0.0f))
+    throw InputError(p.has(name) ? p.find(name)->where : m.where,
+                     fmt::format("{} \"{}\": expected an index of refraction above 0 at every wavelength", m.type, name));
+  return eta;
+}
+
+ConductorMaterial make_conductor(const ParameterList& p, TextureBuilder& textures, const std::string& prefix) {
+  // In RGB mode η and k are reduced like reflectances (their colour under the white), as RGB
+  // renderers such as pbrt-v3 did.
+  ConductorMaterial c;
+  c.eta = textures.spectrum_parameter(p, prefix + "eta", SpectrumKind::unbounded, named_spectrum("metal-Cu-eta"));
+  c.k = textures.spectrum_parameter(p, prefix + "k", SpectrumKind::unbounded, named_spectrum("metal-Cu-k"));
+  if (p.has("reflectance"))  // pbrt-v4's artist mode: eta and k follow from it
+    c.reflectance = textures.spectrum_parameter(p, "reflectance", SpectrumKind::reflectance, Spectrum::constant(0.0f));
+  c.roughness = roughness_parameters(p, textures, prefix);
+  return c;
+}
+
+Material make_material(const MaterialEntity& m, TextureBuilder& textures, bool rgb) {
+  const ParameterList& p = m.params;
+  const auto reflectance = [&](const char* name, float fallback) {
+    return textures.spectrum_parameter(p, name, SpectrumKind::reflectance, Spectrum::constant(fallback));
+  };
+  if (m.type == "diffuse") return DiffuseMaterial{reflectance("reflectance", 0.5f)};
+  if (m.type == "conductor") return make_conductor(p, textures, "");
+  if (m.type == "dielectric") return DielectricMaterial{index_of_refraction(m, "eta", rgb), roughness_parameters(p, textures)};
+  if (m.type == "coateddiffuse") {
+    CoatedDiffuseMaterial c;
+    c.reflectance = reflectance("reflectance", 0.5f);
+    c.roughness = roughness_parameters(p, textures);
+    c.thickness = textures.float_parameter(p, "thickness", 0.01f);
+    c.eta = index_of_refraction(m, "eta", rgb);
+    c.albedo = reflectance("albedo", 0.0f);
+    c.g = textures.float_parameter(p, "g", 0.0f);
+    c.max_depth = p.get_int("maxdepth", c.max_depth);
+    c.n_samples = p.get_int("nsamples", c.n_samples);
+    return c;
   }
-  return material;
+  if (m.type == "coatedconductor") {
+    CoatedConductorMaterial c;
+    c.interface_roughness = roughness_parameters(p, textures, "interface.");
+    c.interface_eta = index_of_refraction(m, "interface.eta", rgb);
+    c.thickness = textures.float_parameter(p, "thickness", 0.01f);
+    c.g = textures.float_parameter(p, "g", 0.0f);
+    c.albedo = reflectance("albedo", 0.0f);
+    c.max_depth = p.get_int("maxdepth", c.max_depth);
+    c.n_samples = p.get_int("nsamples", c.n_samples);
+    c.conductor = make_conductor(p, textures, "conductor.");
+    return c;
+  }
+  if (m.type == "hair" || m.type == "subsurface" || m.type == "measured")
+    throw InputError(m.where, fmt::format("material \"{}\" is not supported yet", m.type));
+  unsupported(m, "material", "diffuse, conductor, dielectric, coateddiffuse, coatedconductor, mix, interface");
 }
 
 // "float displacement" (a bump map) and "string normalmap", which every pbrt-v4 material takes.
@@ -119,7 +148,7 @@ std::vector<int> build_materials(RenderScene& scene, const SceneDescription& d, 
       continue;
     }
     reference[i] = int(scene.materials.size());
-    scene.materials.push_back(make_material(m, textures, scene.rgb(), warn));
+    scene.materials.push_back(make_material(m, textures, scene.rgb()));
     scene.normal_perturbations.push_back(make_normal_perturbation(m, textures));
   }
   for (const std::size_t i : mixes) {

@@ -41,7 +41,7 @@ Vector3 spherical(float theta, float phi) {
 }
 
 ConductorMaterial gold(float alpha_x, float alpha_y) {
-  return ConductorMaterial{named_spectrum("metal-Au-eta"), named_spectrum("metal-Au-k"), alpha_x, alpha_y, false};
+  return ConductorMaterial{named_spectrum("metal-Au-eta"), named_spectrum("metal-Au-k"), Roughness::alpha(alpha_x, alpha_y)};
 }
 
 TEST(RoughConductor, RoughnessToAlphaIsPbrtV4sSquareRoot) {
