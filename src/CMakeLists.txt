@@ -49,6 +49,8 @@ add_library(prism_core STATIC
   material/fresnel.cpp
   material/trowbridge_reitz.cpp
   material/diffuse.cpp
+  material/diffuse_transmission.cpp
+  material/thin_dielectric.cpp
   material/conductor.cpp
   material/dielectric.cpp
   material/coated_diffuse.cpp

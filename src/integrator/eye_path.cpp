@@ -140,7 +140,7 @@ bool EyeWalk<W>::take(const BsdfSample<W>& bs, Rng& rng) {
   if (options_.record_chain)
     chain_.add(material_index_, shading_.texture, frame.to_local(wo_), wi_local, bs.pdf, bs.specular);
   specular_bounce_ = bs.specular;
-  previous_pdf_ = bs.pdf;
+  previous_pdf_ = bs.specular || bsdf_->exact_pdf() ? bs.pdf : bsdf_->mis_pdf(wo_, bs.wi);
   previous_p_ = hit_->p;
   ray_ = spawn_ray(*hit_, bs.wi);
   // Russian roulette (unbiased: survivors are divided by the survival probability).
@@ -171,7 +171,7 @@ SpectrumOf<W> EyeWalk<W>::direct_light(Rng& rng, RenderStats& stats, bool mis) c
   stats.rays.fetch_add(1, std::memory_order_relaxed);
   if (scene.geometry.occluded(shadow, t_max)) return Spectrum(0.0f);
   const float light_pdf = probability * ls->pdf;
-  const float weight = mis && !ls->delta ? power_heuristic(light_pdf, bsdf_->pdf(wo_, ls->wi)) : 1.0f;
+  const float weight = mis && !ls->delta ? power_heuristic(light_pdf, bsdf_->mis_pdf(wo_, ls->wi)) : 1.0f;
   return beta_ * f * ls->L * (weight / light_pdf);
 }
 
@@ -181,6 +181,7 @@ VisiblePoint make_visible_point(const EyeWalk<W>& walk) {
   const SurfaceHit& hit = walk.hit();
   vp.p = hit.p, vp.frame = walk.shading().frame, vp.uv = hit.uv, vp.wo = walk.wo(), vp.material = walk.material_index();
   vp.ng = dot(hit.ng, vp.wo) < 0.0f ? -hit.ng : hit.ng;  // facing the viewer's side
+  vp.transmits = std::holds_alternative<DiffuseTransmissionMaterial>(walk.scene().materials[std::size_t(vp.material)]);
   vp.chain = walk.chain();
   if constexpr (is_spectral_v<W>) {
     const W& w = walk.wavelengths();

@@ -112,6 +112,7 @@ class EyeWalk {
   Spectrum direct_light(Rng& rng, RenderStats& stats, bool mis) const;
 
   const SurfaceHit& hit() const { return *hit_; }
+  const RenderScene& scene() const { return *scene_; }
   const SurfaceShading& shading() const { return shading_; }  // the current vertex's
   const Bsdf<W>& bsdf() const { return *bsdf_; }  // the current vertex's
   int material_index() const { return material_index_; }
@@ -157,6 +158,7 @@ struct VisiblePoint {
   float lambda_e = 0.0f;  // > 0: behind dispersion, valid at λₑ only
   float pdf_e = 0.0f;     // λₑ's pdf times the camera's wavelength count: estimates divide by it
   bool line_e = false;    // λₑ was drawn from a spectral line: pdf_e is a probability
+  bool transmits = false;  // the material also transmits diffusely: photons count from either side
   EyeChain chain;
   bool behind_dispersion() const { return lambda_e > 0.0f; }
   TextureContext texture() const { return {p, ng, uv}; }

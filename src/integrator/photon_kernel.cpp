@@ -37,7 +37,10 @@ SpectrumOf<W> PhotonContribution<W>::bsdf(const VisiblePoint& vp) {
 
 template <typename W>
 std::optional<Xyz> PhotonContribution<W>::at(const VisiblePoint& vp, float bandwidth, SpectralValues* spectral) {
-  if (!(dot(vp.ng, photon_.ng) >= normal_threshold_)) return std::nullopt;
+  // A photon counts where it arrived on the visible point's side (both sides for a surface that
+  // transmits diffusely, whose f then says how much crosses).
+  const float alignment = dot(vp.ng, photon_.ng);
+  if (!((vp.transmits ? std::abs(alignment) : alignment) >= normal_threshold_)) return std::nullopt;
   if constexpr (is_spectral_v<W>) {
     if (vp.behind_dispersion()) return behind_dispersion(vp, bandwidth, spectral);
   }

@@ -63,6 +63,14 @@ struct LayeredBxdf {
   bool direction_independent() const { return false; }
   SpectrumOf<W> f(const Vector3& wo, const Vector3& wi, TransportMode mode) const;
   float pdf(const Vector3& wo, const Vector3& wi) const;
+  // The density multiple importance sampling weighs with. pdf() is a random estimate, and MIS
+  // weights computed from independent estimates on the two strategies do not sum to one (the
+  // path tracer came out 16% dark on a white coated ball in a furnace); any fixed function does
+  // (Veach 1997, Sec. 9.2), so the weights use the coat's own lobe mixed with a cosine lobe.
+  float mis_pdf(const Vector3& wo, const Vector3& wi) const {
+    if (!bxdf::same_hemisphere(wo, wi)) return 0.0f;
+    return 0.5f * top.pdf(wo, wi) + 0.5f * bxdf::abs_cos_theta(wi) * bxdf::kInvPi;
+  }
   std::optional<BsdfSample<W>> sample(const Vector3& wo, float u_lobe, std::array<float, 2> u, W& wavelengths,
                                       TransportMode mode) const;
   SpectrumOf<W> specular_f_cos(const Vector3& wo, const Vector3& wi, TransportMode mode) const;

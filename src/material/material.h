@@ -22,12 +22,14 @@
 #include "material/conductor.h"
 #include "material/dielectric.h"
 #include "material/diffuse.h"
+#include "material/diffuse_transmission.h"
 #include "material/frame.h"
+#include "material/thin_dielectric.h"
 
 namespace prism {
 
 using Material = std::variant<DiffuseMaterial, ConductorMaterial, DielectricMaterial, CoatedDiffuseMaterial,
-                              CoatedConductorMaterial>;
+                              CoatedConductorMaterial, DiffuseTransmissionMaterial, ThinDielectricMaterial>;
 
 // The BxDFs of the materials, one variant alternative per material.
 template <typename W, typename MaterialVariant>
@@ -52,6 +54,18 @@ class Bsdf {
   }
   float pdf(const Vector3& wo, const Vector3& wi) const {
     return visit([&](const auto& b) { return b.pdf(frame_.to_local(wo), frame_.to_local(wi)); });
+  }
+  // The density MIS weights use for wi: pdf() where it is exact; a fixed stand-in where pdf() is
+  // itself an estimate (the layered BxDFs' mis_pdf).
+  float mis_pdf(const Vector3& wo, const Vector3& wi) const {
+    return visit([&](const auto& b) {
+      if constexpr (requires { b.mis_pdf(wo, wi); }) return b.mis_pdf(frame_.to_local(wo), frame_.to_local(wi));
+      else return b.pdf(frame_.to_local(wo), frame_.to_local(wi));
+    });
+  }
+  // pdf() is exact, so a sample's pdf can weigh MIS as it is.
+  bool exact_pdf() const {
+    return visit([](const auto& b) { return !requires { b.mis_pdf(Vector3(), Vector3()); }; });
   }
   // A direction wi for wo: u_lobe chooses a lobe, u the direction within it. May terminate the
   // secondary wavelengths (dispersive dielectrics), hence the non-const wavelengths.

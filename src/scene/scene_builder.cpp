@@ -117,9 +117,15 @@ Material make_material(const MaterialEntity& m, TextureBuilder& textures, bool r
     c.conductor = make_conductor(p, textures, "conductor.");
     return c;
   }
+  if (m.type == "diffusetransmission")
+    return DiffuseTransmissionMaterial{reflectance("reflectance", 0.25f), reflectance("transmittance", 0.25f),
+                                       p.get_float("scale", 1.0f)};
+  if (m.type == "thindielectric") return ThinDielectricMaterial{index_of_refraction(m, "eta", rgb)};
   if (m.type == "hair" || m.type == "subsurface" || m.type == "measured")
     throw InputError(m.where, fmt::format("material \"{}\" is not supported yet", m.type));
-  unsupported(m, "material", "diffuse, conductor, dielectric, coateddiffuse, coatedconductor, mix, interface");
+  unsupported(m, "material",
+              "diffuse, conductor, dielectric, thindielectric, diffusetransmission, coateddiffuse, coatedconductor, mix, "
+              "interface");
 }
 
 // "float displacement" (a bump map) and "string normalmap", which every pbrt-v4 material takes.
