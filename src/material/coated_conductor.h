@@ -28,7 +28,7 @@ struct CoatedConductorMaterial {
   int max_depth = 10;
   int n_samples = 1;
   // The conductor, as ConductorMaterial (its reflectance: artist mode).
-  ConductorMaterial conductor{named_spectrum("metal-Cu-eta"), named_spectrum("metal-Cu-k")};
+  ConductorMaterial conductor{named_spectrum("metal-Cu-eta"), named_spectrum("metal-Cu-k"), Roughness{}};
 
   bool dispersive() const { return DielectricMaterial{interface_eta}.dispersive(); }
   bool textured() const {

@@ -42,8 +42,9 @@ Vector3 bumped_normal(const SurfaceHit& hit, const TextureContext& context, cons
 // A tangent-space normal map (RGB = (n + 1)/2 in the frame of ∂p/∂u and the shading normal).
 Vector3 mapped_normal(const SurfaceHit& hit, const TextureImage& map) {
   const Point2 st{hit.uv.x, 1.0f - hit.uv.y};
-  const Vector3 local(2.0f * map.bilerp(st, 0, WrapMode::repeat) - 1.0f, 2.0f * map.bilerp(st, 1, WrapMode::repeat) - 1.0f,
-                      2.0f * map.bilerp(st, 2, WrapMode::repeat) - 1.0f);
+  float rgb[4];
+  map.bilerp_channels(st, WrapMode::repeat, rgb);
+  const Vector3 local(2.0f * rgb[0] - 1.0f, 2.0f * rgb[1] - 1.0f, 2.0f * rgb[2] - 1.0f);
   if (!(length_squared(local) > 0.0f)) return to_vector(hit.ns);
   return frame_from_normal_and_tangent(to_vector(hit.ns), hit.dpdu).from_local(normalize(local));
 }

@@ -47,21 +47,26 @@ std::string ColorEncoding::name() const {
 TextureImage::TextureImage(int width, int height, int channels, std::vector<float> texels)
     : width_(width), height_(height), channels_(channels), texels_(std::move(texels)) {}
 
-float TextureImage::texel(int x, int y, int channel, WrapMode wrap) const {
-  switch (wrap) {
-    case WrapMode::repeat:
-      x = ((x % width_) + width_) % width_;
-      y = ((y % height_) + height_) % height_;
-      break;
-    case WrapMode::clamp:
-      x = std::clamp(x, 0, width_ - 1);
-      y = std::clamp(y, 0, height_ - 1);
-      break;
-    case WrapMode::black:
-      if (x < 0 || x >= width_ || y < 0 || y >= height_) return 0.0f;
-      break;
+std::ptrdiff_t TextureImage::offset(int x, int y, WrapMode wrap) const {
+  if (x < 0 || x >= width_ || y < 0 || y >= height_) {
+    switch (wrap) {
+      case WrapMode::repeat:
+        x = ((x % width_) + width_) % width_;
+        y = ((y % height_) + height_) % height_;
+        break;
+      case WrapMode::clamp:
+        x = std::clamp(x, 0, width_ - 1);
+        y = std::clamp(y, 0, height_ - 1);
+        break;
+      case WrapMode::black: return -1;
+    }
   }
-  return texels_[(std::size_t(y) * std::size_t(width_) + std::size_t(x)) * std::size_t(channels_) + std::size_t(channel)];
+  return (std::ptrdiff_t(y) * width_ + x) * channels_;
+}
+
+float TextureImage::texel(int x, int y, int channel, WrapMode wrap) const {
+  const std::ptrdiff_t o = offset(x, y, wrap);
+  return o < 0 ? 0.0f : texels_[std::size_t(o + channel)];
 }
 
 namespace {
@@ -166,14 +171,38 @@ std::shared_ptr<const TextureImage> ImageCache::get(const std::filesystem::path&
   return slot;
 }
 
+void TextureImage::bilerp_channels(Point2 st, WrapMode wrap, float* out) const {
+  const float x = st.x * float(width_) - 0.5f, y = st.y * float(height_) - 0.5f;
+  for (int k = 0; k < channels_; ++k) out[k] = 0.0f;
+  if (!std::isfinite(x) || !std::isfinite(y)) return;
+  const int xi = texel_floor(x), yi = texel_floor(y);
+  const float dx = x - float(xi), dy = y - float(yi);
+  const std::ptrdiff_t o[4] = {offset(xi, yi, wrap), offset(xi + 1, yi, wrap), offset(xi, yi + 1, wrap),
+                               offset(xi + 1, yi + 1, wrap)};
+  const float w[4] = {(1 - dx) * (1 - dy), dx * (1 - dy), (1 - dx) * dy, dx * dy};
+  for (int i = 0; i < 4; ++i) {
+    if (o[i] < 0) continue;
+    const float* t = &texels_[std::size_t(o[i])];
+    for (int k = 0; k < channels_; ++k) out[k] += w[i] * t[k];
+  }
+}
+
+void TextureImage::nearest_channels(Point2 st, WrapMode wrap, float* out) const {
+  const float x = st.x * float(width_) - 0.5f, y = st.y * float(height_) - 0.5f;
+  const std::ptrdiff_t o = std::isfinite(x) && std::isfinite(y)
+                               ? offset(texel_floor(std::round(x)), texel_floor(std::round(y)), wrap)
+                               : -1;
+  for (int k = 0; k < channels_; ++k) out[k] = o < 0 ? 0.0f : texels_[std::size_t(o + k)];
+}
+
 Rgb ImageLookup::rgb(const TextureContext& c) const {
   Point2 st = mapping.map(c);
   st.y = 1.0f - st.y;
-  const auto channel = [&](int ch) {
-    const int k = image->channels() == 1 ? 0 : ch;
-    return point_filter ? image->nearest(st, k, wrap) : image->bilerp(st, k, wrap);
-  };
-  Rgb v{scale * channel(0), scale * channel(1), scale * channel(2)};
+  float t[4];
+  if (point_filter) image->nearest_channels(st, wrap, t);
+  else image->bilerp_channels(st, wrap, t);
+  const bool grey = image->channels() == 1;
+  Rgb v{scale * t[0], scale * t[grey ? 0 : 1], scale * t[grey ? 0 : 2]};
   if (invert) v = {1.0f - v.r, 1.0f - v.g, 1.0f - v.b};
   return {std::max(v.r, 0.0f), std::max(v.g, 0.0f), std::max(v.b, 0.0f)};
 }
@@ -184,10 +213,10 @@ float ImageLookup::value(const TextureContext& c) const {
   float v = 0.0f;
   if (point_filter) {
     v = image->nearest(st, 0, wrap);
-  } else if (image->channels() == 3) {
-    v = (image->bilerp(st, 0, wrap) + image->bilerp(st, 1, wrap) + image->bilerp(st, 2, wrap)) / 3.0f;
   } else {
-    v = image->bilerp(st, image->channels() == 4 ? 3 : 0, wrap);
+    float t[4];
+    image->bilerp_channels(st, wrap, t);
+    v = image->channels() == 3 ? (t[0] + t[1] + t[2]) / 3.0f : t[image->channels() == 4 ? 3 : 0];
   }
   v *= scale;
   return invert ? std::max(0.0f, 1.0f - v) : v;

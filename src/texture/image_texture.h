@@ -45,8 +45,13 @@ class TextureImage {
   // Bilinear interpolation at continuous coordinates st ∈ [0, 1]² (texel centres at (i + ½)/n).
   float bilerp(Point2 st, int channel, WrapMode wrap) const;
   float nearest(Point2 st, int channel, WrapMode wrap) const;
+  // Every channel at once (out has channels() entries): the texel addresses are wrapped once.
+  void bilerp_channels(Point2 st, WrapMode wrap, float* out) const;
+  void nearest_channels(Point2 st, WrapMode wrap, float* out) const;
 
  private:
+  // The first value of texel (x, y) after wrapping, or −1 outside a black-wrapped image.
+  std::ptrdiff_t offset(int x, int y, WrapMode wrap) const;
   int width_, height_, channels_;
   std::vector<float> texels_;
 };
