@@ -86,7 +86,8 @@ std::function<void(int, int, double)> progress_printer(bool quiet) {
 
 Command add_render_command(CLI::App& app) {
   struct Options {
-    std::string scene, output, stats, mode, wavelengths, wavelength_sampling, roulette;
+    std::string scene, stats, mode, wavelengths, wavelength_sampling, roulette;
+    std::vector<std::string> outputs;
     std::vector<int> resolution;
     int photons_per_pass = 0, wavelength_count = 0;
     int threads = 0, spp = 0, passes = 0;
@@ -97,7 +98,8 @@ Command add_render_command(CLI::App& app) {
   auto o = std::make_shared<Options>();
   CLI::App* cmd = app.add_subcommand("render", "Render a pbrt-v4 scene file");
   cmd->add_option("SCENE", o->scene, "Scene file (pbrt-v4 format)")->required();
-  cmd->add_option("-o,--output", o->output, "Output image (.exr or .png); default: the Film's filename");
+  cmd->add_option("-o,--output", o->outputs,
+                  "Output image (.exr or .png); repeat to write several files of the one render; default: the Film's filename");
   cmd->add_option("--threads", o->threads, "Worker threads (default: all cores)")->check(CLI::PositiveNumber);
   cmd->add_option("--seed", o->seed, "Random seed");
   cmd->add_option("--spp", o->spp, "Samples per pixel (overrides the Sampler's pixelsamples)")->check(CLI::PositiveNumber);
@@ -138,14 +140,17 @@ Command add_render_command(CLI::App& app) {
             overrides.wavelengths = o->wavelengths, overrides.wavelength_sampling = o->wavelength_sampling;
             overrides.roulette = o->roulette, overrides.wavelength_count = o->wavelength_count;
             const std::unique_ptr<Integrator> integrator = create_integrator(description, *scene, warn, overrides);
-            std::filesystem::path output = o->output;
-            if (output.empty()) {
-              output = scene->film.filename;
-              if (output.is_relative()) output = description.base_folder / output;
+            std::vector<std::filesystem::path> outputs(o->outputs.begin(), o->outputs.end());
+            if (outputs.empty()) {
+              outputs.emplace_back(scene->film.filename);
+              if (outputs[0].is_relative()) outputs[0] = description.base_folder / outputs[0];
             }
-            const std::string ext = output.extension().string();
-            if (ext != ".exr" && ext != ".png")
-              throw InputError(fmt::format("{}: unknown image format \"{}\": expected .exr or .png", output.string(), ext));
+            for (const std::filesystem::path& output : outputs) {
+              const std::string ext = output.extension().string();
+              if (ext != ".exr" && ext != ".png")
+                throw InputError(fmt::format("{}: unknown image format \"{}\": expected .exr or .png", output.string(), ext));
+            }
+            const std::filesystem::path& output = outputs[0];
 
             const bool spectral_film = scene->film.spectral && !scene->rgb();
             Film film(scene->film.width, scene->film.height,
@@ -168,12 +173,15 @@ Command add_render_command(CLI::App& app) {
 
             const float scale = scene->film.imaging_ratio();
             const Image image = film.to_image(RgbColorSpace::srgb(), scale);
-            if (spectral_film && ext == ".exr") write_spectral_exr(output, film.to_spectral_image(scale), &image);
-            else write_image(output, image);
+            for (const std::filesystem::path& file : outputs) {
+              if (spectral_film && file.extension() == ".exr") write_spectral_exr(file, film.to_spectral_image(scale), &image);
+              else write_image(file, image);
+            }
             const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             if (!o->quiet)
-              fmt::print(stderr, "prism: wrote {} ({} passes{}, {:.2f} s)\n", output.string(), stats.passes,
-                         stats.stopped_early ? ", stopped early" : "", seconds);
+              for (const std::filesystem::path& file : outputs)
+                fmt::print(stderr, "prism: wrote {} ({} passes{}, {:.2f} s)\n", file.string(), stats.passes,
+                           stats.stopped_early ? ", stopped early" : "", seconds);
             if (!o->stats.empty()) {
               rusage usage{};
               getrusage(RUSAGE_SELF, &usage);

@@ -110,6 +110,20 @@ TEST(Cli, RenderWritesTheImageAndStats) {
     EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
 }
 
+TEST(Cli, OneRenderWritesSeveralOutputs) {
+  const prism::testing::TemporaryFile scratch("unused", "");
+  const auto png = scratch.folder() / "box.png", exr = scratch.folder() / "box.exr";
+  const std::string scene = std::string(PRISM_TEST_DATA_DIR) + "/cornell-box-32.pbrt";
+  const Result r = run("render " + scene + " -o " + exr.string() + " -o " + png.string() + " --spp 1 --quiet");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_GT(std::filesystem::file_size(png), 100u);
+  EXPECT_GT(std::filesystem::file_size(exr), 100u);
+  // A bad extension anywhere is refused before rendering, and nothing is written.
+  const auto other = scratch.folder() / "other.png";
+  EXPECT_EQ(run("render " + scene + " -o " + other.string() + " -o " + (scratch.folder() / "x.tif").string() + " --spp 1").status, 2);
+  EXPECT_FALSE(std::filesystem::exists(other));
+}
+
 TEST(Cli, RenderStopsAtItsTimeBudget) {
   const prism::testing::TemporaryFile scratch("unused", "");
   const auto exr = scratch.folder() / "box.exr", stats = scratch.folder() / "stats.json";
