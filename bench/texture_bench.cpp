@@ -1,6 +1,7 @@
 // Texture lookups as a material makes them at a hit: a spectrum image texture (bilinear, RGB
 // texels through the RGB → spectrum table, 4 wavelengths), a float image texture, and the
-// procedural checkerboard, fBm and marble textures; points spread over the texture.
+// procedural checkerboard, fBm and marble textures, and a spectral image texture (bilinear, 16
+// or 64 bands, interpolated at 4 wavelengths); points spread over the texture.
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -9,6 +10,7 @@
 #include "texture/basic_textures.h"
 #include "texture/image_texture.h"
 #include "texture/noise_textures.h"
+#include "texture/spectral_image_texture.h"
 
 namespace prism {
 namespace {
@@ -48,6 +50,21 @@ void BM_SpectrumImageTexture(benchmark::State& state) {
                           SpectrumKind::reflectance}));
 }
 BENCHMARK(BM_SpectrumImageTexture)->Arg(256)->Arg(2048);
+
+// 256×256 texels of `bands` bands evenly over 400–700 nm.
+void BM_SpectralImageTexture(benchmark::State& state) {
+  const int size = 256, bands = int(state.range(0));
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::vector<float> lambda, texels(std::size_t(size) * std::size_t(size) * std::size_t(bands));
+  for (int b = 0; b < bands; ++b) lambda.push_back(400.0f + 300.0f * float(b) / float(bands - 1));
+  for (float& t : texels) t = u(rng);
+  auto image = std::make_shared<const SpectralTextureImage>(size, size, std::move(lambda), std::move(texels));
+  SpectralImageTexture texture{ImageLookup{UvMapping{}, image->rgb_image(SpectrumKind::reflectance), WrapMode::repeat, false, 1.0f, false},
+                               image, SpectrumKind::reflectance};
+  run_spectrum(state, make_spectrum_texture(std::move(texture)));
+}
+BENCHMARK(BM_SpectralImageTexture)->Arg(16)->Arg(64);
 
 void BM_FloatImageTexture(benchmark::State& state) {
   const FloatTexture texture = make_float_texture(

@@ -45,6 +45,7 @@ add_library(prism_core STATIC
   texture/mapping.cpp
   texture/noise.cpp
   texture/image_texture.cpp
+  texture/spectral_image_texture.cpp
   material/shading.cpp
   material/fresnel.cpp
   material/trowbridge_reitz.cpp

@@ -6,10 +6,16 @@
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
 #include <ImfStringAttribute.h>
+#include <ImfTestFile.h>
 #include <half.h>
 #include <png.h>
 
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
+#include <optional>
 #include <fmt/format.h>
 #include <memory>
 #include <random>
@@ -18,6 +24,7 @@
 
 #include "util/atomic_file.h"
 #include "util/error.h"
+#include "util/memory.h"
 
 namespace prism {
 namespace {
@@ -63,6 +70,39 @@ std::string spectral_channel_name(float lambda_nm) {
   for (char& c : number)
     if (c == '.') c = ',';
   return "S0." + number + "nm";
+}
+
+// A spectral channel of Fichet et al.'s layout: "S0." (emissive) or "T." (reflective) followed by
+// a digit. Only such names are taken as spectral: a layer named "S0" or "T" of an ordinary
+// multi-layer EXR would be followed by a letter ("T.R").
+enum class SpectralPrefix { none, emissive, reflective, polarised };
+SpectralPrefix spectral_prefix(const std::string& name, std::size_t& rest) {
+  const auto starts = [&](const char* p) {
+    const std::size_t n = std::char_traits<char>::length(p);
+    if (name.size() > n && name.compare(0, n, p) == 0 && std::isdigit((unsigned char)name[n])) {
+      rest = n;
+      return true;
+    }
+    return false;
+  };
+  if (starts("S0.")) return SpectralPrefix::emissive;
+  if (starts("T.")) return SpectralPrefix::reflective;
+  if (starts("S1.") || starts("S2.") || starts("S3.")) return SpectralPrefix::polarised;
+  return SpectralPrefix::none;
+}
+
+// "<number><unit>" with ',' as the decimal separator (Fichet et al. 2021, Sec. 3), in nm.
+std::optional<float> channel_wavelength_nm(std::string text) {
+  std::replace(text.begin(), text.end(), ',', '.');
+  float value = 0.0f;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc()) return std::nullopt;
+  const std::string unit(end, text.size() - std::size_t(end - text.data()));
+  float to_nm = 0.0f;
+  if (unit == "nm") to_nm = 1.0f;
+  else if (unit == "um") to_nm = 1e3f;
+  if (!(to_nm > 0.0f) || !(value > 0.0f) || !std::isfinite(value)) return std::nullopt;
+  return value * to_nm;
 }
 
 }  // namespace
@@ -130,6 +170,78 @@ void write_image(const std::filesystem::path& path, const Image& image) {
   if (ext == ".exr") return write_exr(path, image);
   if (ext == ".png") return write_png(path, image);
   throw InputError(fmt::format("{}: unknown image format \"{}\": expected .exr or .png", path.string(), ext));
+}
+
+bool is_spectral_exr(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return false;
+  try {
+    if (!Imf::isOpenExrFile(path.c_str())) return false;
+    Imf::InputFile file(path.c_str());
+    for (auto c = file.header().channels().begin(); c != file.header().channels().end(); ++c) {
+      std::size_t rest = 0;
+      const SpectralPrefix p = spectral_prefix(c.name(), rest);
+      if (p == SpectralPrefix::emissive || p == SpectralPrefix::reflective) return true;
+    }
+  } catch (const std::exception&) {
+  }
+  return false;
+}
+
+SpectralImage read_spectral_exr(const std::filesystem::path& path) {
+  const std::string file_name = path.string();
+  try {
+    Imf::InputFile file(path.c_str());
+    struct Band {
+      float lambda_nm;
+      std::string channel;
+    };
+    std::vector<Band> emissive, reflective;
+    for (auto c = file.header().channels().begin(); c != file.header().channels().end(); ++c) {
+      std::size_t rest = 0;
+      const SpectralPrefix p = spectral_prefix(c.name(), rest);
+      if (p != SpectralPrefix::emissive && p != SpectralPrefix::reflective) continue;
+      const std::optional<float> lambda = channel_wavelength_nm(std::string(c.name()).substr(rest));
+      if (!lambda)
+        throw InputError(fmt::format("{}: spectral channel \"{}\": expected a wavelength such as 550,5nm (in nm or um)",
+                                     file_name, c.name()));
+      if (c.channel().xSampling != 1 || c.channel().ySampling != 1)
+        throw InputError(fmt::format("{}: spectral channel \"{}\" is subsampled", file_name, c.name()));
+      (p == SpectralPrefix::emissive ? emissive : reflective).push_back({*lambda, c.name()});
+    }
+    if (!emissive.empty() && !reflective.empty())
+      throw InputError(fmt::format("{}: holds both emissive (S0.) and reflective (T.) spectra; expected one of them", file_name));
+    std::vector<Band>& bands = emissive.empty() ? reflective : emissive;
+    if (bands.empty()) throw InputError(fmt::format("{}: no spectral channels (S0.<λ>nm or T.<λ>nm)", file_name));
+    std::sort(bands.begin(), bands.end(), [](const Band& a, const Band& b) { return a.lambda_nm < b.lambda_nm; });
+    for (std::size_t i = 1; i < bands.size(); ++i)
+      if (!(bands[i].lambda_nm > bands[i - 1].lambda_nm))
+        throw InputError(fmt::format("{}: channels \"{}\" and \"{}\" are at the same wavelength", file_name,
+                                     bands[i - 1].channel, bands[i].channel));
+    const Imath::Box2i dw = file.header().dataWindow();
+    SpectralImage image;
+    image.width = dw.max.x - dw.min.x + 1;
+    image.height = dw.max.y - dw.min.y + 1;
+    const std::size_t pixels = std::size_t(image.width) * std::size_t(image.height);
+    check_fits_in_memory(std::uint64_t(pixels) * bands.size() * sizeof(float),
+                         fmt::format("the spectral image {} ({}×{}, {} bands)", file_name, image.width, image.height, bands.size()));
+    image.channels.assign(bands.size(), std::vector<float>(pixels));
+    Imf::FrameBuffer fb;
+    // OpenEXR addresses a slice by absolute pixel coordinates: shift the base by the data window.
+    const std::ptrdiff_t offset = std::ptrdiff_t(dw.min.x) + std::ptrdiff_t(dw.min.y) * std::ptrdiff_t(image.width);
+    for (std::size_t i = 0; i < bands.size(); ++i) {
+      image.lambda_nm.push_back(bands[i].lambda_nm);
+      fb.insert(bands[i].channel, Imf::Slice(Imf::FLOAT, (char*)(image.channels[i].data() - offset), sizeof(float),
+                                              sizeof(float) * std::size_t(image.width)));
+    }
+    file.setFrameBuffer(fb);
+    file.readPixels(dw.min.y, dw.max.y);
+    return image;
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(fmt::format("{}: cannot read the spectral OpenEXR: {}", file_name, e.what()));
+  }
 }
 
 Image read_exr(const std::filesystem::path& path) {

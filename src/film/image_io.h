@@ -23,6 +23,18 @@ void write_image(const std::filesystem::path& path, const Image& image);
 // `rgb` is given, its R, G, B channels for viewers that do not read spectra.
 void write_spectral_exr(const std::filesystem::path& path, const SpectralImage& spectral, const Image* rgb = nullptr);
 
+// Whether `path` is an OpenEXR file holding spectra in that layout: a channel named "S0.<λ><unit>"
+// (emissive) or "T.<λ><unit>" (reflective, the layout's reflectance and transmittance spectra).
+// False for any other file, readable or not, so that callers fall back to their RGB reader.
+bool is_spectral_exr(const std::filesystem::path& path);
+
+// Reads such a file: its emissive S0 channels or, failing those, its reflective T channels, sorted
+// by wavelength (nm; "um" channels converted), values as stored. Polarisation channels S1–S3 and
+// any others (R, G, B, A, …) are left out. InputError naming the file for channels that do not
+// fit the layout: an unparsable wavelength or unit, two channels at one wavelength, emissive and
+// reflective spectra in one file, or subsampled channels.
+SpectralImage read_spectral_exr(const std::filesystem::path& path);
+
 // Reads back an RGB OpenEXR (used by tests and tools).
 Image read_exr(const std::filesystem::path& path);
 

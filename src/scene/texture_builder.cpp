@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <fmt/format.h>
 
+#include "film/image_io.h"
 #include "texture/basic_textures.h"
 #include "texture/image_texture.h"
 #include "texture/noise_textures.h"
+#include "texture/spectral_image_texture.h"
 
 namespace prism {
 namespace {
@@ -52,7 +54,8 @@ struct TextureBuilder::Building {
 };
 
 TextureBuilder::TextureBuilder(const SceneDescription& description, bool rgb_mode, Warn warn)
-    : description_(description), rgb_mode_(rgb_mode), warn_(std::move(warn)), images_(std::make_unique<ImageCache>()) {
+    : description_(description), rgb_mode_(rgb_mode), warn_(std::move(warn)), images_(std::make_unique<ImageCache>()),
+      spectral_images_(std::make_unique<SpectralImageCache>()) {
   for (std::size_t i = 0; i < description.textures.size(); ++i) {
     const TextureEntity& t = description.textures[i];
     auto& index = t.value_type == "float" ? float_index_ : spectrum_index_;
@@ -113,12 +116,12 @@ namespace {
   throw InputError(t.where, fmt::format("unsupported {} texture \"{}\": expected one of {}", t.value_type, t.type, valid));
 }
 
-ImageLookup make_image_lookup(const TextureEntity& t, ImageCache& images) {
+// The imagemap's options; the image itself is read by the caller (RGB or spectral).
+ImageLookup make_image_lookup_options(const TextureEntity& t) {
   const ParameterList& p = t.params;
   ImageLookup lookup;
   lookup.mapping = make_mapping_2d(t);
-  const std::filesystem::path path = p.get_filename("filename");
-  if (path.empty()) throw InputError(t.where, "imagemap: expected a \"string filename\"");
+  if (p.get_filename("filename").empty()) throw InputError(t.where, "imagemap: expected a \"string filename\"");
   const std::string filter = p.get_string("filter", "bilinear");
   if (filter != "point" && filter != "bilinear" && filter != "trilinear" && filter != "ewa" && filter != "EWA")
     throw InputError(p.find("filter")->where,
@@ -133,6 +136,23 @@ ImageLookup make_image_lookup(const TextureEntity& t, ImageCache& images) {
     throw InputError(p.find("wrap")->where, fmt::format("imagemap \"wrap\" \"{}\": expected repeat, black or clamp", wrap));
   lookup.scale = p.get_float("scale", 1.0f);
   lookup.invert = p.get_bool("invert", false);
+  return lookup;
+}
+
+bool names_spectral_exr(const TextureEntity& t) {
+  const std::filesystem::path path = t.params.get_filename("filename");
+  std::string extension = path.extension().string();
+  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
+  return extension == ".exr" && is_spectral_exr(path);
+}
+
+ImageLookup make_image_lookup(const TextureEntity& t, ImageCache& images) {
+  ImageLookup lookup = make_image_lookup_options(t);
+  const ParameterList& p = t.params;
+  const std::filesystem::path path = p.get_filename("filename");
+  if (names_spectral_exr(t))
+    throw InputError(p.find("filename")->where,
+                     fmt::format("{}: a spectral OpenEXR is only read by a \"spectrum\" imagemap", path.string()));
   std::string extension = path.extension().string();
   std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
   const std::string encoding_name = p.get_string("encoding", extension == ".png" ? "sRGB" : "linear");
@@ -146,6 +166,22 @@ ImageLookup make_image_lookup(const TextureEntity& t, ImageCache& images) {
     throw InputError(p.find("filename")->where, e.what());
   }
   return lookup;
+}
+
+SpectralImageTexture make_spectral_image_texture(const TextureEntity& t, SpectralImageCache& images, SpectrumKind kind) {
+  SpectralImageTexture texture;
+  texture.lookup = make_image_lookup_options(t);
+  texture.kind = kind;
+  const ParameterList& p = t.params;
+  // Texels are floats: an "encoding" has nothing to decode; read it so it is not reported unused.
+  p.get_string("encoding", "linear");
+  try {
+    texture.image = images.get(p.get_filename("filename"));
+  } catch (const InputError& e) {
+    throw InputError(p.find("filename")->where, e.what());
+  }
+  texture.lookup.image = texture.image->rgb_image(kind);
+  return texture;
 }
 
 }  // namespace
@@ -214,7 +250,10 @@ SpectrumTexture TextureBuilder::build_spectrum(const TextureEntity& t, SpectrumK
   if (t.type == "bilerp")
     return make_spectrum_texture(BilerpTexture<SpectrumTexture>{make_mapping_2d(t), tex("v00", 0.0f), tex("v01", 1.0f),
                                                                 tex("v10", 0.0f), tex("v11", 1.0f)});
-  if (t.type == "imagemap") return make_spectrum_texture(SpectrumImageTexture{make_image_lookup(t, *images_), kind});
+  if (t.type == "imagemap") {
+    if (names_spectral_exr(t)) return make_spectrum_texture(make_spectral_image_texture(t, *spectral_images_, kind));
+    return make_spectrum_texture(SpectrumImageTexture{make_image_lookup(t, *images_), kind});
+  }
   if (t.type == "marble")
     return make_spectrum_texture(MarbleTexture{make_mapping_3d(t), p.get_float("roughness", 0.5f), p.get_int("octaves", 8),
                                                p.get_float("scale", 1.0f), p.get_float("variation", 0.2f), kind});

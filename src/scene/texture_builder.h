@@ -8,6 +8,8 @@
 // that each is validated and its unused parameters reported. Names refer to the texture of that
 // name and value type anywhere in the file; a texture that refers back to itself through others
 // is an error naming the cycle. Images are read once, whatever the number of textures using them.
+// A "spectrum" imagemap of a spectral OpenEXR is a spectral image texture
+// (texture/spectral_image_texture.h).
 #include <functional>
 #include <map>
 #include <memory>
@@ -22,6 +24,7 @@ namespace prism {
 
 class TextureImage;
 class ImageCache;
+class SpectralImageCache;
 
 class TextureBuilder {
  public:
@@ -55,6 +58,7 @@ class TextureBuilder {
   std::map<std::pair<std::size_t, SpectrumKind>, SpectrumTexture> spectra_;
   std::vector<std::size_t> in_progress_;
   std::unique_ptr<ImageCache> images_;
+  std::unique_ptr<SpectralImageCache> spectral_images_;
 };
 
 }  // namespace prism

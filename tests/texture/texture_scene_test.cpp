@@ -2,6 +2,12 @@
 // the errors a bad texture gives.
 #include <gtest/gtest.h>
 
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfOutputFile.h>
+
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <fmt/format.h>
@@ -11,6 +17,7 @@
 #include "integrator/integrator.h"
 #include "scene/parser.h"
 #include "scene/scene_builder.h"
+#include "texture/spectral_image_texture.h"
 #include "../integrator/render_support.h"
 
 namespace prism {
@@ -133,6 +140,95 @@ TEST(TextureScene, RgbImageBecomesReflectanceSpectra) {
     // The reflected sky keeps the texel's colour: red/green ratios within a few percent of 0.7/0.6.
     EXPECT_NEAR(red_side.r / green_side.g, 0.7 / 0.6, 0.06) << mode;
   }
+}
+
+// 2×1 spectral texels at 400, 425, …, 700 nm: texel 0 a reflectance peaked at 650 nm (red),
+// texel 1 one peaked at 450 nm (blue); a smooth peak 40 nm wide over a small floor.
+SpectralImage red_blue_spectra() {
+  SpectralImage s;
+  s.width = 2, s.height = 1;
+  for (float l = 400.0f; l <= 700.0f; l += 25.0f) {
+    s.lambda_nm.push_back(l);
+    const auto peak = [&](float centre) { return 0.02f + 0.78f * std::exp(-0.5f * std::pow((l - centre) / 40.0f, 2.0f)); };
+    s.channels.push_back({peak(650.0f), peak(450.0f)});
+  }
+  return s;
+}
+
+TEST(TextureScene, SpectralExrReflectance) {
+  const SpectralImage spectra = red_blue_spectra();
+  const auto path = temp_folder() / "red-blue-spectral.exr";
+  write_spectral_exr(path, spectra);
+  // What either side should look like under the white sky: the texel's reflectance under the
+  // colour space's white, as the texture reduces it for RGB transport (checked against
+  // scene/transport_spectra.cpp in spectral_texture_test.cpp).
+  std::vector<float> texels;
+  for (int x = 0; x < 2; ++x)
+    for (const auto& band : spectra.channels) texels.push_back(band[std::size_t(x)]);
+  const SpectralTextureImage reference(2, 1, spectra.lambda_nm, texels);
+  const auto expected = [&](int x) {
+    const TextureImage& rgb = *reference.rgb_image(SpectrumKind::reflectance);
+    return Rgb{rgb.texel(x, 0, 0, WrapMode::clamp), rgb.texel(x, 0, 1, WrapMode::clamp), rgb.texel(x, 0, 2, WrapMode::clamp)};
+  };
+  const std::string text = quad_scene(
+      fmt::format(R"(Texture "img" "spectrum" "imagemap" "string filename" "{}" "string filter" "point")", path.string()),
+      R"(Material "diffuse" "texture reflectance" "img")");
+  const double pixels_per_half = 16.0 * 8.0 / 2.0;
+  for (const std::string mode : {"", "rgb"}) {
+    // Texel 0 (u < 0.5) is on the image's right.
+    auto [blue_side, red_side] = half_colours(render(text, mode));
+    for (Rgb* c : {&blue_side, &red_side}) c->r /= pixels_per_half, c->g /= pixels_per_half, c->b /= pixels_per_half;
+    EXPECT_GT(red_side.r, 3.0f * red_side.b) << mode;
+    EXPECT_GT(blue_side.b, 3.0f * blue_side.r) << mode;
+    // The dominant channel as the reduction predicts. RGB transport is exact up to the sky's
+    // sampling; spectral transport adds the noise of 4 wavelengths per sample (1024 samples a
+    // half: a few percent for these peaked spectra).
+    EXPECT_NEAR(red_side.r, expected(0).r, 0.05 * expected(0).r) << mode;
+    EXPECT_NEAR(blue_side.b, expected(1).b, 0.05 * expected(1).b) << mode;
+    EXPECT_NEAR(blue_side.g, expected(1).g, 0.05 * expected(1).b) << mode;
+  }
+}
+
+// A spectral EXR whose channels are named `channels` (all zero).
+std::filesystem::path spectral_exr_with_channels(const std::string& name, const std::vector<std::string>& channels) {
+  const auto path = temp_folder() / name;
+  Imf::Header header(1, 1);
+  Imf::FrameBuffer fb;
+  static float zero[8] = {};
+  for (std::size_t i = 0; i < channels.size(); ++i) {
+    header.channels().insert(channels[i], Imf::Channel(Imf::FLOAT));
+    fb.insert(channels[i], Imf::Slice(Imf::FLOAT, (char*)&zero[i], sizeof(float), sizeof(float)));
+  }
+  Imf::OutputFile file(path.c_str(), header);
+  file.setFrameBuffer(fb);
+  file.writePixels(1);
+  return path;
+}
+
+TEST(TextureScene, InconsistentSpectralExrsAreErrors) {
+  struct Case {
+    std::filesystem::path file;
+    std::string expected;
+  } cases[] = {
+      {spectral_exr_with_channels("same-band.exr", {"S0.500nm", "S0.500,0nm", "S0.600nm"}), "at the same wavelength"},
+      {spectral_exr_with_channels("bad-number.exr", {"S0.5x0nm", "S0.600nm"}), "spectral channel \"S0.5x0nm\""},
+      {spectral_exr_with_channels("bad-unit.exr", {"S0.500Hz", "S0.600nm"}), "spectral channel \"S0.500Hz\""},
+      {spectral_exr_with_channels("both.exr", {"S0.500nm", "T.500nm"}), "both emissive (S0.) and reflective (T.)"},
+  };
+  for (const Case& c : cases) {
+    const std::string e = error_of(quad_scene(
+        fmt::format(R"(Texture "t" "spectrum" "imagemap" "string filename" "{}")", c.file.filename().string()),
+        R"(Material "diffuse" "texture reflectance" "t")"));
+    EXPECT_NE(e.find(c.expected), std::string::npos) << e;
+    EXPECT_NE(e.find(c.file.filename().string()), std::string::npos) << e;
+    EXPECT_NE(e.find("scene.pbrt:"), std::string::npos) << e;
+  }
+  // A spectral file as a float texture: there is no single value to take.
+  const auto good = temp_folder() / "good-spectral.exr";
+  write_spectral_exr(good, red_blue_spectra());
+  const std::string e = error_of(quad_scene(R"(Texture "t" "float" "imagemap" "string filename" "good-spectral.exr")",
+                                            R"(Material "diffuse")"));
+  EXPECT_NE(e.find("only read by a \"spectrum\" imagemap"), std::string::npos) << e;
 }
 
 TEST(TextureScene, MixMaterialChoosesByAmount) {
