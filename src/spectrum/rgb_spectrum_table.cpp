@@ -13,6 +13,10 @@ RgbToSpectrumTable::RgbToSpectrumTable(const RgbTableData& data, const RgbColorS
     : resolution_(data.resolution), z_nodes_(data.z_nodes), coefficients_(data.coefficients), color_space_(&cs) {
   if (!data.complete || resolution_ < 2) throw std::runtime_error("RGB → spectrum table: the embedded data has the wrong size");
   for (int k = 0; k + 1 < resolution_; ++k) inverse_z_steps_.push_back(1.0f / (z_nodes_[k + 1] - z_nodes_[k]));
+  for (int i = 0, k = 0; i < kZBuckets; ++i) {
+    while (k < resolution_ - 2 && z_nodes_[k + 1] <= float(i) / float(kZBuckets)) ++k;
+    z_bucket_node_.push_back(k);
+  }
   // The illuminant at 1 nm over the wavelength range divided by its Y, the normalisation and
   // the sampling of rgb_illuminant_spectrum() (Spectrum::multiplied_by also tabulates at 1 nm).
   const Spectrum& white = cs.illuminant();

@@ -65,14 +65,11 @@ class RgbToSpectrumTable {
     // (R − 1)·v / z rather than v · ((R − 1) / z): the quotient stays finite for any z > 0.
     const float x = float(R - 1) * v[kNext[maxc]] / z, y = float(R - 1) * v[kAfterNext[maxc]] / z;
     const int xi = std::min(int(x), R - 2), yi = std::min(int(y), R - 2);
-    // The z interval: the last of nodes 0 … R−2 that is <= z (nodes increase from 0 to 1).
-    // Branch-free binary search: texels' z are unpredictable, so branches would mispredict.
-    int lo = 0;
-    for (int n = R - 1; n > 1;) {
-      const int half = n / 2;
-      lo = z_nodes_[lo + half] <= z ? lo + half : lo;
-      n -= half;
-    }
+    // The z interval: the last of nodes 0 … R−2 that is <= z (nodes increase from 0 to 1). A
+    // coarse index gives the last node at or below z's bucket; the nodes crowd only near 0, so
+    // the walk from there is almost always zero steps (a binary search was six dependent loads).
+    int lo = z_bucket_node_[std::min(int(z * float(kZBuckets)), kZBuckets - 1)];
+    while (lo < R - 2 && z_nodes_[lo + 1] <= z) ++lo;
     const float dx = x - float(xi), dy = y - float(yi);
     const float dz = (z - z_nodes_[lo]) * inverse_z_steps_[std::size_t(lo)];
     const float* c000 = coefficients_ + cell_index(maxc, lo, yi, xi, R);
@@ -116,6 +113,8 @@ class RgbToSpectrumTable {
   int resolution_;
   const float* z_nodes_;
   std::vector<float> inverse_z_steps_;  // 1 / (z_{k+1} − z_k): a multiplication per lookup, not a division
+  static constexpr int kZBuckets = 1024;
+  std::vector<int> z_bucket_node_;  // per bucket [i, i + 1)/kZBuckets: the last node (≤ R − 2) ≤ i/kZBuckets
   const float* coefficients_;
   const RgbColorSpace* color_space_;
   spectra::Tabulated illuminant_;
