@@ -48,19 +48,7 @@ TextureImage::TextureImage(int width, int height, int channels, std::vector<floa
     : width_(width), height_(height), channels_(channels), texels_(std::move(texels)) {}
 
 std::ptrdiff_t TextureImage::offset(int x, int y, WrapMode wrap) const {
-  if (x < 0 || x >= width_ || y < 0 || y >= height_) {
-    switch (wrap) {
-      case WrapMode::repeat:
-        x = ((x % width_) + width_) % width_;
-        y = ((y % height_) + height_) % height_;
-        break;
-      case WrapMode::clamp:
-        x = std::clamp(x, 0, width_ - 1);
-        y = std::clamp(y, 0, height_ - 1);
-        break;
-      case WrapMode::black: return -1;
-    }
-  }
+  if (!wrap_texel(x, y, width_, height_, wrap)) return -1;
   return (std::ptrdiff_t(y) * width_ + x) * channels_;
 }
 

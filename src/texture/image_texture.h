@@ -7,6 +7,7 @@
 // prism point-samples textures (texture.h): with no ray footprint, pbrt-v4's bilinear,
 // trilinear and EWA filters all reduce to a bilinear lookup in the full-resolution image, which
 // is what prism does for each of them. The pixel filter and supersampling antialias.
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -22,6 +23,24 @@
 namespace prism {
 
 enum class WrapMode { repeat, black, clamp };
+
+// Moves texel (x, y) into a width×height image by the wrap mode; false when it lies outside a
+// black-wrapped image. Texels inside need no arithmetic, the common case.
+inline bool wrap_texel(int& x, int& y, int width, int height, WrapMode wrap) {
+  if (x >= 0 && x < width && y >= 0 && y < height) return true;
+  switch (wrap) {
+    case WrapMode::repeat:
+      x = ((x % width) + width) % width;
+      y = ((y % height) + height) % height;
+      return true;
+    case WrapMode::clamp:
+      x = std::clamp(x, 0, width - 1);
+      y = std::clamp(y, 0, height - 1);
+      return true;
+    case WrapMode::black: return false;
+  }
+  return false;
+}
 
 // How 8- and 16-bit texels map to linear values.
 struct ColorEncoding {

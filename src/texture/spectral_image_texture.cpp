@@ -69,19 +69,7 @@ SpectralTextureImage::SpectralTextureImage(int width, int height, std::vector<fl
 }
 
 const float* SpectralTextureImage::texel(int x, int y, WrapMode wrap) const {
-  switch (wrap) {
-    case WrapMode::repeat:
-      x = ((x % width_) + width_) % width_;
-      y = ((y % height_) + height_) % height_;
-      break;
-    case WrapMode::clamp:
-      x = std::clamp(x, 0, width_ - 1);
-      y = std::clamp(y, 0, height_ - 1);
-      break;
-    case WrapMode::black:
-      if (x < 0 || x >= width_ || y < 0 || y >= height_) return zeros_.data();
-      break;
-  }
+  if (!wrap_texel(x, y, width_, height_, wrap)) return zeros_.data();
   return texels_.data() + (std::size_t(y) * std::size_t(width_) + std::size_t(x)) * lambda_nm_.size();
 }
 
