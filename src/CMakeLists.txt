@@ -41,6 +41,7 @@ add_library(prism_core STATIC
   util/memory.cpp
   spectrum/rgb_spectrum_table.cpp
   spectrum/wavelength_sampling.cpp
+  geometry/piecewise_constant.cpp
   geometry/transform.cpp
   texture/mapping.cpp
   texture/noise.cpp
@@ -66,6 +67,7 @@ add_library(prism_core STATIC
   film/image_io.cpp
   film/film.cpp
   camera/camera.cpp
+  light/environment_map.cpp
   light/light.cpp
   scene/render_scene.cpp
   scene/transport_spectra.cpp

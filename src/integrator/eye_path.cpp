@@ -78,11 +78,17 @@ void EyeWalk<W>::add_emission(const std::optional<SurfaceHit>& hit) {
   const bool mis = !specular_bounce_ && options_.emission == EmissionAfterScatter::mis;
   if (!hit) {
     // Escaped: every infinite light, each MIS-weighted against its own share of NEE.
+    const Vector3 w = normalize(ray_.direction);
     for (const int i : scene.infinite_lights) {
-      const auto& infinite = std::get<UniformInfiniteLight>(scene.lights[std::size_t(i)]);
-      const Spectrum Le = infinite.radiance.sample_emission(wavelengths_);
-      const float light_pdf = scene.light_sampler->probability(std::size_t(i)) * kUniformSpherePdf;
-      L_ += beta_ * Le * (mis ? power_heuristic(previous_pdf_, light_pdf) : 1.0f);
+      const Light& light = scene.lights[std::size_t(i)];
+      const Spectrum Le = escaped_radiance(light, ray_.origin, w, wavelengths_);
+      if (Le.is_black()) continue;
+      float weight = 1.0f;
+      if (mis) {
+        const float light_pdf = scene.light_sampler->probability(std::size_t(i)) * escaped_light_pdf(light, ray_.origin, w, true);
+        weight = power_heuristic(previous_pdf_, light_pdf);
+      }
+      L_ += beta_ * Le * weight;
     }
     return;
   }
@@ -162,7 +168,7 @@ SpectrumOf<W> EyeWalk<W>::direct_light(Rng& rng, RenderStats& stats, bool mis) c
   const auto chosen = scene.light_sampler->sample(u_light);
   if (!chosen) return Spectrum(0.0f);
   const auto& [index, probability] = *chosen;
-  const auto ls = sample_li(scene.lights[index], hit_->p, u_point, u_triangle, wavelengths_);
+  const auto ls = sample_li(scene.lights[index], hit_->p, u_point, u_triangle, wavelengths_, mis);
   if (!ls) return Spectrum(0.0f);
   const Spectrum f = bsdf_->f(wo_, ls->wi, TransportMode::radiance) * std::abs(dot(ls->wi, bsdf_->frame().n));
   if (f.is_black()) return Spectrum(0.0f);

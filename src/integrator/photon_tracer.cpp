@@ -276,7 +276,7 @@ void emit(const RenderScene& scene, const PhotonWavelengths& wavelengths, std::s
   const LightEmission e = sample_le(l, u_pos, u_dir, rng.uniform());
   if (!(e.weight > 0.0f)) return;
   photon.ray = e.ray;
-  photon.power = light_spectrum(l).sample_emission(photon.wavelengths) * (e.weight / light_probability);
+  photon.power = emitted_spectrum(l, e, photon.wavelengths) * (e.weight / light_probability);
   photon.power_at_light = photon.power;
   if (photon.power.is_black()) return;
   trace(photon, c);

@@ -83,6 +83,7 @@ const Spectrum& light_spectrum(const Light& light) {
       [](const auto& l) -> const Spectrum& {
         using T = std::decay_t<decltype(l)>;
         if constexpr (std::is_same_v<T, PointLight> || std::is_same_v<T, SpotLight>) return l.intensity;
+        else if constexpr (std::is_same_v<T, ImageInfiniteLight>) return l.mean_radiance;
         else return l.radiance;
       },
       light);
@@ -97,6 +98,12 @@ float light_geometric_factor(const Light& light) {
     return float(pi * distant->scene_radius * distant->scene_radius);
   if (const auto* infinite = std::get_if<UniformInfiniteLight>(&light))
     return float(4.0 * pi * pi * infinite->scene_radius * infinite->scene_radius);
+  if (const auto* image = std::get_if<ImageInfiniteLight>(&light)) {
+    // Through a portal, the power crossing it from the whole sphere (2π·A·cos-weighted ≈ π·A per
+    // side); otherwise that of a uniform light.
+    if (image->portal) return float(2.0 * pi) * image->portal->area;
+    return float(4.0 * pi * pi * image->scene_radius * image->scene_radius);
+  }
   const auto& area = std::get<DiffuseAreaLight>(light);
   return float(pi) * area.area * (area.two_sided ? 2.0f : 1.0f);
 }
@@ -120,6 +127,20 @@ Point3 disk_point(const Point3& c, const Vector3& w, float r, std::array<float, 
 }
 
 }  // namespace
+
+float escaped_light_pdf(const Light& light, const Point3& origin, const Vector3& w, bool mis_compensated) {
+  if (std::holds_alternative<UniformInfiniteLight>(light)) return kUniformSpherePdf;
+  const auto* image = std::get_if<ImageInfiniteLight>(&light);
+  if (!image) return 0.0f;
+  if (image->portal) {
+    const LightPortal& portal = *image->portal;
+    if (!portal.crosses(origin, w)) return 0.0f;
+    const float cos_portal = std::abs(dot(w, to_vector(portal.n)));
+    const float t = dot(portal.corner - origin, to_vector(portal.n)) / dot(w, to_vector(portal.n));
+    return t * t / (cos_portal * portal.area);
+  }
+  return image->map->pdf(image->to_light(w), mis_compensated);
+}
 
 LightEmission sample_le(const Light& light, std::array<float, 2> u_position, std::array<float, 2> u_direction,
                         float u_extra) {
@@ -146,6 +167,21 @@ LightEmission sample_le(const Light& light, std::array<float, 2> u_position, std
     const Vector3 w = sample_uniform_sphere(u_direction);  // towards the light
     const Point3 o = disk_point(infinite->scene_centre, w, r, u_position) + r * w;
     return {{o, -w}, 4.0f * pi * pi * r * r};  // 1 / (1/(πr²) · 1/(4π))
+  }
+  if (const auto* image = std::get_if<ImageInfiniteLight>(&light)) {
+    const EnvironmentMap::DirectionSample s = image->map->sample(u_direction, false);
+    if (!(s.pdf > 0.0f)) return {};
+    const Vector3 w = normalize(image->render_from_light(s.w));  // towards the light
+    if (image->portal) {
+      // From a point on the portal, by area: |cos θ| / (1/A · pdf_dir). Directions that leave
+      // the scene through the portal are wasted, not wrong (the portal is two-sided).
+      const LightPortal& portal = *image->portal;
+      const Point3 o = portal.corner + u_position[0] * portal.edge_u + u_position[1] * portal.edge_v;
+      return {{o, -w}, portal.area * std::abs(dot(w, to_vector(portal.n))) / s.pdf};
+    }
+    const float r = image->scene_radius;
+    const Point3 o = disk_point(image->scene_centre, w, r, u_position) + r * w;
+    return {{o, -w}, pi * r * r / s.pdf};  // 1 / (1/(πr²) · pdf_dir)
   }
   const auto& area = std::get<DiffuseAreaLight>(light);
   const AreaPoint a = sample_area(area, u_position, u_extra);

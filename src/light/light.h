@@ -12,8 +12,10 @@
 
 #include "geometry/embree_scene.h"
 #include "geometry/sampling.h"
+#include "light/environment_map.h"
 #include "spectrum/sampled_spectrum.h"
 #include "spectrum/spectrum.h"
+#include "texture/rgb_texel.h"
 
 namespace prism {
 
@@ -52,6 +54,48 @@ struct UniformInfiniteLight {
   Point3 scene_centre;
 };
 
+// pbrt-v4's "portal" of an image infinite light: a rectangle (a window) through which alone the
+// environment is seen; a ray that escapes the scene without passing through it receives nothing.
+struct LightPortal {
+  Point3 corner;           // the first vertex
+  Vector3 edge_u, edge_v;  // to the second and the fourth vertex, perpendicular
+  Normal3 n;               // unit, edge_u × edge_v
+  float area = 0.0f;
+  // Whether the ray from o in direction d (any length) crosses the rectangle, from either side.
+  bool crosses(const Point3& o, const Vector3& d) const {
+    const float dn = dot(d, to_vector(n));
+    if (dn == 0.0f) return false;
+    const float t = dot(corner - o, to_vector(n)) / dn;
+    if (!(t > 0.0f)) return false;
+    const Vector3 q = (o + t * d) - corner;
+    const float a = dot(q, edge_u) / dot(edge_u, edge_u), b = dot(q, edge_v) / dot(edge_v, edge_v);
+    return a >= 0.0f && a <= 1.0f && b >= 0.0f && b <= 1.0f;
+  }
+};
+
+// pbrt-v4's image "infinite" light: radiance from every direction at infinity read from an
+// environment map (light/environment_map.h) turned into render space by render_from_light, each
+// texel an illuminant spectrum (RgbIlluminantSpectrum) times scale.
+struct ImageInfiniteLight {
+  std::shared_ptr<const EnvironmentMap> map;
+  Transform render_from_light;  // a rotation
+  float scale = 1.0f;
+  // The map's mean radiance as a spectrum (its mean RGB's illuminant spectrum × scale): the
+  // light's spectrum for its power and for sampling photon wavelengths (Eq. 1), which must be
+  // chosen before the direction; a photon's power uses the exact radiance of its direction.
+  Spectrum mean_radiance;
+  std::optional<LightPortal> portal;
+  float scene_radius = 1.0f;  // the scene's bounding sphere, set by RenderScene::finalize
+  Point3 scene_centre;
+
+  Vector3 to_light(const Vector3& w) const { return normalize(render_from_light.inverse()(w)); }
+  // Radiance arriving from render-space direction w (unit), portal ignored.
+  template <typename W>
+  SpectrumOf<W> radiance(const Vector3& w, const W& wavelengths) const {
+    return rgb_texel_spectrum(map->rgb(to_light(w)), SpectrumKind::illuminant, wavelengths) * scale;
+  }
+};
+
 // A diffuse emitter over a whole shape: a triangle mesh (uniform area sampling over its
 // triangles) or a sphere (uniform over its area).
 struct DiffuseAreaLight {
@@ -64,7 +108,12 @@ struct DiffuseAreaLight {
   float area = 0.0f;
 };
 
-using Light = std::variant<PointLight, SpotLight, DistantLight, UniformInfiniteLight, DiffuseAreaLight>;
+using Light = std::variant<PointLight, SpotLight, DistantLight, UniformInfiniteLight, ImageInfiniteLight, DiffuseAreaLight>;
+
+// The lights that rays escaping the scene see (uniform and image infinite lights).
+inline bool is_infinite_light(const Light& light) {
+  return std::holds_alternative<UniformInfiniteLight>(light) || std::holds_alternative<ImageInfiniteLight>(light);
+}
 
 // Builds an area light's sampling tables from its shape.
 DiffuseAreaLight make_area_light(Spectrum radiance, bool two_sided, unsigned geometry, const EmbreeScene& scene);
@@ -108,9 +157,11 @@ inline float area_light_pdf(const DiffuseAreaLight& light, const Point3& ref, co
   return cos_light > 0.0f ? dist2 / (cos_light * light.area) : 0.0f;
 }
 
+// mis_compensated: the caller weighs this sample by MIS against BSDF sampling, and an image
+// light may then use its MIS-compensated density (escaped_light_pdf must be told the same).
 template <typename W>
 std::optional<LightSample<W>> sample_li(const Light& light, const Point3& ref, std::array<float, 2> u, float u_extra,
-                                        const W& wavelengths) {
+                                        const W& wavelengths, bool mis_compensated = false) {
   if (const auto* point = std::get_if<PointLight>(&light)) {
     const Vector3 d = point->position - ref;
     const float dist2 = length_squared(d);
@@ -135,6 +186,26 @@ std::optional<LightSample<W>> sample_li(const Light& light, const Point3& ref, s
     return LightSample<W>{infinite->radiance.sample_emission(wavelengths), wi, kUniformSpherePdf,
                           ref + (2.0f * infinite->scene_radius) * wi, false};
   }
+  if (const auto* image = std::get_if<ImageInfiniteLight>(&light)) {
+    if (image->portal) {  // a point on the portal, by area
+      const LightPortal& portal = *image->portal;
+      const Point3 p = portal.corner + u[0] * portal.edge_u + u[1] * portal.edge_v;
+      const Vector3 d = p - ref;
+      const float dist2 = length_squared(d);
+      const float cos_portal = std::abs(dot(to_vector(portal.n), d)) / std::sqrt(dist2);
+      if (!(dist2 > 0.0f) || !(cos_portal > 0.0f)) return std::nullopt;
+      const Vector3 wi = d / std::sqrt(dist2);
+      const SpectrumOf<W> L = image->radiance(wi, wavelengths);
+      if (L.is_black()) return std::nullopt;
+      return LightSample<W>{L, wi, dist2 / (cos_portal * portal.area), ref + (2.0f * image->scene_radius) * wi, false};
+    }
+    const EnvironmentMap::DirectionSample s = image->map->sample(u, mis_compensated);
+    if (!(s.pdf > 0.0f)) return std::nullopt;
+    const Vector3 wi = normalize(image->render_from_light(s.w));
+    const SpectrumOf<W> L = rgb_texel_spectrum(s.rgb, SpectrumKind::illuminant, wavelengths) * image->scale;
+    if (L.is_black()) return std::nullopt;
+    return LightSample<W>{L, wi, s.pdf, ref + (2.0f * image->scene_radius) * wi, false};
+  }
   const auto& area = std::get<DiffuseAreaLight>(light);
   const AreaPoint s = sample_area(area, u, u_extra);
   const Vector3 d = s.p - ref;
@@ -148,6 +219,22 @@ std::optional<LightSample<W>> sample_li(const Light& light, const Point3& ref, s
   return LightSample<W>{L, wi, pdf, s.p, false};
 }
 
+// Radiance that a ray leaving `origin` in direction w (unit) and escaping the scene receives
+// from an infinite light (zero for other lights).
+template <typename W>
+SpectrumOf<W> escaped_radiance(const Light& light, const Point3& origin, const Vector3& w, const W& wavelengths) {
+  if (const auto* uniform = std::get_if<UniformInfiniteLight>(&light)) return uniform->radiance.sample_emission(wavelengths);
+  if (const auto* image = std::get_if<ImageInfiniteLight>(&light)) {
+    if (image->portal && !image->portal->crosses(origin, w)) return SpectrumOf<W>(0.0f);
+    return image->radiance(w, wavelengths);
+  }
+  return SpectrumOf<W>(0.0f);
+}
+
+// The solid-angle density with which sample_li (with the same mis_compensated) picks the
+// escaping direction w from `origin`, for an infinite light.
+float escaped_light_pdf(const Light& light, const Point3& origin, const Vector3& w, bool mis_compensated);
+
 // Photon emission. Contract: sample_le() returns a ray leaving the light and the factor
 // |cos θ| / (pdf_pos · pdf_dir) that, times the emitted spectrum at the photon's wavelengths
 // (emitted_spectrum), and divided by the light's selection probability and the wavelengths'
@@ -159,6 +246,13 @@ struct LightEmission {
 };
 LightEmission sample_le(const Light& light, std::array<float, 2> u_position, std::array<float, 2> u_direction,
                         float u_extra);
+// The emitted spectrum of a photon emitted by sample_le at its wavelengths (Le, or I for point
+// and spot lights), scale included.
+template <typename W>
+SpectrumOf<W> emitted_spectrum(const Light& light, const LightEmission& e, const W& wavelengths) {
+  if (const auto* image = std::get_if<ImageInfiniteLight>(&light)) return image->radiance(-e.ray.direction, wavelengths);
+  return light_spectrum(light).sample_emission(wavelengths);
+}
 
 // Chooses lights with probability proportional to light_power.
 class LightSampler {

@@ -37,10 +37,9 @@ void RenderScene::finalize() {
   infinite_lights.clear();
   for (Light& light : lights) {
     if (auto* d = std::get_if<DistantLight>(&light)) d->scene_radius = radius, d->scene_centre = centre;
-    if (auto* i = std::get_if<UniformInfiniteLight>(&light)) {
-      i->scene_radius = radius, i->scene_centre = centre;
-      infinite_lights.push_back(int(&light - lights.data()));
-    }
+    if (auto* i = std::get_if<UniformInfiniteLight>(&light)) i->scene_radius = radius, i->scene_centre = centre;
+    if (auto* i = std::get_if<ImageInfiniteLight>(&light)) i->scene_radius = radius, i->scene_centre = centre;
+    if (is_infinite_light(light)) infinite_lights.push_back(int(&light - lights.data()));
   }
   light_sampler = std::make_unique<LightSampler>(lights, rgb());
 

@@ -15,6 +15,8 @@
 #include "spectrum/cie.h"
 #include "spectrum/color_space.h"
 #include "spectrum/named_spectra.h"
+#include "spectrum/rgb_to_spectrum.h"
+#include "texture/image_texture.h"
 
 namespace prism {
 namespace {
@@ -300,6 +302,70 @@ void add_shape(RenderScene& scene, const SceneDescription& d, const ShapeEntity&
   }
 }
 
+// pbrt-v4's image "infinite" light. The image is square (pbrt-v4's equal-area layout) or twice
+// as wide as high (equirectangular, prism's extension); its texels are linear sRGB (8-bit files
+// decoded from sRGB). "illuminance" scales it as pbrt-v4 does (see below); "portal" (4 points)
+// limits it to what is seen through that rectangle.
+ImageInfiniteLight make_image_infinite_light(const LightEntity& l, bool rgb) {
+  const ParameterList& p = l.params;
+  const auto where = [&](const char* name) { return p.has(name) ? p.find(name)->where : l.where; };
+  if (p.has("L") && p.has("filename"))
+    throw InputError(where("L"), "infinite light: give \"L\" or \"filename\", not both");
+  if (!p.has("filename")) throw InputError(where("portal"), "infinite light: a \"portal\" needs an image (\"filename\")");
+  const std::filesystem::path path = p.get_filename("filename");
+  const TextureImage image = read_image(path, ColorEncoding{ColorEncoding::Kind::srgb});
+  const int width = image.width(), height = image.height();
+  EnvironmentLayout layout;
+  if (width == height) layout = EnvironmentLayout::equal_area;
+  else if (width == 2 * height) layout = EnvironmentLayout::equirectangular;
+  else
+    throw InputError(where("filename"), fmt::format("{}: an environment map is square (equal-area) or twice as wide as high "
+                                                    "(equirectangular); this one is {}×{}", path.string(), width, height));
+  std::vector<Rgb> texels(std::size_t(width) * std::size_t(height));
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      float c[3];
+      for (int k = 0; k < 3; ++k) c[k] = image.texel(x, y, image.channels() >= 3 ? k : 0, WrapMode::clamp);
+      for (float v : c)
+        if (!std::isfinite(v))
+          throw InputError(where("filename"), fmt::format("{}: texel ({}, {}) is not finite; an environment map needs finite "
+                                                          "radiance", path.string(), x, y));
+      texels[std::size_t(y) * std::size_t(width) + std::size_t(x)] = {std::max(c[0], 0.0f), std::max(c[1], 0.0f), std::max(c[2], 0.0f)};
+    }
+  }
+  ImageInfiniteLight light;
+  light.map = std::make_shared<const EnvironmentMap>(width, height, std::move(texels), layout);
+  light.render_from_light = l.render_from_light;
+  light.scale = p.get_float("scale", 1.0f);
+  if (const float e_v = p.get_float("illuminance", -1.0f); e_v > 0.0f) {
+    // pbrt-v4's estimate of the map's illuminance: its texel sum weighted by 2π/N, half the
+    // true value (each texel subtends 4π/N); kept, so that the scene renders as in pbrt-v4.
+    const float k_e = 0.5f * light.map->upper_hemisphere_illuminance();
+    if (!(k_e > 0.0f)) throw InputError(where("illuminance"), "infinite light \"illuminance\": the map is black above the horizon");
+    light.scale *= e_v / k_e;
+  }
+  const Rgb mean = light.map->mean();
+  light.mean_radiance = spectrum_for_transport(
+      rgb_illuminant_spectrum({mean.r * light.scale, mean.g * light.scale, mean.b * light.scale}), SpectrumUsage::emission, rgb);
+  if (p.has("portal")) {
+    const std::vector<Point3> v = p.get_point3s("portal");
+    if (v.size() != 4) throw InputError(where("portal"), "infinite light \"portal\": expected 4 points");
+    LightPortal portal;
+    // pbrt-v4 gives the portal in world space, as prism's render space.
+    portal.corner = v[0], portal.edge_u = v[1] - v[0], portal.edge_v = v[3] - v[0];
+    const Vector3 n = cross(portal.edge_u, portal.edge_v);
+    portal.area = length(n);
+    const Vector3 closing = (v[2] - v[0]) - (portal.edge_u + portal.edge_v);
+    const float size = std::max(length(portal.edge_u), length(portal.edge_v));
+    if (!(portal.area > 0.0f) || length(closing) > 1e-3f * size ||
+        std::abs(dot(portal.edge_u, portal.edge_v)) > 1e-3f * length(portal.edge_u) * length(portal.edge_v))
+      throw InputError(where("portal"), "infinite light \"portal\": expected the 4 corners of a rectangle, in order");
+    portal.n = Normal3(n / portal.area);
+    light.portal = portal;
+  }
+  return light;
+}
+
 Light make_light(const LightEntity& l, bool rgb, const Warn& warn) {
   constexpr float pi = std::numbers::pi_v<float>;
   const Transform& t = l.render_from_light;
@@ -328,9 +394,9 @@ Light make_light(const LightEntity& l, bool rgb, const Warn& warn) {
     distant.w_to_light = normalize(w);
     distant.radiance = spectrum_for_transport(emission(l, "L", "illuminance", 1.0f), SpectrumUsage::emission, rgb);
     light = std::move(distant);
+  } else if (l.type == "infinite" && (l.params.has("filename") || l.params.has("portal"))) {
+    light = make_image_infinite_light(l, rgb);
   } else if (l.type == "infinite") {
-    if (l.params.has("filename"))
-      throw InputError(l.params.find("filename")->where, "infinite light: image maps are not supported yet; give \"L\"");
     UniformInfiniteLight infinite;
     infinite.radiance = spectrum_for_transport(emission(l, "L", "illuminance", pi), SpectrumUsage::emission, rgb);
     light = std::move(infinite);

@@ -1,0 +1,285 @@
+// Image-based infinite lights: the equal-area mapping, the piecewise-constant densities they are
+// sampled with (χ² against the density, pdf() agreeing with sample()), the light's orientation
+// and scale as pbrt-v4 defines them, and renders lit by maps (furnace, irradiance, photons).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+#include <random>
+
+#include "film/image_io.h"
+#include "geometry/equal_area.h"
+#include "geometry/piecewise_constant.h"
+#include "../integrator/render_support.h"
+#include "light/environment_map.h"
+#include "light/light.h"
+#include "scene/parser.h"
+
+namespace prism {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+TEST(EqualArea, RoundTripsAndPreservesArea) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  for (int i = 0; i < 10000; ++i) {
+    const Point2 p{u(rng), u(rng)};
+    const Vector3 w = equal_area_square_to_sphere(p);
+    ASSERT_NEAR(length(w), 1.0f, 1e-5f);
+    const Point2 q = equal_area_sphere_to_square(w);
+    ASSERT_NEAR(q.x, p.x, 2e-4f) << p.x << " " << p.y;
+    ASSERT_NEAR(q.y, p.y, 2e-4f) << p.x << " " << p.y;
+  }
+  // Uniform points of the square are uniform on the sphere: each octant gets an eighth, and the
+  // mean of z² is 1/3.
+  int octant[8] = {};
+  double z2 = 0.0;
+  constexpr int n = 200000;
+  for (int i = 0; i < n; ++i) {
+    const Vector3 w = equal_area_square_to_sphere({u(rng), u(rng)});
+    ++octant[(w.x > 0) + 2 * (w.y > 0) + 4 * (w.z > 0)];
+    z2 += double(w.z) * w.z;
+  }
+  for (int k : octant) EXPECT_NEAR(double(k) / n, 0.125, 0.004);
+  EXPECT_NEAR(z2 / n, 1.0 / 3.0, 0.004);
+  // The centre is the zenith, the corners the nadir.
+  EXPECT_NEAR(equal_area_square_to_sphere({0.5f, 0.5f}).z, 1.0f, 1e-6f);
+  EXPECT_NEAR(equal_area_square_to_sphere({0.0f, 1.0f}).z, -1.0f, 1e-6f);
+}
+
+// Pearson's χ² over the cells of the density; with 15 × 11 cells (164 degrees of freedom) the
+// 0.1% critical value is about 228.
+TEST(PiecewiseConstant2D, SamplesFollowTheDensity) {
+  constexpr int w = 15, h = 11;
+  std::vector<float> f(w * h);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) f[std::size_t(y * w + x)] = (x == 3 || y == 7) ? 0.0f : 1.0f + float((x * 7 + y * 3) % 5);
+  const PiecewiseConstant2D d(f, w, h);
+  double total = 0.0;
+  for (float v : f) total += v;
+  EXPECT_NEAR(d.integral(), total / (w * h), 1e-5);
+  std::vector<int> counts(w * h, 0);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  constexpr int n = 300000;
+  for (int i = 0; i < n; ++i) {
+    const auto s = d.sample({u(rng), u(rng)});
+    const int x = std::min(int(s.p.x * w), w - 1), y = std::min(int(s.p.y * h), h - 1);
+    ASSERT_GT(f[std::size_t(y * w + x)], 0.0f) << "sampled an empty cell";
+    ASSERT_NEAR(s.pdf, d.pdf(s.p), 1e-4f * s.pdf);
+    ASSERT_NEAR(s.pdf, f[std::size_t(y * w + x)] / (total / (w * h)), 1e-3f * s.pdf);
+    ++counts[std::size_t(y * w + x)];
+  }
+  double chi2 = 0.0;
+  int cells = 0;
+  for (int i = 0; i < w * h; ++i) {
+    if (f[std::size_t(i)] == 0.0f) continue;
+    const double expected = n * f[std::size_t(i)] / total;
+    chi2 += (counts[std::size_t(i)] - expected) * (counts[std::size_t(i)] - expected) / expected;
+    ++cells;
+  }
+  EXPECT_LT(chi2, 228.0) << cells << " cells";
+}
+
+std::vector<Rgb> test_texels(int width, int height) {
+  std::vector<Rgb> t(std::size_t(width) * std::size_t(height));
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x)
+      t[std::size_t(y * width + x)] = {0.1f + float((x * 5 + y) % 7), 0.2f + float(y % 3), (x + y) % 4 == 0 ? 20.0f : 0.0f};
+  return t;
+}
+
+// For both layouts and both densities: pdf(w) is the density sample() draws with, it integrates
+// to 1 over the sphere, and the sampled texel is the one the direction looks up.
+TEST(EnvironmentMap, DensityIsConsistentAndNormalised) {
+  for (const auto layout : {EnvironmentLayout::equal_area, EnvironmentLayout::equirectangular}) {
+    const int width = layout == EnvironmentLayout::equal_area ? 16 : 32, height = 16;
+    const EnvironmentMap map(width, height, test_texels(width, height), layout);
+    for (const bool compensated : {false, true}) {
+      std::mt19937 rng(5);
+      std::uniform_real_distribution<float> u(0.0f, 1.0f);
+      for (int i = 0; i < 20000; ++i) {
+        const auto s = map.sample({u(rng), u(rng)}, compensated);
+        if (!(s.pdf > 0.0f)) continue;
+        ASSERT_NEAR(length(s.w), 1.0f, 1e-4f);
+        const float pdf = map.pdf(s.w, compensated);
+        // Directions on a texel border may land on its neighbour when mapped back.
+        if (std::abs(pdf - s.pdf) > 1e-3f * s.pdf) continue;
+        const Rgb looked_up = map.rgb(s.w);
+        ASSERT_EQ(looked_up.b, s.rgb.b);
+      }
+      // ∫ pdf dω = 1, by uniform directions.
+      double integral = 0.0;
+      constexpr int n = 400000;
+      for (int i = 0; i < n; ++i) integral += map.pdf(sample_uniform_sphere({u(rng), u(rng)}), compensated) / kUniformSpherePdf;
+      EXPECT_NEAR(integral / n, 1.0, 0.02) << (layout == EnvironmentLayout::equal_area ? "equal-area" : "equirect")
+                                           << (compensated ? " compensated" : " full");
+    }
+  }
+}
+
+// χ² of the light's direction sampling over the texels of an equal-area map (each texel is
+// 4π/(w·h) steradians): 64 texels with radiance, 63 degrees of freedom, 0.1% critical value 103.
+TEST(EnvironmentMap, DirectionSamplingChiSquare) {
+  constexpr int size = 8;
+  const EnvironmentMap map(size, size, test_texels(size, size), EnvironmentLayout::equal_area);
+  std::vector<int> counts(size * size, 0);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  constexpr int n = 200000;
+  for (int i = 0; i < n; ++i) {
+    const auto s = map.sample({u(rng), u(rng)}, false);
+    const Point2 p = map.to_image(s.w);
+    ++counts[std::size_t(std::min(int(p.y * size), size - 1) * size + std::min(int(p.x * size), size - 1))];
+  }
+  double chi2 = 0.0;
+  for (int y = 0; y < size; ++y) {
+    for (int x = 0; x < size; ++x) {
+      const Point2 centre{(float(x) + 0.5f) / size, (float(y) + 0.5f) / size};
+      const double expected = n * map.pdf(map.to_direction(centre), false) * 4.0 * kPi / (size * size);
+      const int c = counts[std::size_t(y * size + x)];
+      chi2 += (c - expected) * (c - expected) / expected;
+    }
+  }
+  EXPECT_LT(chi2, 103.0);
+}
+
+// Writes a float EXR of the given texels into the test's temporary folder.
+std::filesystem::path write_map(const std::string& name, int width, int height, const std::vector<Rgb>& texels) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "prism-environment-test";
+  std::filesystem::create_directories(dir);
+  Image image(width, height);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) image.set_pixel(x, y, texels[std::size_t(y * width + x)]);
+  const std::filesystem::path path = dir / name;
+  write_exr(path, image, ExrPixelType::float32);
+  return path;
+}
+
+double mean_luminance(const Film& film) {
+  const Image image = film.to_image(RgbColorSpace::srgb());
+  double sum = 0.0;
+  for (const Rgb& c : image.pixels()) sum += 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b;
+  return sum / double(image.pixels().size());
+}
+
+// The mean of the central 6 × 6 pixels (all on the ball in these scenes).
+Rgb centre_pixels(const Film& film) {
+  const Image image = film.to_image(RgbColorSpace::srgb());
+  double r = 0, g = 0, b = 0;
+  int n = 0;
+  for (int y = image.height() / 2 - 3; y < image.height() / 2 + 3; ++y)
+    for (int x = image.width() / 2 - 3; x < image.width() / 2 + 3; ++x, ++n) {
+      const Rgb c = image.pixel(x, y);
+      r += c.r, g += c.g, b += c.b;
+    }
+  return {float(r / n), float(g / n), float(b / n)};
+}
+
+testing::SceneAndIntegrator build(const std::string& integrator, const std::string& world, int spp,
+                                  const std::string& mode = "", const std::string& camera = "LookAt 0 0 4  0 0 0  0 1 0") {
+  const std::string text = camera + R"(
+    Camera "perspective" "float fov" 20
+    Film "rgb" "integer xresolution" 16 "integer yresolution" 16
+    Integrator )" + integrator + R"(
+    WorldBegin
+    )" + world;
+  return testing::build_with_integrator(parse_scene_string(text, "environment.pbrt"), mode, {.samples_per_pixel = spp, .seed = 9});
+}
+
+// A white map is the uniform light it stands for (pbrt-v4: an RGB texel is an illuminant
+// spectrum with its white at Y = 1, as "rgb L" is), and a white diffuse ball under either
+// reflects exactly its albedo: a furnace, spectral and RGB, path-traced and with photons.
+TEST(ImageInfiniteLight, WhiteMapFurnace) {
+  const auto white = write_map("white.exr", 8, 8, std::vector<Rgb>(64, Rgb{1, 1, 1}));
+  const std::string ball = R"(
+    Material "diffuse" "rgb reflectance" [0.5 0.5 0.5]
+    Shape "sphere" "float radius" 0.5)";
+  for (const std::string mode : {"", "rgb"}) {
+    for (const std::string integrator : {R"("path" "integer maxdepth" 5)", R"("sppm" "integer maxdepth" 5 "integer photonsperiteration" 5000)"}) {
+      RenderStats stats;
+      const int spp = integrator.find("sppm") != std::string::npos ? 64 : 16;
+      const auto mapped = build(integrator, "LightSource \"infinite\" \"string filename\" \"" + white.string() + "\"" + ball, spp, mode);
+      const Film film = mapped.render(stats);
+      const Rgb c = centre_pixels(film);
+      EXPECT_NEAR(c.g, 0.5, 0.03) << mode << " " << integrator;
+      EXPECT_NEAR(c.r, c.b, 0.03) << mode << " " << integrator;
+      const auto uniform = build(integrator, "LightSource \"infinite\" \"rgb L\" [1 1 1]" + ball, spp, mode);
+      const Film uniform_film = uniform.render(stats);
+      EXPECT_NEAR(mean_luminance(film), mean_luminance(uniform_film), 0.02) << mode << " " << integrator;
+      const Rgb u = centre_pixels(uniform_film);
+      EXPECT_NEAR(c.g, u.g, 0.04) << mode << " " << integrator;
+    }
+  }
+}
+
+// A map that is bright in one small region: a diffuse floor (seen from above, every point with
+// the whole sky in view) gets the irradiance E the map gives an upward receiver, computed here
+// from the texels, and reflects ρ/π · E. The light's "Rotate" turns the map's +z to
+// render-space +y, as pbrt-v4 scenes do.
+TEST(ImageInfiniteLight, IrradianceFromAMapMatchesTheTexels) {
+  constexpr int size = 32;
+  std::vector<Rgb> texels(size * size, Rgb{0.05f, 0.05f, 0.05f});
+  for (int y = 10; y < 14; ++y)
+    for (int x = 12; x < 17; ++x) texels[std::size_t(y * size + x)] = {40.0f, 30.0f, 20.0f};
+  const auto path = write_map("spot.exr", size, size, texels);
+  const EnvironmentMap map(size, size, texels, EnvironmentLayout::equal_area);
+  // E at a receiver facing +z in light space; the luminance of ρ/π·E with ρ = 0.5.
+  const double e_y = map.upper_hemisphere_illuminance();
+  const double expected = 0.5 / kPi * e_y;
+  const std::string world = "AttributeBegin Rotate -90 1 0 0 LightSource \"infinite\" \"string filename\" \"" + path.string() +
+                            "\" AttributeEnd Material \"diffuse\" \"rgb reflectance\" [0.5 0.5 0.5] "
+                            "Shape \"trianglemesh\" \"point3 P\" [-50 0 -50  50 0 -50  50 0 50  -50 0 50] \"integer indices\" [0 2 1 0 3 2]";
+  const std::string above = "LookAt 0 4 0  0 0 0  0 0 1";
+  // The path tracer (MIS, compensated density), sppm's direct lighting (full density) and sppm's
+  // photons alone (emitted from the map) agree.
+  for (const std::string integrator : {R"("path" "integer maxdepth" 1)", R"("sppm" "integer maxdepth" 1 "integer photonsperiteration" 100000)",
+                                       R"("sppm" "integer maxdepth" 1 "integer photonsperiteration" 100000 "bool directlighting" false)"}) {
+    RenderStats stats;
+    const auto built = build(integrator, world, integrator.find("sppm") != std::string::npos ? 32 : 256, "", above);
+    const double y = mean_luminance(built.render(stats));
+    EXPECT_NEAR(y, expected, 0.05 * expected) << integrator;
+  }
+}
+
+// pbrt-v4 scales a map to an "illuminance" E_v by the map's illuminance estimated over its texels
+// with a factor 2π/N where each texel subtends 4π/N: half the map's true illuminance, so the
+// light ends up twice as bright as the value says. prism follows it (scenes written for pbrt-v4
+// expect that picture) and says so in docs/scene-format.md.
+TEST(ImageInfiniteLight, ScaleAndIlluminance) {
+  const auto white = write_map("white2.exr", 64, 64, std::vector<Rgb>(64 * 64, Rgb{2, 2, 2}));
+  const EnvironmentMap map(64, 64, std::vector<Rgb>(64 * 64, Rgb{2, 2, 2}), EnvironmentLayout::equal_area);
+  EXPECT_NEAR(map.upper_hemisphere_illuminance(), 2.0 * kPi, 0.01 * 2.0 * kPi);
+  const std::string text = R"(LookAt 0 0 4  0 0 0  0 1 0 Camera "perspective" WorldBegin
+    LightSource "infinite" "string filename" ")" + white.string() + R"(" "float illuminance" 10)";
+  const auto scene = build_render_scene(parse_scene_string(text, "e.pbrt"), [](const std::string& w) { ADD_FAILURE() << w; });
+  const auto& light = std::get<ImageInfiniteLight>(scene->lights.at(0));
+  // A uniform map of luminance 2 gives 2π at an upward receiver; pbrt-v4 counts half of it.
+  EXPECT_NEAR(light.scale, 10.0 / (0.5 * map.upper_hemisphere_illuminance()), 1e-4);
+}
+
+TEST(ImageInfiniteLight, BadMapsAreErrors) {
+  const auto oblong = write_map("oblong.exr", 12, 5, std::vector<Rgb>(60, Rgb{1, 1, 1}));
+  const auto attempt = [](const std::string& light) {
+    const std::string text = "LookAt 0 0 4  0 0 0  0 1 0 Camera \"perspective\" WorldBegin " + light;
+    try {
+      build_render_scene(parse_scene_string(text, "bad.pbrt"), [](const std::string&) {});
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(attempt("LightSource \"infinite\" \"string filename\" \"" + oblong.string() + "\"").find("twice as wide"), std::string::npos);
+  EXPECT_NE(attempt("LightSource \"infinite\" \"string filename\" \"missing.exr\"").find("missing.exr"), std::string::npos);
+  EXPECT_NE(attempt("LightSource \"infinite\" \"string filename\" \"" + oblong.string() + "\" \"rgb L\" [1 1 1]").find("not both"),
+            std::string::npos);
+  const auto white = write_map("white3.exr", 4, 4, std::vector<Rgb>(16, Rgb{1, 1, 1}));
+  EXPECT_NE(attempt("LightSource \"infinite\" \"string filename\" \"" + white.string() + "\" \"point3 portal\" [0 0 0 1 0 0 1 1 0]")
+                .find("4 points"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace prism
