@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fmt/format.h>
+#include <limits>
 #include <numbers>
 
 #include "util/error.h"
@@ -55,8 +56,18 @@ std::optional<Matrix4> Matrix4::inverse() const {
 
 Transform::Transform(const Matrix4& m) : m_(m) {
   const auto inverse = m.inverse();
-  if (!inverse) throw InputError("singular transformation matrix");
-  inverse_ = *inverse;
+  if (inverse) {
+    inverse_ = *inverse;
+  } else {
+    for (auto& row : inverse_.m) row.fill(std::numeric_limits<double>::quiet_NaN());
+  }
+}
+
+bool Transform::is_invertible() const {
+  for (const auto& row : inverse_.m)
+    for (double v : row)
+      if (std::isnan(v)) return false;
+  return true;
 }
 
 Transform Transform::translate(const Vector3& d) {
@@ -67,9 +78,10 @@ Transform Transform::translate(const Vector3& d) {
 }
 
 Transform Transform::scale(float x, float y, float z) {
-  if (x == 0.0f || y == 0.0f || z == 0.0f) throw InputError(fmt::format("Scale {} {} {}: a zero scale is singular", x, y, z));
-  Matrix4 m, inv;
+  Matrix4 m;
   m.m[0][0] = x, m.m[1][1] = y, m.m[2][2] = z;
+  if (x == 0.0f || y == 0.0f || z == 0.0f) return Transform(m);  // singular
+  Matrix4 inv;
   inv.m[0][0] = 1.0 / x, inv.m[1][1] = 1.0 / y, inv.m[2][2] = 1.0 / z;
   return Transform(m, inv);
 }

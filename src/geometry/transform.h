@@ -19,7 +19,8 @@ struct Matrix4 {
 class Transform {
  public:
   Transform() = default;
-  // Throws InputError when m is singular.
+  // A singular m is accepted, as pbrt-v4 accepts it (a Scale 0 hides an object in animations):
+  // its inverse is NaN, and whoever needs the inverse checks is_invertible() first.
   explicit Transform(const Matrix4& m);
   Transform(const Matrix4& m, const Matrix4& inverse) : m_(m), inverse_(inverse) {}
 
@@ -37,6 +38,7 @@ class Transform {
   const Matrix4& matrix() const { return m_; }
   const Matrix4& inverse_matrix() const { return inverse_; }
   bool swaps_handedness() const;
+  bool is_invertible() const;
 
   Point3 operator()(const Point3& p) const;
   Vector3 operator()(const Vector3& v) const;

@@ -1,5 +1,6 @@
 #include "integrator/integrator.h"
 
+#include <algorithm>
 #include <fmt/format.h>
 
 #include "integrator/path_integrator.h"
@@ -32,9 +33,29 @@ std::unique_ptr<Integrator> create_integrator(const SceneDescription& d, const R
     integrator = create_sppm_integrator(d, scene, overrides);
   } else if (type == "photonmap") {
     integrator = create_photon_map_integrator(d, scene, overrides);
+  } else if (type == "bdpt" || type == "mlt" || type == "lightpath") {
+    // Integrators made for light paths that camera paths find badly (caustics through glass):
+    // sppm converges to their image best where there is glass, the path tracer elsewhere.
+    const bool glass = std::any_of(scene.materials.begin(), scene.materials.end(), [](const Material& m) {
+      return std::holds_alternative<DielectricMaterial>(m) || std::holds_alternative<ThinDielectricMaterial>(m);
+    });
+    const char* chosen = glass ? "sppm" : "path";
+    warn(fmt::format("{}: integrator \"{}\" is not in prism; rendered by \"{}\", which converges to the same image ({})",
+                     d.integrator.where.to_string(), type, chosen, glass ? "the scene has glass, where photons find caustics"
+                                                                         : "the scene has no glass"));
+    integrator = glass ? create_sppm_integrator(d, scene, overrides) : create_path_integrator(d, scene, overrides);
+    for (const Parameter& p : d.integrator.params.parameters()) p.used = true;  // the other integrator's settings
+  } else if (type == "simplepath" || type == "randomwalk" || type == "simplevolpath" || type == "aov" ||
+             type == "ambientocclusion") {
+    const bool radiance = type != "aov" && type != "ambientocclusion";
+    warn(fmt::format("{}: integrator \"{}\" is not in prism; rendered by \"path\"{}", d.integrator.where.to_string(), type,
+                     radiance ? ", which converges to the same image" : ": the image is the scene's radiance, not its AOVs"));
+    integrator = create_path_integrator(d, scene, overrides);
+    for (const Parameter& p : d.integrator.params.parameters()) p.used = true;
   } else {
-    throw InputError(d.integrator.where,
-                     fmt::format("unsupported integrator \"{}\": expected one of path, sppm, ppm, photonmap", type));
+    throw InputError(d.integrator.where, fmt::format("unsupported integrator \"{}\": expected one of path, sppm, ppm, photonmap "
+                                                     "(or pbrt-v4's volpath, bdpt, mlt, lightpath, simplepath, randomwalk, "
+                                                     "simplevolpath, aov, ambientocclusion, rendered by one of those)", type));
   }
   // Read by transport_of() before the scene was built, and by every integrator's Sampler:
   // marked as used so that they are not reported.

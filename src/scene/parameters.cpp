@@ -130,9 +130,19 @@ std::filesystem::path ParameterList::get_filename(const std::string& name, const
   const Parameter* p = lookup(name, {ParameterType::string});
   if (!p) return fallback;
   expect_count(*p, 1);
-  std::filesystem::path path(p->strings[0]);
-  if (path.is_relative()) path = std::filesystem::path(p->where.file).parent_path() / path;
-  return path.lexically_normal();
+  return resolve_scene_path(p->strings[0], p->main_folder, std::filesystem::path(p->where.file).parent_path());
+}
+
+std::filesystem::path resolve_scene_path(const std::string& name, const std::filesystem::path& main_folder,
+                                         const std::filesystem::path& naming_file_folder) {
+  const std::filesystem::path path(name);
+  if (path.is_absolute()) return path.lexically_normal();
+  const std::filesystem::path from_main = (main_folder / path).lexically_normal();
+  std::error_code ec;
+  if (std::filesystem::exists(from_main, ec)) return from_main;
+  const std::filesystem::path from_file = (naming_file_folder / path).lexically_normal();
+  if (std::filesystem::exists(from_file, ec)) return from_file;
+  return from_main;
 }
 
 std::string ParameterList::get_texture(const std::string& name) const {

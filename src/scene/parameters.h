@@ -39,10 +39,17 @@ struct Parameter {
   // including file); rgb and blackbody are converted at lookup, where the kind is known.
   std::optional<Spectrum> spectrum;
   FileLocation where;
+  std::filesystem::path main_folder;  // the main scene file's folder (resolve_scene_path)
   mutable bool used = false;
 
   std::size_t value_count() const;  // numbers, strings or bools, whichever the type holds
 };
+
+// A file named in a scene: pbrt-v4 resolves a relative name against the main scene file's folder,
+// and so does prism; when nothing is there, the folder of the file that names it is tried (where
+// a scene assembled from subfolders may expect it). Absolute names are kept.
+std::filesystem::path resolve_scene_path(const std::string& name, const std::filesystem::path& main_folder,
+                                         const std::filesystem::path& naming_file_folder);
 
 class ParameterList {
  public:

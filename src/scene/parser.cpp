@@ -179,6 +179,7 @@ class Parser {
     const Token decl = tok.next();
     Parameter p;
     p.where = tok.location(decl);
+    p.main_folder = scene_.base_folder;
     std::istringstream words(decl.text);
     std::string type_name, name, extra;
     words >> type_name >> name >> extra;
@@ -246,7 +247,7 @@ class Parser {
           if (values.size() != 1)
             throw InputError(p.where, fmt::format("parameter '{}' (spectrum): expected one name or file, got {} strings", name, values.size()));
           p.strings.push_back(values[0].text);
-          p.spectrum = resolve_spectrum(values[0].text, folder, tok.location(values[0]));
+          p.spectrum = resolve_spectrum(values[0].text, scene_.base_folder, folder, tok.location(values[0]));
           break;
         }
         [[fallthrough]];
@@ -301,11 +302,11 @@ class Parser {
     return p;
   }
 
-  static Spectrum resolve_spectrum(const std::string& text, const std::filesystem::path& folder, const FileLocation& where) {
+  static Spectrum resolve_spectrum(const std::string& text, const std::filesystem::path& main_folder,
+                                   const std::filesystem::path& folder, const FileLocation& where) {
     if (auto named = find_named_spectrum(text)) return *named;
     if (text.rfind("blackbody:", 0) == 0) return located(where, [&] { return spectrum_from_argument(text); });
-    std::filesystem::path path(text);
-    if (path.is_relative()) path = folder / path;
+    const std::filesystem::path path = resolve_scene_path(text, main_folder, folder);
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec))
       throw InputError(where, fmt::format("spectrum \"{}\" is neither a named spectrum nor a file (looked for '{}')", text,
@@ -555,9 +556,7 @@ class Parser {
       const bool import = d == "Import";
       if (import) require_world(t, tok);
       const std::string name = read_string(tok, "file name");
-      std::filesystem::path path(name);
-      if (path.is_relative()) path = folder / path;
-      path = path.lexically_normal();
+      const std::filesystem::path path = resolve_scene_path(name, scene_.base_folder, folder);
       if (depth >= kMaxIncludeDepth)
         throw InputError(where, fmt::format("{} '{}': files nested more than {} deep (an include cycle?)", d, name, kMaxIncludeDepth));
       if (++included_files_ > kMaxIncludedFiles)

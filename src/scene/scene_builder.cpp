@@ -228,7 +228,9 @@ std::shared_ptr<TriangleMesh> make_mesh(const ShapeEntity& shape, const Transfor
       throw InputError(shape.where, fmt::format("{}: a \"uv\" is not finite (NaN or infinite)", shape.type));
     mesh->uvs.push_back({uv[0], uv[1]});
   }
-  for (const Normal3& n : data.n) {
+  // A singular transform flattens the mesh (pbrt-v4 accepts it): its triangles have no area and
+  // its normals no meaning, so they are dropped.
+  for (const Normal3& n : render_from_object.is_invertible() ? data.n : std::vector<Normal3>{}) {
     // A zero normal (scanned meshes have some) stays zero rather than NaN: the interpolated
     // normal of its triangles then leans on the other vertices, or falls back to the face's.
     const Normal3 m = render_from_object(n);
@@ -254,6 +256,13 @@ void add_shape(RenderScene& scene, const SceneDescription& d, const ShapeEntity&
   if (material == -1) {
     if (shape.area_light >= 0) throw InputError(shape.where, "an \"interface\" shape cannot be an area light");
     for (const Parameter& p : shape.params.parameters()) p.used = true;  // deliberately not built, not unread
+    return;
+  }
+  const bool mesh_type = shape.type == "trianglemesh" || shape.type == "plymesh" || shape.type == "objmesh";
+  if (!render_from_object.is_invertible() && !mesh_type) {
+    // A quadric under a singular transform has no area, so nothing to render (as in pbrt-v4,
+    // whose rays never hit it); its parameters are not unread.
+    for (const Parameter& p : shape.params.parameters()) p.used = true;
     return;
   }
   unsigned geometry = 0;
@@ -335,6 +344,7 @@ ImageInfiniteLight make_image_infinite_light(const LightEntity& l, bool rgb) {
   }
   ImageInfiniteLight light;
   light.map = std::make_shared<const EnvironmentMap>(width, height, std::move(texels), layout);
+  if (!l.render_from_light.is_invertible()) throw InputError(l.where, "infinite light: the light's transform is singular");
   light.render_from_light = l.render_from_light;
   light.scale = p.get_float("scale", 1.0f);
   if (const float e_v = p.get_float("illuminance", -1.0f); e_v > 0.0f) {
@@ -442,6 +452,7 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const
   // Camera.
   if (!d.camera) throw InputError(FileLocation{d.base_folder.string()}, "the scene has no Camera");
   if (d.camera->type != "perspective") unsupported(*d.camera, "camera", "perspective");
+  if (!d.camera->camera_from_world.is_invertible()) throw InputError(d.camera->where, "Camera: the camera transform is singular");
   PerspectiveCameraSettings cs;
   const auto camera_where = [&](const char* name) {
     return d.camera->params.has(name) ? d.camera->params.find(name)->where : d.camera->where;
@@ -472,7 +483,8 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const
         for (const ShapeEntity& shape : def.shapes)
           add_shape(*scene, d, shape, shape.render_from_object, material_index, prototype, textures, warn);
       }
-      scene->geometry.add_instance(prototype, use.render_from_instance);
+      // A singular placement flattens the instance to nothing: skipped, as it has no area.
+      if (use.render_from_instance.is_invertible()) scene->geometry.add_instance(prototype, use.render_from_instance);
     }
   }
   textures.finish();

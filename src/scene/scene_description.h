@@ -5,8 +5,9 @@
 // (Integrator, Sampler) read each entity's parameters, then call params.report_unused() so that
 // nothing the file says is silently lost.
 //
-// File names in parameters ("string filename" of a plymesh, an image) are relative to the file
-// holding the statement: read them with params.get_filename(), which resolves them so.
+// File names in parameters ("string filename" of a plymesh, an image) are relative to the main
+// scene file's folder as in pbrt-v4 (or, failing that, to the file holding the statement): read
+// them with params.get_filename(), which resolves them so (resolve_scene_path).
 //
 // Render space is world space: every render_from_* transform maps into the coordinate system
 // that is current at WorldBegin (pbrt-v4 renders in camera-world space by default; prism does not

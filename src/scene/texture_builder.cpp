@@ -23,6 +23,8 @@ TextureMapping2D make_mapping_2d(const TextureEntity& t) {
   if (type == "uv")
     return UvMapping{p.get_float("uscale", 1.0f), p.get_float("vscale", 1.0f), p.get_float("udelta", 0.0f),
                      p.get_float("vdelta", 0.0f)};
+  if (!t.render_from_texture.is_invertible())
+    throw InputError(t.where, fmt::format("texture \"{}\": its {} mapping needs the texture's transform, which is singular", t.name, type));
   const Transform texture_from_render = t.render_from_texture.inverse();
   if (type == "spherical") return SphericalMapping{texture_from_render};
   if (type == "cylindrical") return CylindricalMapping{texture_from_render};

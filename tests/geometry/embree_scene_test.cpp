@@ -127,7 +127,12 @@ TEST(Transform, ComposesAndInverts) {
   // LookAt maps the eye to the origin and the look direction to +z.
   const Transform camera = Transform::look_at({0, 0, -5}, {0, 0, 0}, {0, 1, 0});
   EXPECT_NEAR(camera(Point3(0, 0, 0)).z, 5.0f, 1e-6f);
-  EXPECT_THROW(Transform(Matrix4{{{{0, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}}}), std::exception);
+  // A singular matrix is accepted, with no inverse; products with it have none either.
+  const Transform flat(Matrix4{{{{0, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}}}});
+  EXPECT_FALSE(flat.is_invertible());
+  EXPECT_FALSE((camera * flat).is_invertible());
+  EXPECT_TRUE(camera.is_invertible());
+  EXPECT_FALSE(Transform::scale(1, 0, 1).is_invertible());
 }
 
 }  // namespace

@@ -31,15 +31,44 @@ std::vector<std::string> warnings_of(const SceneDescription& d) {
 }
 
 TEST(IntegratorFactory, UnknownTypesListTheValidOnes) {
-  const SceneDescription d = scene_with(R"(Integrator "bdpt")");
+  const SceneDescription d = scene_with(R"(Integrator "whitted")");
   const auto scene = build_render_scene(d, [](const std::string&) {});
   try {
     create_integrator(d, *scene, [](const std::string&) {});
-    FAIL() << "bdpt accepted";
+    FAIL() << "whitted accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("factory.pbrt:5"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("path, sppm, ppm, photonmap"), std::string::npos) << e.what();
   }
+}
+
+// pbrt-v4's integrators that prism lacks render with the one of prism's that converges to their
+// image best, with one warning saying which (their own parameters are not "unused").
+TEST(IntegratorFactory, PbrtIntegratorsPrismLacksFallBackWithOneWarning) {
+  const auto fallback = [](const std::string& directive, const std::string& world_extra) {
+    const SceneDescription d = parse_scene_string(R"(
+      LookAt 0 0 5  0 0 0  0 1 0
+      Camera "perspective"
+      Film "rgb" "integer xresolution" 6 "integer yresolution" 4
+      Integrator )" + directive + R"(
+      WorldBegin
+      LightSource "point" "point3 from" [0 0 2]
+      )" + world_extra + R"(
+      Shape "sphere" "float radius" 1)", "factory.pbrt");
+    std::vector<std::string> warnings;
+    const Warn warn = [&](const std::string& w) { warnings.push_back(w); };
+    const auto scene = build_render_scene(d, warn);
+    const auto integrator = create_integrator(d, *scene, warn);
+    EXPECT_EQ(warnings.size(), 1u) << directive;
+    return std::make_pair(std::string(integrator->name()), warnings.empty() ? std::string() : warnings[0]);
+  };
+  const auto glass = fallback(R"("bdpt" "integer maxdepth" 7 "bool regularize" true)", R"(Material "dielectric")");
+  EXPECT_EQ(glass.first, "sppm");
+  EXPECT_NE(glass.second.find("\"bdpt\" is not in prism; rendered by \"sppm\""), std::string::npos) << glass.second;
+  EXPECT_EQ(fallback(R"("mlt")", "").first, "path");
+  EXPECT_EQ(fallback(R"("lightpath")", R"(Material "dielectric")").first, "sppm");
+  EXPECT_EQ(fallback(R"("simplepath")", "").first, "path");
+  EXPECT_NE(fallback(R"("aov")", "").second.find("not its AOVs"), std::string::npos);
 }
 
 TEST(IntegratorFactory, UnusedParametersAreWarnedWithTheirLocation) {

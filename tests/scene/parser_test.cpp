@@ -295,10 +295,8 @@ TEST(Parser, SyntaxErrorsCarryExactPositions) {
   EXPECT_EQ(error_of("Shape \"sphere\""), "/scenes/s.pbrt:1:1: Shape is only allowed after WorldBegin");
   EXPECT_EQ(error_of("WorldBegin Camera \"perspective\""), "/scenes/s.pbrt:1:12: Camera is only allowed before WorldBegin");
   EXPECT_EQ(error_of("WorldBegin WorldBegin"), "/scenes/s.pbrt:1:12: WorldBegin is only allowed before WorldBegin");
-  EXPECT_EQ(error_of("Scale 1 0 1"), "/scenes/s.pbrt:1:1: Scale 1 0 1: a zero scale is singular");
   EXPECT_EQ(error_of("Rotate 10 0 0 0"), "/scenes/s.pbrt:1:1: Rotate: the axis must not be zero");
   EXPECT_EQ(error_of("LookAt 0 0 0 0 0 0 0 1 0"), "/scenes/s.pbrt:1:1: LookAt: the eye and the look-at point coincide");
-  EXPECT_EQ(error_of("Transform [0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0]"), "/scenes/s.pbrt:1:1: singular transformation matrix");
 }
 
 TEST(Parser, UnbalancedBlocksAreErrors) {

@@ -81,3 +81,46 @@ TEST(SceneBuilder, ObjNormalIndicesOutOfRangeAreErrors) {
 
 }  // namespace
 }  // namespace prism
+
+namespace prism {
+namespace {
+
+// pbrt-v4 accepts singular transforms (a Scale 0 hides an object in an animation's frames): the
+// object has no area and is not hit. Only where the inverse is needed is it an error.
+TEST(SceneBuilder, SingularTransformsAreAcceptedWhereNothingNeedsTheirInverse) {
+  const std::string mesh = R"(Shape "trianglemesh" "point3 P" [-1 -1 0 1 -1 0 0 1 0] "integer indices" [0 1 2]
+                                "normal N" [0 0 1 0 0 1 0 0 1])";
+  EXPECT_EQ(error_of(kCamera, "AttributeBegin Scale 0 0 0 " + mesh + " " + kSphere + " AttributeEnd"), "");
+  EXPECT_EQ(error_of(kCamera, "AttributeBegin ConcatTransform [1 0 0 0 0 0 0 0 0 0 1 0 0 0 0 1] " + kSphere + " AttributeEnd"), "");
+  EXPECT_EQ(error_of("Scale 1 0 1 " + kCamera, kSphere), "bad.pbrt:3:19: Camera: the camera transform is singular");
+  const SceneDescription d = parse_scene_string(R"(LookAt 0 0 5  0 0 0  0 1 0 Camera "perspective" WorldBegin
+    LightSource "point" "point3 from" [0 0 2]
+    AttributeBegin Scale 0 1 1 )" + kSphere + R"( AttributeEnd
+    )" + kSphere, "singular.pbrt");
+  const auto scene = build_render_scene(d, [](const std::string& w) { ADD_FAILURE() << w; });
+  EXPECT_EQ(scene->geometry.shape_count(), 1u);  // the flattened sphere is not there
+}
+
+// pbrt-v4 resolves relative file names against the main file's folder, also inside included
+// files; prism does, and falls back to the including file's folder.
+TEST(SceneBuilder, RelativePathsResolveAgainstTheMainFileFolderFirst) {
+  const std::filesystem::path root = std::filesystem::temp_directory_path() / "prism-relative-paths";
+  std::filesystem::remove_all(root);
+  std::filesystem::create_directories(root / "geometry");
+  const auto write = [](const std::filesystem::path& p, const std::string& text) { std::ofstream(p) << text; };
+  write(root / "spd.spd", "400 1\n700 1\n");
+  write(root / "geometry" / "spd.spd", "400 2\n700 2\n");
+  write(root / "geometry" / "only-here.spd", "400 3\n700 3\n");
+  // geometry/shapes.pbrt names "spd.spd" (found beside the main file, as pbrt-v4 does) and
+  // "only-here.spd" (not there: found beside the including file).
+  write(root / "geometry" / "shapes.pbrt", R"(LightSource "point" "spectrum I" "spd.spd"
+    LightSource "point" "spectrum I" "only-here.spd")");
+  write(root / "main.pbrt", R"(LookAt 0 0 5  0 0 0  0 1 0 Camera "perspective" WorldBegin Include "geometry/shapes.pbrt")");
+  const SceneDescription d = parse_scene_file(root / "main.pbrt");
+  ASSERT_EQ(d.lights.size(), 2u);
+  EXPECT_FLOAT_EQ((*d.lights[0].params.get_spectrum("I", SpectrumKind::illuminant))(550.0f), 1.0f);
+  EXPECT_FLOAT_EQ((*d.lights[1].params.get_spectrum("I", SpectrumKind::illuminant))(550.0f), 3.0f);
+}
+
+}  // namespace
+}  // namespace prism
