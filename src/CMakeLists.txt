@@ -68,6 +68,7 @@ add_library(prism_core STATIC
   film/film.cpp
   camera/camera.cpp
   light/environment_map.cpp
+  light/projection_image.cpp
   light/light.cpp
   scene/render_scene.cpp
   scene/transport_spectra.cpp

@@ -82,7 +82,9 @@ const Spectrum& light_spectrum(const Light& light) {
   return std::visit(
       [](const auto& l) -> const Spectrum& {
         using T = std::decay_t<decltype(l)>;
-        if constexpr (std::is_same_v<T, PointLight> || std::is_same_v<T, SpotLight>) return l.intensity;
+        if constexpr (std::is_same_v<T, PointLight> || std::is_same_v<T, SpotLight> || std::is_same_v<T, GoniometricLight>)
+          return l.intensity;
+        else if constexpr (std::is_same_v<T, ProjectionLight>) return l.mean_intensity;
         else if constexpr (std::is_same_v<T, ImageInfiniteLight>) return l.mean_radiance;
         else return l.radiance;
       },
@@ -94,6 +96,8 @@ float light_geometric_factor(const Light& light) {
   if (std::get_if<PointLight>(&light)) return float(4.0 * pi);
   if (const auto* spot = std::get_if<SpotLight>(&light))
     return float(2.0 * pi * (1.0 - 0.5 * (spot->cos_falloff_start + spot->cos_falloff_end)));
+  if (const auto* gonio = std::get_if<GoniometricLight>(&light)) return float(4.0 * pi) * gonio->image->mean().r;
+  if (const auto* projection = std::get_if<ProjectionLight>(&light)) return projection->image->plane_area();
   if (const auto* distant = std::get_if<DistantLight>(&light))
     return float(pi * distant->scene_radius * distant->scene_radius);
   if (const auto* infinite = std::get_if<UniformInfiniteLight>(&light))
@@ -155,6 +159,17 @@ LightEmission sample_le(const Light& light, std::array<float, 2> u_position, std
     const Vector3 w = from_frame(spot->axis, {sin_theta * std::cos(phi), sin_theta * std::sin(phi), cos_theta});
     const float pdf_dir = 1.0f / (2.0f * pi * (1.0f - spot->cos_falloff_end));
     return {{spot->position, w}, spot->falloff(w) / pdf_dir};
+  }
+  if (const auto* gonio = std::get_if<GoniometricLight>(&light)) {
+    // By the image: the intensity's factor is in emitted_spectrum, 1/pdf_dir here.
+    const EnvironmentMap::DirectionSample s = gonio->image->sample(u_direction, false);
+    if (!(s.pdf > 0.0f)) return {};
+    return {{gonio->position, normalize(gonio->render_from_light(s.w))}, 1.0f / s.pdf};
+  }
+  if (const auto* projection = std::get_if<ProjectionLight>(&light)) {
+    const ProjectionImage::DirectionSample s = projection->image->sample(u_direction);
+    if (!(s.pdf > 0.0f)) return {};
+    return {{projection->position, normalize(projection->render_from_light(s.w))}, 1.0f / s.pdf};
   }
   if (const auto* distant = std::get_if<DistantLight>(&light)) {
     // From a disk covering the scene, perpendicular to the light's direction.

@@ -13,6 +13,7 @@
 #include "geometry/embree_scene.h"
 #include "geometry/sampling.h"
 #include "light/environment_map.h"
+#include "light/projection_image.h"
 #include "spectrum/sampled_spectrum.h"
 #include "spectrum/spectrum.h"
 #include "texture/rgb_texel.h"
@@ -36,6 +37,36 @@ struct SpotLight {
     if (c >= cos_falloff_start) return 1.0f;
     const float t = (c - cos_falloff_end) / (cos_falloff_start - cos_falloff_end);
     return t * t * (3.0f - 2.0f * t);
+  }
+};
+
+// pbrt-v4's "goniometric" light: a point light whose intensity I is modulated over directions
+// by a grey equal-area image (its light space has pbrt-v4's y and z swapped, folded into
+// render_from_light).
+struct GoniometricLight {
+  Point3 position;
+  Transform render_from_light;
+  Spectrum intensity;  // I, scale applied
+  std::shared_ptr<const EnvironmentMap> image;  // grey: r = g = b
+  // The image's factor for the render-space direction w leaving the light.
+  float factor(const Vector3& w) const { return image->rgb(normalize(render_from_light.inverse()(w))).r; }
+};
+
+// pbrt-v4's "projection" light: a point light projecting an RGB image (light/projection_image.h)
+// down its +z axis; each texel an illuminant spectrum × scale (intensity, W·sr⁻¹·nm⁻¹).
+struct ProjectionLight {
+  Point3 position;
+  Transform render_from_light;  // pbrt-v4's flip of y folded in
+  std::shared_ptr<const ProjectionImage> image;
+  float scale = 1.0f;
+  // ∫ I dω / plane area as a spectrum (from the texels' mean of rgb·cos³θ): the light's spectrum
+  // for its power and for photon wavelengths; a photon's power uses its direction's texel.
+  Spectrum mean_intensity;
+  template <typename W>
+  SpectrumOf<W> intensity(const Vector3& w, const W& wavelengths) const {
+    const std::optional<Rgb> rgb = image->rgb(normalize(render_from_light.inverse()(w)));
+    if (!rgb) return SpectrumOf<W>(0.0f);
+    return rgb_texel_spectrum(*rgb, SpectrumKind::illuminant, wavelengths) * scale;
   }
 };
 
@@ -108,7 +139,8 @@ struct DiffuseAreaLight {
   float area = 0.0f;
 };
 
-using Light = std::variant<PointLight, SpotLight, DistantLight, UniformInfiniteLight, ImageInfiniteLight, DiffuseAreaLight>;
+using Light = std::variant<PointLight, SpotLight, GoniometricLight, ProjectionLight, DistantLight, UniformInfiniteLight,
+                           ImageInfiniteLight, DiffuseAreaLight>;
 
 // The lights that rays escaping the scene see (uniform and image infinite lights).
 inline bool is_infinite_light(const Light& light) {
@@ -176,6 +208,24 @@ std::optional<LightSample<W>> sample_li(const Light& light, const Point3& ref, s
     const float falloff = spot->falloff(-wi);
     if (falloff == 0.0f) return std::nullopt;
     return LightSample<W>{spot->intensity.sample_emission(wavelengths) * (falloff / dist2), wi, 1.0f, spot->position, true};
+  }
+  if (const auto* gonio = std::get_if<GoniometricLight>(&light)) {
+    const Vector3 d = gonio->position - ref;
+    const float dist2 = length_squared(d);
+    if (!(dist2 > 0.0f)) return std::nullopt;
+    const Vector3 wi = d / std::sqrt(dist2);
+    const float factor = gonio->factor(-wi);
+    if (!(factor > 0.0f)) return std::nullopt;
+    return LightSample<W>{gonio->intensity.sample_emission(wavelengths) * (factor / dist2), wi, 1.0f, gonio->position, true};
+  }
+  if (const auto* projection = std::get_if<ProjectionLight>(&light)) {
+    const Vector3 d = projection->position - ref;
+    const float dist2 = length_squared(d);
+    if (!(dist2 > 0.0f)) return std::nullopt;
+    const Vector3 wi = d / std::sqrt(dist2);
+    const SpectrumOf<W> I = projection->intensity(-wi, wavelengths);
+    if (I.is_black()) return std::nullopt;
+    return LightSample<W>{I / dist2, wi, 1.0f, projection->position, true};
   }
   if (const auto* distant = std::get_if<DistantLight>(&light)) {
     const Vector3 wi = distant->w_to_light;
@@ -251,6 +301,9 @@ LightEmission sample_le(const Light& light, std::array<float, 2> u_position, std
 template <typename W>
 SpectrumOf<W> emitted_spectrum(const Light& light, const LightEmission& e, const W& wavelengths) {
   if (const auto* image = std::get_if<ImageInfiniteLight>(&light)) return image->radiance(-e.ray.direction, wavelengths);
+  if (const auto* gonio = std::get_if<GoniometricLight>(&light))
+    return gonio->intensity.sample_emission(wavelengths) * gonio->factor(e.ray.direction);
+  if (const auto* projection = std::get_if<ProjectionLight>(&light)) return projection->intensity(e.ray.direction, wavelengths);
   return light_spectrum(light).sample_emission(wavelengths);
 }
 

@@ -311,6 +311,86 @@ void add_shape(RenderScene& scene, const SceneDescription& d, const ShapeEntity&
   }
 }
 
+// A light's image ("string filename"): linear RGB texels (grey images repeated; 8-bit files
+// decoded from sRGB), finite and clamped to ≥ 0 as pbrt-v4 does.
+struct LightImage {
+  std::filesystem::path path;
+  int width = 0, height = 0;
+  std::vector<Rgb> texels;
+};
+
+LightImage read_light_image(const LightEntity& l) {
+  const Parameter* p = l.params.find("filename");
+  if (!p) throw InputError(l.where, fmt::format("{} light: expected an image (\"string filename\")", l.type));
+  LightImage result;
+  result.path = l.params.get_filename("filename");
+  const TextureImage image = read_image(result.path, ColorEncoding{ColorEncoding::Kind::srgb});
+  result.width = image.width(), result.height = image.height();
+  result.texels.resize(std::size_t(result.width) * std::size_t(result.height));
+  for (int y = 0; y < result.height; ++y) {
+    for (int x = 0; x < result.width; ++x) {
+      float c[3];
+      for (int k = 0; k < 3; ++k) c[k] = image.texel(x, y, image.channels() >= 3 ? k : 0, WrapMode::clamp);
+      for (float v : c)
+        if (!std::isfinite(v))
+          throw InputError(p->where, fmt::format("{}: texel ({}, {}) is not finite; a light's image needs finite values",
+                                                 result.path.string(), x, y));
+      result.texels[std::size_t(y) * std::size_t(result.width) + std::size_t(x)] = {std::max(c[0], 0.0f), std::max(c[1], 0.0f),
+                                                                                      std::max(c[2], 0.0f)};
+    }
+  }
+  return result;
+}
+
+// pbrt-v4's "goniometric" light: intensity I × a grey equal-area image (the RGB average), in
+// light space with y and z swapped; "power" scales by the image's mean, as pbrt-v4 does.
+GoniometricLight make_goniometric_light(const LightEntity& l, bool rgb) {
+  LightImage image;
+  if (l.params.has("filename")) {
+    image = read_light_image(l);
+    if (image.width != image.height)
+      throw InputError(l.params.find("filename")->where, fmt::format("{}: a goniometric light's image is an equal-area square; "
+                                                                    "this one is {}×{}", image.path.string(), image.width, image.height));
+  } else {  // pbrt-v4 accepts that too: uniform in every direction
+    image = {{}, 1, 1, {Rgb{1, 1, 1}}};
+  }
+  for (Rgb& c : image.texels) c.r = c.g = c.b = (c.r + c.g + c.b) / 3.0f;
+  GoniometricLight light;
+  light.image = std::make_shared<const EnvironmentMap>(image.width, image.height, std::move(image.texels), EnvironmentLayout::equal_area);
+  Matrix4 swap_yz;
+  swap_yz.m = {{{1, 0, 0, 0}, {0, 0, 1, 0}, {0, 1, 0, 0}, {0, 0, 0, 1}}};
+  light.render_from_light = l.render_from_light * Transform(swap_yz, swap_yz);
+  if (!light.render_from_light.is_invertible()) throw InputError(l.where, "goniometric light: the light's transform is singular");
+  light.position = light.render_from_light(Point3(0, 0, 0));
+  const float k_e = 4.0f * std::numbers::pi_v<float> * light.image->mean().r;
+  light.intensity = spectrum_for_transport(emission(l, "I", "power", k_e), SpectrumUsage::emission, rgb);
+  return light;
+}
+
+// pbrt-v4's "projection" light: an RGB slide projected with "fov" (90) down the light's +z, y
+// flipped as pbrt-v4 does; "power" scales by ∫ luminance dω over the slide.
+ProjectionLight make_projection_light(const LightEntity& l, bool rgb) {
+  LightImage image = read_light_image(l);
+  const float fov = l.params.get_float("fov", 90.0f);
+  if (!(fov > 0.0f && fov < 180.0f))
+    throw InputError(l.params.find("fov")->where, "projection light \"fov\": expected an angle between 0 and 180 degrees");
+  ProjectionLight light;
+  light.image = std::make_shared<const ProjectionImage>(image.width, image.height, std::move(image.texels), fov);
+  light.render_from_light = l.render_from_light * Transform::scale(1, -1, 1);
+  if (!light.render_from_light.is_invertible()) throw InputError(l.where, "projection light: the light's transform is singular");
+  light.position = light.render_from_light(Point3(0, 0, 0));
+  light.scale = l.params.get_float("scale", 1.0f);
+  const Rgb mean = light.image->mean_projected();
+  if (const float phi_v = l.params.get_float("power", -1.0f); phi_v > 0.0f) {
+    const float k_e = light.image->plane_area() * RgbColorSpace::srgb().xyz_from_rgb(mean).y;
+    if (!(k_e > 0.0f)) throw InputError(l.params.find("power")->where, "projection light \"power\": the image is black");
+    light.scale *= phi_v / k_e;
+  }
+  light.mean_intensity = spectrum_for_transport(
+      rgb_illuminant_spectrum({mean.r * light.scale, mean.g * light.scale, mean.b * light.scale}), SpectrumUsage::emission, rgb);
+  return light;
+}
+
 // pbrt-v4's image "infinite" light. The image is square (pbrt-v4's equal-area layout) or twice
 // as wide as high (equirectangular, prism's extension); its texels are linear sRGB (8-bit files
 // decoded from sRGB). "illuminance" scales it as pbrt-v4 does (see below); "portal" (4 points)
@@ -321,29 +401,16 @@ ImageInfiniteLight make_image_infinite_light(const LightEntity& l, bool rgb) {
   if (p.has("L") && p.has("filename"))
     throw InputError(where("L"), "infinite light: give \"L\" or \"filename\", not both");
   if (!p.has("filename")) throw InputError(where("portal"), "infinite light: a \"portal\" needs an image (\"filename\")");
-  const std::filesystem::path path = p.get_filename("filename");
-  const TextureImage image = read_image(path, ColorEncoding{ColorEncoding::Kind::srgb});
-  const int width = image.width(), height = image.height();
+  LightImage image = read_light_image(l);
+  const int width = image.width, height = image.height;
   EnvironmentLayout layout;
   if (width == height) layout = EnvironmentLayout::equal_area;
   else if (width == 2 * height) layout = EnvironmentLayout::equirectangular;
   else
     throw InputError(where("filename"), fmt::format("{}: an environment map is square (equal-area) or twice as wide as high "
-                                                    "(equirectangular); this one is {}×{}", path.string(), width, height));
-  std::vector<Rgb> texels(std::size_t(width) * std::size_t(height));
-  for (int y = 0; y < height; ++y) {
-    for (int x = 0; x < width; ++x) {
-      float c[3];
-      for (int k = 0; k < 3; ++k) c[k] = image.texel(x, y, image.channels() >= 3 ? k : 0, WrapMode::clamp);
-      for (float v : c)
-        if (!std::isfinite(v))
-          throw InputError(where("filename"), fmt::format("{}: texel ({}, {}) is not finite; an environment map needs finite "
-                                                          "radiance", path.string(), x, y));
-      texels[std::size_t(y) * std::size_t(width) + std::size_t(x)] = {std::max(c[0], 0.0f), std::max(c[1], 0.0f), std::max(c[2], 0.0f)};
-    }
-  }
+                                                    "(equirectangular); this one is {}×{}", image.path.string(), width, height));
   ImageInfiniteLight light;
-  light.map = std::make_shared<const EnvironmentMap>(width, height, std::move(texels), layout);
+  light.map = std::make_shared<const EnvironmentMap>(width, height, std::move(image.texels), layout);
   if (!l.render_from_light.is_invertible()) throw InputError(l.where, "infinite light: the light's transform is singular");
   light.render_from_light = l.render_from_light;
   light.scale = p.get_float("scale", 1.0f);
@@ -396,6 +463,10 @@ Light make_light(const LightEntity& l, bool rgb, const Warn& warn) {
     const float k_e = 2.0f * pi * (1.0f - 0.5f * (spot.cos_falloff_start + spot.cos_falloff_end));
     spot.intensity = spectrum_for_transport(emission(l, "I", "power", k_e), SpectrumUsage::emission, rgb);
     light = std::move(spot);
+  } else if (l.type == "goniometric") {
+    light = make_goniometric_light(l, rgb);
+  } else if (l.type == "projection") {
+    light = make_projection_light(l, rgb);
   } else if (l.type == "distant") {
     const Point3 from = l.params.get_point3("from", Point3(0, 0, 0)), to = l.params.get_point3("to", Point3(0, 0, 1));
     const Vector3 w = t(from - to);
@@ -411,7 +482,7 @@ Light make_light(const LightEntity& l, bool rgb, const Warn& warn) {
     infinite.radiance = spectrum_for_transport(emission(l, "L", "illuminance", pi), SpectrumUsage::emission, rgb);
     light = std::move(infinite);
   } else {
-    unsupported(l, "light", "point, spot, distant, infinite (and area lights through AreaLightSource)");
+    unsupported(l, "light", "point, spot, goniometric, projection, distant, infinite (and area lights through AreaLightSource)");
   }
   report_unused(l, warn);
   return light;

@@ -1,6 +1,7 @@
-// Image-based infinite lights: the equal-area mapping, the piecewise-constant densities they are
-// sampled with (χ² against the density, pdf() agreeing with sample()), the light's orientation
-// and scale as pbrt-v4 defines them, and renders lit by maps (furnace, irradiance, photons).
+// Lights with images: image-based infinite lights (the equal-area mapping, the piecewise-constant
+// densities they are sampled with — χ² against the density, pdf() agreeing with sample() — the
+// light's orientation and scale as pbrt-v4 defines them, renders lit by maps: furnace,
+// irradiance, photons) and goniometric and projection lights.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -279,6 +280,94 @@ TEST(ImageInfiniteLight, BadMapsAreErrors) {
   EXPECT_NE(attempt("LightSource \"infinite\" \"string filename\" \"" + white.string() + "\" \"point3 portal\" [0 0 0 1 0 0 1 1 0]")
                 .find("4 points"),
             std::string::npos);
+}
+
+LightEntity light_entity(const std::string& text) {
+  const SceneDescription d = parse_scene_string("LookAt 0 0 4  0 0 0  0 1 0 Camera \"perspective\" WorldBegin " + text, "l.pbrt");
+  return d.lights.at(0);
+}
+
+std::unique_ptr<RenderScene> scene_with_light(const std::string& light) {
+  const std::string text = "LookAt 0 0 4  0 0 0  0 1 0 Camera \"perspective\" WorldBegin " + light;
+  return build_render_scene(parse_scene_string(text, "l.pbrt"), [](const std::string& w) { ADD_FAILURE() << w; });
+}
+
+SampledWavelengths<4> flat_wavelengths() {
+  SampledWavelengths<4> w;
+  w.lambda = {450.0f, 550.0f, 600.0f, 650.0f};
+  w.pdf = {1.0f, 1.0f, 1.0f, 1.0f};
+  return w;
+}
+
+// ∫ I dω two ways: photon emission's weights (importance-sampled by the image) and uniform
+// directions; and the power the light sampler weighs the light by.
+template <typename IntensityAt>
+void expect_emission_consistent(const Light& light, IntensityAt intensity_at) {
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const SampledWavelengths<4> w = flat_wavelengths();
+  double by_emission = 0.0, by_sphere = 0.0;
+  constexpr int n = 200000;
+  for (int i = 0; i < n; ++i) {
+    const LightEmission e = sample_le(light, {u(rng), u(rng)}, {u(rng), u(rng)}, u(rng));
+    if (e.weight > 0.0f) by_emission += double(e.weight) * emitted_spectrum(light, e, w)[1];
+    by_sphere += intensity_at(sample_uniform_sphere({u(rng), u(rng)})) / kUniformSpherePdf;
+  }
+  EXPECT_NEAR(by_emission / n, by_sphere / n, 0.02 * by_sphere / n);
+  const double mean_spectrum = light_spectrum(light).sample_emission(w)[1];
+  EXPECT_NEAR(light_geometric_factor(light) * mean_spectrum, by_sphere / n, 0.03 * by_sphere / n);
+}
+
+// pbrt-v4's goniometric light: its image's z (the centre of the square) is the light's +y, and
+// the upper half of the sphere (the square's inner diamond) emitting alone lights only what lies
+// above it.
+TEST(GoniometricLight, ImageOrientationAndEmission) {
+  constexpr int size = 16;
+  std::vector<Rgb> texels(size * size);
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      const Vector3 d = equal_area_square_to_sphere({(x + 0.5f) / size, (y + 0.5f) / size});
+      const float v = d.z > 0.0f ? 1.0f + float(x % 3) : 0.0f;
+      texels[std::size_t(y * size + x)] = {v, v, v};
+    }
+  const auto path = write_map("gonio.exr", size, size, texels);
+  const auto scene = scene_with_light("LightSource \"goniometric\" \"string filename\" \"" + path.string() + "\" \"rgb I\" [2 2 2]");
+  const Light& light = scene->lights.at(0);
+  const auto& gonio = std::get<GoniometricLight>(light);
+  const SampledWavelengths<4> w = flat_wavelengths();
+  const auto above = sample_li(light, Point3(0.3f, 2.0f, 0.1f), {0.5f, 0.5f}, 0.5f, w);
+  ASSERT_TRUE(above);
+  EXPECT_GT(above->L[1], 0.0f);
+  EXPECT_FALSE(sample_li(light, Point3(0.3f, -2.0f, 0.1f), {0.5f, 0.5f}, 0.5f, w));
+  // Straight up is the square's centre texel: I · 2 / d² (texel (8, 8), x % 3 = 2 → 3).
+  const auto up = sample_li(light, Point3(0, 2, 0), {0.5f, 0.5f}, 0.5f, w);
+  ASSERT_TRUE(up);
+  const float i = gonio.intensity.sample_emission(w)[1];
+  EXPECT_NEAR(up->L[1], i * gonio.factor({0, 1, 0}) / 4.0f, 1e-5f);
+  EXPECT_GT(gonio.factor({0, 1, 0}), 0.0f);
+  expect_emission_consistent(light, [&](const Vector3& d) { return double(i) * gonio.factor(d); });
+}
+
+// pbrt-v4's projection light: the slide lies across +z at tan(fov/2); off the slide and behind
+// the light, nothing; on the axis, the centre texel.
+TEST(ProjectionLight, SlideAndEmission) {
+  constexpr int width = 8, height = 4;
+  std::vector<Rgb> texels(width * height);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) texels[std::size_t(y * width + x)] = {float(x + 1), float(y + 1), 0.5f};
+  const auto path = write_map("slide.exr", width, height, texels);
+  const auto scene = scene_with_light("LightSource \"projection\" \"string filename\" \"" + path.string() + "\" \"float fov\" 60");
+  const Light& light = scene->lights.at(0);
+  const auto& projection = std::get<ProjectionLight>(light);
+  const SampledWavelengths<4> w = flat_wavelengths();
+  EXPECT_TRUE(projection.intensity({0, 0, 1}, w)[1] > 0.0f);
+  EXPECT_TRUE(projection.intensity({0, 0, -1}, w).is_black());
+  // fov 60 spans the shorter (vertical) axis: 30° up is the slide's edge, 40° is off it.
+  const float t30 = std::tan(29.0f * float(kPi) / 180.0f), t40 = std::tan(40.0f * float(kPi) / 180.0f);
+  EXPECT_FALSE(projection.intensity(normalize(Vector3(0, t30, 1)), w).is_black());
+  EXPECT_TRUE(projection.intensity(normalize(Vector3(0, t40, 1)), w).is_black());
+  EXPECT_FALSE(projection.intensity(normalize(Vector3(2.0f * t30, 0, 1)), w).is_black());  // aspect 2
+  expect_emission_consistent(light, [&](const Vector3& d) { return double(projection.intensity(d, w)[1]); });
 }
 
 }  // namespace
