@@ -42,6 +42,7 @@ add_library(prism_core STATIC
   spectrum/rgb_spectrum_table.cpp
   spectrum/wavelength_sampling.cpp
   geometry/piecewise_constant.cpp
+  sampler/pixel_sampler.cpp
   geometry/transform.cpp
   texture/mapping.cpp
   texture/noise.cpp
