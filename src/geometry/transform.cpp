@@ -144,6 +144,12 @@ Vector3 Transform::operator()(const Vector3& v) const {
           float(a[2][0] * v.x + a[2][1] * v.y + a[2][2] * v.z)};
 }
 
+Vector3 Transform::apply_inverse(const Vector3& v) const {
+  const auto& a = inverse_.m;
+  return {float(a[0][0] * v.x + a[0][1] * v.y + a[0][2] * v.z), float(a[1][0] * v.x + a[1][1] * v.y + a[1][2] * v.z),
+          float(a[2][0] * v.x + a[2][1] * v.y + a[2][2] * v.z)};
+}
+
 Normal3 Transform::operator()(const Normal3& n) const {
   const auto& b = inverse_.m;  // normals transform by the inverse transpose
   return {float(b[0][0] * n.x + b[1][0] * n.y + b[2][0] * n.z), float(b[0][1] * n.x + b[1][1] * n.y + b[2][1] * n.z),

@@ -43,6 +43,7 @@ class Transform {
   Point3 operator()(const Point3& p) const;
   Vector3 operator()(const Vector3& v) const;
   Normal3 operator()(const Normal3& n) const;  // by the inverse transpose
+  Vector3 apply_inverse(const Vector3& v) const;
 
  private:
   Matrix4 m_, inverse_;

@@ -49,7 +49,7 @@ struct GoniometricLight {
   Spectrum intensity;  // I, scale applied
   std::shared_ptr<const EnvironmentMap> image;  // grey: r = g = b
   // The image's factor for the render-space direction w leaving the light.
-  float factor(const Vector3& w) const { return image->rgb(normalize(render_from_light.inverse()(w))).r; }
+  float factor(const Vector3& w) const { return image->rgb(normalize(render_from_light.apply_inverse(w))).r; }
 };
 
 // pbrt-v4's "projection" light: a point light projecting an RGB image (light/projection_image.h)
@@ -64,7 +64,7 @@ struct ProjectionLight {
   Spectrum mean_intensity;
   template <typename W>
   SpectrumOf<W> intensity(const Vector3& w, const W& wavelengths) const {
-    const std::optional<Rgb> rgb = image->rgb(normalize(render_from_light.inverse()(w)));
+    const std::optional<Rgb> rgb = image->rgb(normalize(render_from_light.apply_inverse(w)));
     if (!rgb) return SpectrumOf<W>(0.0f);
     return rgb_texel_spectrum(*rgb, SpectrumKind::illuminant, wavelengths) * scale;
   }
@@ -119,7 +119,7 @@ struct ImageInfiniteLight {
   float scene_radius = 1.0f;  // the scene's bounding sphere, set by RenderScene::finalize
   Point3 scene_centre;
 
-  Vector3 to_light(const Vector3& w) const { return normalize(render_from_light.inverse()(w)); }
+  Vector3 to_light(const Vector3& w) const { return normalize(render_from_light.apply_inverse(w)); }
   // Radiance arriving from render-space direction w (unit), portal ignored.
   template <typename W>
   SpectrumOf<W> radiance(const Vector3& w, const W& wavelengths) const {
