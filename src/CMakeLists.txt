@@ -38,6 +38,7 @@ add_library(prism_core STATIC
   ${PRISM_SPECTRUM_FIT_SOURCES}
   ${PRISM_RGB_TABLE_SOURCE}
   util/atomic_file.cpp
+  util/compressed_file.cpp
   util/memory.cpp
   spectrum/rgb_spectrum_table.cpp
   spectrum/wavelength_sampling.cpp
@@ -56,6 +57,9 @@ add_library(prism_core STATIC
   material/dielectric.cpp
   material/coated_diffuse.cpp
   material/coated_conductor.cpp
+  geometry/quadric.cpp
+  geometry/loop_subdivision.cpp
+  geometry/bilinear_patch.cpp
   geometry/embree_scene.cpp
   scene/tokenizer.cpp
   scene/parameters.cpp
@@ -83,7 +87,7 @@ add_library(prism_core STATIC
 target_include_directories(prism_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(prism_core
   PUBLIC prism_options fmt::fmt embree TBB::tbb
-  PRIVATE OpenEXR::OpenEXR PNG::PNG tinyobjloader::tinyobjloader ${CMAKE_DL_LIBS})
+  PRIVATE OpenEXR::OpenEXR PNG::PNG ZLIB::ZLIB tinyobjloader::tinyobjloader ${CMAKE_DL_LIBS})
 
 # OpenImageIO sits in a module that prism_core loads on the first image it reads
 # (texture/oiio_reader_module.cpp says why); it lands beside the prism binary.

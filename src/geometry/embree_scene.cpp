@@ -14,12 +14,6 @@
 namespace prism {
 namespace {
 
-// γ_n = nε/(1 − nε), the bound on n rounding errors (Higham; pbrt-v4 Sec. 6.8.1).
-constexpr float gamma(int n) {
-  constexpr float eps = std::numeric_limits<float>::epsilon() * 0.5f;
-  return float(n) * eps / (1.0f - float(n) * eps);
-}
-
 void sphere_bounds(const RTCBoundsFunctionArguments* args) {
   const auto* s = static_cast<const Sphere*>(args->geometryUserPtr);
   RTCBounds* b = args->bounds_o;
@@ -71,6 +65,38 @@ void sphere_occluded(const RTCOccludedFunctionNArguments* args) {
   auto* ray = reinterpret_cast<RTCRay*>(args->ray);
   double t = 0.0;
   if (sphere_hit(*static_cast<const Sphere*>(args->geometryUserPtr), *ray, t)) ray->tfar = -INFINITY;
+}
+
+void quadric_bounds_function(const RTCBoundsFunctionArguments* args) {
+  const Bounds3 b = quadric_bounds(*static_cast<const Quadric*>(args->geometryUserPtr));
+  RTCBounds* o = args->bounds_o;
+  o->lower_x = b.min.x, o->lower_y = b.min.y, o->lower_z = b.min.z;
+  o->upper_x = b.max.x, o->upper_y = b.max.y, o->upper_z = b.max.z;
+}
+
+std::optional<QuadricIntersection> quadric_ray_hit(const Quadric& q, const RTCRay& ray) {
+  return intersect_quadric(q, {ray.org_x, ray.org_y, ray.org_z}, {ray.dir_x, ray.dir_y, ray.dir_z}, ray.tnear, ray.tfar);
+}
+
+// The object-space point travels in Ng (Embree leaves Ng of user geometry alone, also inside
+// instances); object_space_hit() reprojects it and builds the hit record.
+void quadric_intersect(const RTCIntersectFunctionNArguments* args) {
+  if (!args->valid[0]) return;  // single rays only, as sphere_intersect
+  auto* rayhit = reinterpret_cast<RTCRayHit*>(args->rayhit);
+  const auto hit = quadric_ray_hit(*static_cast<const Quadric*>(args->geometryUserPtr), rayhit->ray);
+  if (!hit) return;
+  rayhit->ray.tfar = float(hit->t);
+  rayhit->hit.Ng_x = hit->p_object.x, rayhit->hit.Ng_y = hit->p_object.y, rayhit->hit.Ng_z = hit->p_object.z;
+  rayhit->hit.u = rayhit->hit.v = 0.0f;
+  rayhit->hit.primID = args->primID;
+  rayhit->hit.geomID = args->geomID;
+  rayhit->hit.instID[0] = args->context->instID[0];
+}
+
+void quadric_occluded(const RTCOccludedFunctionNArguments* args) {
+  if (!args->valid[0]) return;
+  auto* ray = reinterpret_cast<RTCRay*>(args->ray);
+  if (quadric_ray_hit(*static_cast<const Quadric*>(args->geometryUserPtr), *ray)) ray->tfar = -INFINITY;
 }
 
 // Embree calls this from inside its C API, where an exception must not pass: the first error is
@@ -199,6 +225,25 @@ unsigned EmbreeScene::add_sphere(const Sphere& sphere, int prototype) {
   return id;
 }
 
+unsigned EmbreeScene::add_quadric(const Quadric& quadric, int prototype) {
+  Shape shape;
+  shape.quadric = std::make_unique<Quadric>(quadric);
+  Bounds3& bounds = prototype >= 0 ? prototypes_.at(std::size_t(prototype)).bounds : bounds_;
+  const Bounds3 b = quadric_bounds(quadric);
+  bounds.extend(b.min);
+  bounds.extend(b.max);
+  RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_USER);
+  rtcSetGeometryUserPrimitiveCount(geometry, 1);
+  rtcSetGeometryUserData(geometry, shape.quadric.get());
+  rtcSetGeometryBoundsFunction(geometry, quadric_bounds_function, nullptr);
+  rtcSetGeometryIntersectFunction(geometry, quadric_intersect);
+  rtcSetGeometryOccludedFunction(geometry, quadric_occluded);
+  const unsigned id = unsigned(shapes_.size());
+  shapes_.push_back(std::move(shape));
+  attach(geometry, id, prototype);
+  return id;
+}
+
 int EmbreeScene::create_prototype() {
   Prototype p;
   p.scene = rtcNewScene(device_);
@@ -246,8 +291,18 @@ const Sphere* EmbreeScene::sphere(unsigned shape) const {
   return shape < shapes_.size() ? shapes_[shape].sphere.get() : nullptr;
 }
 
+const Quadric* EmbreeScene::quadric(unsigned shape) const {
+  return shape < shapes_.size() ? shapes_[shape].quadric.get() : nullptr;
+}
+
 SurfaceHit EmbreeScene::object_space_hit(const Shape& shape, const RTCRayHit& rh) const {
   SurfaceHit hit;
+  if (shape.quadric) {
+    hit = quadric_hit(*shape.quadric, Point3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
+    hit.t = rh.ray.tfar;
+    hit.primitive = rh.hit.primID;
+    return hit;
+  }
   hit.t = rh.ray.tfar;
   hit.primitive = rh.hit.primID;
   if (shape.mesh) {
@@ -343,12 +398,7 @@ std::optional<SurfaceHit> EmbreeScene::intersect(const Ray& ray, float t_max) co
   hit.geometry = shape;
   hit.instance = instance;
   hit.p = T(local.p);
-  const auto& m = T.matrix().m;
-  for (int i = 0; i < 3; ++i) {
-    double err = 0.0, mag = std::abs(m[i][3]);
-    for (int j = 0; j < 3; ++j) err += std::abs(m[i][j]) * local.p_error[j], mag += std::abs(m[i][j] * local.p[j]);
-    hit.p_error[i] = float((1.0 + gamma(3)) * err + gamma(3) * mag);
-  }
+  hit.p_error = transform_error(T, local.p, local.p_error);
   hit.ng = normalize(T(local.ng));
   hit.ns = normalize(T(local.ns));
   hit.dpdu = T(local.dpdu);

@@ -1,11 +1,11 @@
 #pragma once
 // The render scene's ray queries, all through Embree 3: triangle meshes (Embree reads prism's
-// vertex and index buffers in place, no copies), exact spheres (user geometry intersected in
-// double precision) and instances of prototypes (Embree instances: one copy of the prototype's
+// vertex and index buffers in place, no copies), exact spheres and the other quadrics (partial
+// spheres, cylinders, disks: user geometry intersected in double precision) and instances of prototypes (Embree instances: one copy of the prototype's
 // geometry whatever the number of instances). Built once, then immutable and safe to query from
 // many threads.
 //
-// Every mesh or sphere gets a shape id, in the order added; a hit names the shape it hit (for an
+// Every mesh, sphere or quadric gets a shape id, in the order added; a hit names the shape it hit (for an
 // instance, the prototype's shape) and the instance, if any.
 //
 // Self-intersection policy: a hit carries a conservative bound on its position's floating-point
@@ -21,6 +21,7 @@
 #include <optional>
 #include <vector>
 
+#include "geometry/quadric.h"
 #include "geometry/transform.h"
 #include "geometry/vector.h"
 #include "texture/texture.h"
@@ -73,6 +74,8 @@ class EmbreeScene {
   // with probability alpha (chosen by a hash of the ray), for every ray: camera, shadow, photon.
   unsigned add_triangle_mesh(std::shared_ptr<const TriangleMesh> mesh, int prototype = -1, FloatTexture alpha = 1.0f);
   unsigned add_sphere(const Sphere& sphere, int prototype = -1);
+  // A partial sphere, cylinder or disk (geometry/quadric.h), in its parent space's coordinates.
+  unsigned add_quadric(const Quadric& quadric, int prototype = -1);
   int create_prototype();
   // Places the prototype in the scene; returns the instance index hits report.
   int add_instance(int prototype, const Transform& render_from_instance);
@@ -87,6 +90,7 @@ class EmbreeScene {
 
   const TriangleMesh* mesh(unsigned shape) const;
   const Sphere* sphere(unsigned shape) const;
+  const Quadric* quadric(unsigned shape) const;
   std::size_t shape_count() const { return shapes_.size(); }
 
   // An error Embree reported from inside a call (see check_errors).
@@ -104,6 +108,7 @@ class EmbreeScene {
     std::shared_ptr<const TriangleMesh> mesh;
     std::unique_ptr<AlphaTest> alpha;  // set when the mesh is cut out somewhere
     std::unique_ptr<Sphere> sphere;
+    std::unique_ptr<Quadric> quadric;
     std::vector<float> padded_positions;  // Embree reads 16 bytes at the last vertex
   };
   struct Prototype {

@@ -138,4 +138,15 @@ Normal3 Transform::operator()(const Normal3& n) const {
           float(b[0][2] * n.x + b[1][2] * n.y + b[2][2] * n.z)};
 }
 
+Vector3 transform_error(const Transform& T, const Point3& p, const Vector3& p_error) {
+  const auto& m = T.matrix().m;
+  Vector3 e;
+  for (int i = 0; i < 3; ++i) {
+    double err = 0.0, mag = std::abs(m[i][3]);
+    for (int j = 0; j < 3; ++j) err += std::abs(m[i][j]) * p_error[j], mag += std::abs(m[i][j] * p[j]);
+    e[i] = float((1.0 + gamma(3)) * err + gamma(3) * mag);
+  }
+  return e;
+}
+
 }  // namespace prism

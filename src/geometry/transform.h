@@ -2,6 +2,7 @@
 // 4×4 affine/projective transforms, as pbrt-v4's scene format composes them (row-major,
 // applied to column vectors; the file format's matrices are transposed on input).
 #include <array>
+#include <limits>
 #include <optional>
 
 #include "geometry/vector.h"
@@ -45,5 +46,15 @@ class Transform {
  private:
   Matrix4 m_, inverse_;
 };
+
+// γ_n = nε/(1 − nε), the bound on n rounding errors (Higham; pbrt-v4 Sec. 6.8.1).
+constexpr float gamma(int n) {
+  constexpr float eps = std::numeric_limits<float>::epsilon() * 0.5f;
+  return float(n) * eps / (1.0f - float(n) * eps);
+}
+
+// The error bound of T(p) (computed in float from p, itself within ±p_error per component): the
+// error growth of an affine transform (pbrt-v4 Sec. 6.8.6).
+Vector3 transform_error(const Transform& T, const Point3& p, const Vector3& p_error);
 
 }  // namespace prism

@@ -32,6 +32,7 @@ DiffuseAreaLight make_area_light(Spectrum radiance, bool two_sided, unsigned geo
   light.geometry = geometry;
   light.mesh = scene.mesh(geometry);
   light.sphere = scene.sphere(geometry);
+  light.quadric = scene.quadric(geometry);
   if (light.mesh) {
     const TriangleMesh& m = *light.mesh;
     double total = 0.0;
@@ -45,12 +46,20 @@ DiffuseAreaLight make_area_light(Spectrum radiance, bool two_sided, unsigned geo
     light.area = float(total);
   } else if (light.sphere) {
     light.area = float(4.0 * std::numbers::pi * double(light.sphere->radius) * light.sphere->radius);
+  } else if (light.quadric) {
+    if (!quadric_area_sampling_exact(*light.quadric))
+      throw InputError("an area light on a non-uniformly scaled sphere or cylinder is not supported");
+    light.area = quadric_area(*light.quadric);
   }
   if (!(light.area > 0.0f)) throw InputError("an area light's shape has no area");
   return light;
 }
 
 AreaPoint sample_area(const DiffuseAreaLight& light, std::array<float, 2> u, float u_triangle) {
+  if (light.quadric) {
+    const ShapeSample s = sample_quadric(*light.quadric, u);
+    return {s.p, s.n, 1.0f / light.area};
+  }
   if (light.sphere) {
     const Vector3 n = sample_uniform_sphere(u);
     // The same side as EmbreeScene::intersect reports (ReverseOrientation: inward).

@@ -53,13 +53,14 @@ struct UniformInfiniteLight {
 };
 
 // A diffuse emitter over a whole shape: a triangle mesh (uniform area sampling over its
-// triangles) or a sphere (uniform over its area).
+// triangles), a sphere or another quadric (uniform over its area: sample_quadric).
 struct DiffuseAreaLight {
   Spectrum radiance;  // W·m⁻²·sr⁻¹·nm⁻¹, scale applied
   bool two_sided = false;
   unsigned geometry = 0;  // the Embree geometry it covers
   const TriangleMesh* mesh = nullptr;
   const Sphere* sphere = nullptr;
+  const Quadric* quadric = nullptr;
   std::vector<float> triangle_cdf;  // cumulative area fractions, mesh only
   float area = 0.0f;
 };

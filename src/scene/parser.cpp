@@ -11,6 +11,7 @@
 #include "scene/tokenizer.h"
 #include "spectrum/named_spectra.h"
 #include "spectrum/spectrum_io.h"
+#include "util/compressed_file.h"
 
 namespace prism {
 namespace {
@@ -33,16 +34,11 @@ auto located(const FileLocation& where, F&& f) -> decltype(f()) {
   }
 }
 
+// A scene file's text, gunzipped when it is ".gz" (bad gzip data is an InputError naming it).
 std::string read_text_file(const std::filesystem::path& path, bool& ok) {
-  std::error_code ec;
-  ok = false;
-  if (!std::filesystem::is_regular_file(path, ec)) return {};
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return {};
-  std::ostringstream s;
-  s << in.rdbuf();
-  ok = true;
-  return s.str();
+  std::optional<std::string> text = read_maybe_compressed_file(path, kMaxDecompressedBytes);
+  ok = text.has_value();
+  return text ? std::move(*text) : std::string();
 }
 
 struct GraphicsState {

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 
+#include "util/compressed_file.h"
 #include "util/error.h"
 
 namespace prism {
@@ -300,12 +301,9 @@ TriangleMeshData read_ply_bytes(std::string_view bytes, const std::string& file)
 TriangleMeshData read_ply(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(FileLocation{path.string()}, "cannot open the PLY file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(FileLocation{path.string()}, "cannot open the PLY file");
-  std::ostringstream s;
-  s << in.rdbuf();
-  const std::string bytes = s.str();
-  return read_ply_bytes(bytes, path.string());
+  const std::optional<std::string> bytes = read_maybe_compressed_file(path, kMaxDecompressedBytes);
+  if (!bytes) throw InputError(FileLocation{path.string()}, "cannot open the PLY file");
+  return read_ply_bytes(*bytes, path.string());
 }
 
 }  // namespace prism

@@ -5,6 +5,9 @@
 // list property vertex_indices (or vertex_index) with 3 or 4 entries; quads are split into two
 // triangles (0 1 2, 0 2 3). Other elements and properties are skipped.
 //
+// A file named .gz (or starting with gzip's magic) is decompressed first, at most
+// kMaxDecompressedBytes (util/compressed_file.h).
+//
 // Malformed files throw InputError naming the file (and the line, for ASCII) and what was
 // expected; an index outside the vertex array is an error.
 #include <array>

@@ -8,6 +8,8 @@
 #include <utility>
 #include <fmt/format.h>
 
+#include "geometry/bilinear_patch.h"
+#include "geometry/loop_subdivision.h"
 #include "scene/obj.h"
 #include "scene/ply.h"
 #include "scene/texture_builder.h"
@@ -193,8 +195,13 @@ std::vector<int> build_materials(RenderScene& scene, const SceneDescription& d, 
   return reference;
 }
 
-std::shared_ptr<TriangleMesh> make_mesh(const ShapeEntity& shape, const Transform& render_from_object,
-                                        const std::filesystem::path& base_folder) {
+// The location to report a bad parameter at: the parameter's, or the shape's when it is absent.
+FileLocation where_of(const EntityBase& e, const char* name) {
+  return e.params.has(name) ? e.params.find(name)->where : e.where;
+}
+
+// A mesh's vertices and triangles as the shape gives them (object space).
+TriangleMeshData read_mesh_data(const ShapeEntity& shape) {
   TriangleMeshData data;
   if (shape.type == "trianglemesh") {
     data.p = shape.params.get_point3s("P");
@@ -202,6 +209,46 @@ std::shared_ptr<TriangleMesh> make_mesh(const ShapeEntity& shape, const Transfor
     data.indices = shape.params.get_ints("indices");
     data.uv = shape.params.get_point2s("uv");
     if (data.indices.empty() && data.p.size() == 3) data.indices = {0, 1, 2};
+  } else if (shape.type == "loopsubdiv") {
+    data.p = shape.params.get_point3s("P");
+    data.indices = shape.params.get_ints("indices");
+    const int levels = shape.params.get_int("levels", 3);
+    if (levels < 0 || levels > 10)  // each level multiplies the triangles by 4
+      throw InputError(where_of(shape, "levels"), "loopsubdiv \"levels\": expected 0 to 10");
+    if (data.p.empty() || data.indices.empty() || data.indices.size() % 3 != 0)
+      throw InputError(shape.where, "loopsubdiv: expected \"point3 P\" and a multiple of 3 \"integer indices\"");
+    for (const int i : data.indices)
+      if (i < 0 || std::size_t(i) >= data.p.size())
+        throw InputError(where_of(shape, "indices"), fmt::format("loopsubdiv: vertex index {} out of range", i));
+    try {
+      SubdividedMesh sub = loop_subdivide(data.p, data.indices, levels);
+      data.p = std::move(sub.p);
+      data.n = std::move(sub.n);
+      data.indices = std::move(sub.indices);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(shape.where, fmt::format("loopsubdiv: {}", e.what()));
+    }
+  } else if (shape.type == "bilinearmesh") {
+    const std::vector<Point3> p = shape.params.get_point3s("P");
+    const std::vector<int> indices = shape.params.get_ints("indices");
+    const std::vector<Normal3> n = shape.params.get_normals("N");
+    const auto uv_params = shape.params.get_point2s("uv");
+    if (p.empty() || indices.empty() || indices.size() % 4 != 0)
+      throw InputError(shape.where, "bilinearmesh: expected \"point3 P\" and a multiple of 4 \"integer indices\"");
+    if (!n.empty() && n.size() != p.size())
+      throw InputError(where_of(shape, "N"), "bilinearmesh: expected one normal per vertex");
+    if (!uv_params.empty() && uv_params.size() != p.size())
+      throw InputError(where_of(shape, "uv"), "bilinearmesh: expected one \"uv\" per vertex");
+    for (const int i : indices)
+      if (i < 0 || std::size_t(i) >= p.size())
+        throw InputError(where_of(shape, "indices"), fmt::format("bilinearmesh: vertex index {} out of range", i));
+    std::vector<Point2> uv;
+    for (const auto& t : uv_params) uv.push_back({t[0], t[1]});
+    BilinearTessellation t = tessellate_bilinear_mesh(p, indices, n, uv);
+    data.p = std::move(t.p);
+    data.n = std::move(t.n);
+    for (const Point2& q : t.uv) data.uv.push_back({q.x, q.y});
+    data.indices = std::move(t.indices);
   } else {
     const std::filesystem::path path = shape.params.get_filename("filename");
     if (path.empty()) throw InputError(shape.where, fmt::format("{}: expected a \"string filename\"", shape.type));
@@ -209,6 +256,11 @@ std::shared_ptr<TriangleMesh> make_mesh(const ShapeEntity& shape, const Transfor
       throw InputError(shape.params.find("filename")->where, fmt::format("{}: no such file {}", shape.type, path.string()));
     data = shape.type == "objmesh" ? read_obj(path) : read_ply(path);
   }
+  return data;
+}
+
+std::shared_ptr<TriangleMesh> make_mesh(const ShapeEntity& shape, const Transform& render_from_object) {
+  const TriangleMeshData data = read_mesh_data(shape);
   if (data.p.empty() || data.indices.empty() || data.indices.size() % 3 != 0)
     throw InputError(shape.where, fmt::format("{}: expected \"point3 P\" and a multiple of 3 \"integer indices\"", shape.type));
   if (!data.n.empty() && data.n.size() != data.p.size())
@@ -229,8 +281,11 @@ std::shared_ptr<TriangleMesh> make_mesh(const ShapeEntity& shape, const Transfor
   for (const Normal3& n : data.n) {
     // A zero normal (scanned meshes have some) stays zero rather than NaN: the interpolated
     // normal of its triangles then leans on the other vertices, or falls back to the face's.
+    // ReverseOrientation turns the given normals too (and with them the geometric normal, which
+    // follows them), as pbrt-v4's meshes do.
     const Normal3 m = render_from_object(n);
-    mesh->normals.push_back(dot(m, m) > 0.0f ? normalize(m) : m);
+    const Normal3 unit = dot(m, m) > 0.0f ? normalize(m) : m;
+    mesh->normals.push_back(shape.reverse_orientation ? -unit : unit);
   }
   const bool flip = shape.reverse_orientation != render_from_object.swaps_handedness();
   for (std::size_t i = 0; i < data.indices.size(); i += 3) {
@@ -255,33 +310,76 @@ void add_shape(RenderScene& scene, const SceneDescription& d, const ShapeEntity&
     return;
   }
   unsigned geometry = 0;
+  const bool flip_normal = shape.reverse_orientation != render_from_object.swaps_handedness();
+  const ParameterList& params = shape.params;
+  const auto positive = [&](const char* name, float fallback) {
+    const float value = params.get_float(name, fallback);
+    if (!(value > 0.0f)) throw InputError(where_of(shape, name), fmt::format("{} \"{}\": expected a positive number", shape.type, name));
+    return value;
+  };
+  // φ_max in degrees: pbrt-v4 clamps it to [0, 360]; prism rejects what is outside (0, 360].
+  const auto phi_max = [&]() {
+    const float value = params.get_float("phimax", 360.0f);
+    if (!(value > 0.0f && value <= 360.0f))
+      throw InputError(where_of(shape, "phimax"), fmt::format("{} \"phimax\": expected an angle in (0, 360] degrees", shape.type));
+    return value;
+  };
+  const auto z_range = [&](float z_min, float z_max) {
+    if (!(z_min != z_max))
+      throw InputError(where_of(shape, params.has("zmax") ? "zmax" : "zmin"),
+                       fmt::format("{}: \"zmin\" and \"zmax\" leave no surface", shape.type));
+  };
+  const auto no_alpha = [&]() {
+    if (params.has("alpha"))
+      throw InputError(params.find("alpha")->where,
+                       fmt::format("{} \"alpha\" is not supported yet; cut-outs work on meshes", shape.type));
+  };
   if (shape.type == "sphere") {
-    if (shape.params.has("alpha"))
-      throw InputError(shape.params.find("alpha")->where, "sphere \"alpha\" is not supported yet; cut-outs work on meshes");
-    const float radius = shape.params.get_float("radius", 1.0f);
-    if (!(radius > 0.0f))
-      throw InputError(shape.params.has("radius") ? shape.params.find("radius")->where : shape.where,
-                       "sphere \"radius\": expected a positive number");
+    no_alpha();
+    const float radius = positive("radius", 1.0f);
+    const float phi = phi_max();
+    // zmin/zmax swapped when reversed and clamped to [−r, r], as pbrt-v4 does.
+    const float z0 = params.get_float("zmin", -radius), z1 = params.get_float("zmax", radius);
+    const float z_min = std::clamp(std::min(z0, z1), -radius, radius), z_max = std::clamp(std::max(z0, z1), -radius, radius);
+    z_range(z_min, z_max);
     const Vector3 ex = render_from_object(Vector3(1, 0, 0)), ey = render_from_object(Vector3(0, 1, 0)),
                   ez = render_from_object(Vector3(0, 0, 1));
     const float sx = length(ex), sy = length(ey), sz = length(ez);
-    if (std::abs(sx - sy) > 1e-4f * sx || std::abs(sx - sz) > 1e-4f * sx)
-      throw InputError(shape.where, "sphere: non-uniform scaling is not supported");
-    for (const char* p : {"zmin", "zmax", "phimax"})
-      if (shape.params.has(p)) {
-        shape.params.get_float(p, 0.0f);  // read, so that it is reported here rather than as unused
-        warn(fmt::format("{}: sphere \"{}\" is not supported; a full sphere is rendered", shape.where.to_string(), p));
-      }
-    Sphere sphere{render_from_object(Point3(0, 0, 0)), radius * sx,
-                  shape.reverse_orientation != render_from_object.swaps_handedness()};
-    sphere.axis_x = ex / sx, sphere.axis_y = ey / sy, sphere.axis_z = ez / sz;
-    geometry = scene.geometry.add_sphere(sphere, prototype);
-  } else if (shape.type == "trianglemesh" || shape.type == "plymesh" || shape.type == "objmesh") {
-    geometry = scene.geometry.add_triangle_mesh(make_mesh(shape, render_from_object, d.base_folder), prototype,
+    const bool uniform = std::abs(sx - sy) <= 1e-4f * sx && std::abs(sx - sz) <= 1e-4f * sx;
+    if (uniform && phi == 360.0f && z_min == -radius && z_max == radius) {
+      Sphere sphere{render_from_object(Point3(0, 0, 0)), radius * sx, flip_normal};
+      sphere.axis_x = ex / sx, sphere.axis_y = ey / sy, sphere.axis_z = ez / sz;
+      geometry = scene.geometry.add_sphere(sphere, prototype);
+    } else {  // cut, or non-uniformly scaled: the general quadric
+      geometry = scene.geometry.add_quadric(make_partial_sphere(radius, z_min, z_max, phi, flip_normal, render_from_object),
+                                            prototype);
+    }
+  } else if (shape.type == "cylinder") {
+    no_alpha();
+    const float radius = positive("radius", 1.0f);
+    const float phi = phi_max();
+    const float z_min = params.get_float("zmin", -1.0f), z_max = params.get_float("zmax", 1.0f);
+    z_range(z_min, z_max);
+    geometry = scene.geometry.add_quadric(make_cylinder(radius, z_min, z_max, phi, flip_normal, render_from_object), prototype);
+  } else if (shape.type == "disk") {
+    no_alpha();
+    const float height = params.get_float("height", 0.0f);
+    const float radius = positive("radius", 1.0f);
+    const float inner = params.get_float("innerradius", 0.0f);
+    if (!(inner >= 0.0f && inner < radius))
+      throw InputError(where_of(shape, "innerradius"), "disk \"innerradius\": expected 0 or more and less than \"radius\"");
+    const float phi = phi_max();
+    geometry = scene.geometry.add_quadric(make_disk(height, radius, inner, phi, flip_normal, render_from_object), prototype);
+  } else if (shape.type == "trianglemesh" || shape.type == "plymesh" || shape.type == "objmesh" ||
+             shape.type == "loopsubdiv" || shape.type == "bilinearmesh") {
+    geometry = scene.geometry.add_triangle_mesh(make_mesh(shape, render_from_object), prototype,
                                                 textures.float_parameter(shape.params, "alpha", 1.0f));
   } else {
-    unsupported(shape, "shape", "sphere, trianglemesh, plymesh, objmesh");
+    unsupported(shape, "shape", "sphere, cylinder, disk, trianglemesh, plymesh, objmesh, loopsubdiv, bilinearmesh");
   }
+  if (const Quadric* q = scene.geometry.quadric(geometry); q && shape.area_light >= 0 && !quadric_area_sampling_exact(*q))
+    throw InputError(shape.where, fmt::format("{}: an area light on a non-uniformly scaled {} is not supported", shape.type,
+                                              shape.type));
   report_unused(shape, warn);
   if (geometry != scene.material_of_geometry.size()) throw std::logic_error("shape ids out of step");
   scene.material_of_geometry.push_back(material);
