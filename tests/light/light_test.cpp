@@ -52,6 +52,45 @@ TEST(Lights, SphereLightIrradiance) {
   EXPECT_LT(error, 0.01 * expected);
 }
 
+// A one-sided disk emitter of radius R (a ring, cut to 3/4 of a turn, would do as well) seen
+// from a point on its axis at height h: E = π L R²/(h² + R²). The disk is turned to face −z
+// and moved, so that the sampled points and normals go through its transform.
+TEST(Lights, DiskLightIrradiance) {
+  EmbreeScene scene;
+  const float R = 0.8f, h = 1.7f;
+  const unsigned id =
+      scene.add_quadric(make_disk(0.0f, R, 0.0f, 360.0f, false, Transform::translate({0, 0, h}) * Transform::rotate(180, {1, 0, 0})));
+  scene.commit();
+  const Light light = make_area_light(Spectrum::constant(2.0f), false, id, scene);
+  const auto& area = std::get<DiffuseAreaLight>(light);
+  EXPECT_NEAR(area.area, std::numbers::pi * R * R, 1e-5);
+  const Point3 ref(0, 0, 0);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  double sum = 0.0, sum2 = 0.0;
+  constexpr int n = 200000;
+  for (int i = 0; i < n; ++i) {
+    const auto s = sample_li(light, ref, {u(rng), u(rng)}, u(rng), flat_wavelengths());
+    double e = 0.0;
+    if (s) {
+      // The pdf is the density of a point that a ray towards it hits, with the normal reported there.
+      const auto hit = scene.intersect({ref, s->wi});
+      EXPECT_TRUE(hit);
+      if (hit) {
+        EXPECT_NEAR(s->pdf, area_light_pdf(area, ref, hit->p, hit->ng), 1e-3f * s->pdf);
+      }
+      e = s->L[0] * std::max(0.0f, s->wi.z) / s->pdf;
+    }
+    sum += e, sum2 += e * e;
+  }
+  const double mean = sum / n, error = std::sqrt((sum2 / n - mean * mean) / n);
+  const double expected = std::numbers::pi * 2.0 * R * R / (h * h + R * R);
+  EXPECT_NEAR(mean, expected, 4.0 * error);
+  EXPECT_LT(error, 0.01 * expected);
+  // Seen from behind (the disk faces −z), a one-sided light gives nothing.
+  EXPECT_FALSE(sample_li(light, Point3(0, 0, 2 * h), {0.3f, 0.6f}, 0.5f, flat_wavelengths()));
+}
+
 // A quad emitter: Monte Carlo irradiance at a point on its axis against the closed form for a
 // square of side 2a at height h (the view-factor integral).
 TEST(Lights, QuadLightIrradiance) {
