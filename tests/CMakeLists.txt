@@ -29,7 +29,8 @@ prism_test(texture_test unit texture/texture_test.cpp texture/texture_scene_test
 target_link_libraries(texture_test PRIVATE OpenEXR::OpenEXR)  # writes malformed spectral files
 prism_test(cli_test unit cli/cli_test.cpp)
 add_dependencies(cli_test prism)
-prism_test(geometry_test unit geometry/embree_scene_test.cpp geometry/quadric_test.cpp geometry/loop_subdivision_test.cpp)
+prism_test(geometry_test unit geometry/embree_scene_test.cpp geometry/quadric_test.cpp geometry/loop_subdivision_test.cpp
+  geometry/bilinear_patch_test.cpp)
 prism_test(fuzz_regressions_test unit fuzz/regressions_test.cpp)
 prism_test(scene_test unit scene/tokenizer_test.cpp scene/parameters_test.cpp scene/parser_test.cpp scene/ply_test.cpp
   scene/scene_builder_test.cpp scene/shapes_test.cpp)

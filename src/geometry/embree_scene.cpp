@@ -99,6 +99,39 @@ void quadric_occluded(const RTCOccludedFunctionNArguments* args) {
   if (quadric_ray_hit(*static_cast<const Quadric*>(args->geometryUserPtr), *ray)) ray->tfar = -INFINITY;
 }
 
+void bilinear_bounds_function(const RTCBoundsFunctionArguments* args) {
+  const Bounds3 b = bilinear_patch_bounds(*static_cast<const BilinearMesh*>(args->geometryUserPtr), args->primID);
+  RTCBounds* o = args->bounds_o;
+  o->lower_x = b.min.x, o->lower_y = b.min.y, o->lower_z = b.min.z;
+  o->upper_x = b.max.x, o->upper_y = b.max.y, o->upper_z = b.max.z;
+}
+
+// The patch's (u, v) travel in the hit's u and v.
+void bilinear_intersect(const RTCIntersectFunctionNArguments* args) {
+  if (!args->valid[0]) return;
+  auto* rayhit = reinterpret_cast<RTCRayHit*>(args->rayhit);
+  const RTCRay& ray = rayhit->ray;
+  const auto hit = intersect_bilinear_patch(*static_cast<const BilinearMesh*>(args->geometryUserPtr), args->primID,
+                                            {ray.org_x, ray.org_y, ray.org_z}, {ray.dir_x, ray.dir_y, ray.dir_z}, ray.tnear,
+                                            ray.tfar);
+  if (!hit) return;
+  rayhit->ray.tfar = float(hit->t);
+  rayhit->hit.Ng_x = rayhit->hit.Ng_y = rayhit->hit.Ng_z = 0.0f;
+  rayhit->hit.u = hit->u, rayhit->hit.v = hit->v;
+  rayhit->hit.primID = args->primID;
+  rayhit->hit.geomID = args->geomID;
+  rayhit->hit.instID[0] = args->context->instID[0];
+}
+
+void bilinear_occluded(const RTCOccludedFunctionNArguments* args) {
+  if (!args->valid[0]) return;
+  auto* ray = reinterpret_cast<RTCRay*>(args->ray);
+  if (intersect_bilinear_patch(*static_cast<const BilinearMesh*>(args->geometryUserPtr), args->primID,
+                               {ray->org_x, ray->org_y, ray->org_z}, {ray->dir_x, ray->dir_y, ray->dir_z}, ray->tnear,
+                               ray->tfar))
+    ray->tfar = -INFINITY;
+}
+
 // Embree calls this from inside its C API, where an exception must not pass: the first error is
 // recorded, and check_errors() throws it after the call returns.
 // An intersection filter (Embree calls it for each candidate hit of a cut-out mesh): rejects the
@@ -244,6 +277,23 @@ unsigned EmbreeScene::add_quadric(const Quadric& quadric, int prototype) {
   return id;
 }
 
+unsigned EmbreeScene::add_bilinear_mesh(std::shared_ptr<const BilinearMesh> mesh, int prototype) {
+  Shape shape;
+  Bounds3& bounds = prototype >= 0 ? prototypes_.at(std::size_t(prototype)).bounds : bounds_;
+  for (const Point3& p : mesh->positions) bounds.extend(p);
+  RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_USER);
+  rtcSetGeometryUserPrimitiveCount(geometry, unsigned(mesh->patch_count()));
+  rtcSetGeometryUserData(geometry, const_cast<BilinearMesh*>(mesh.get()));
+  rtcSetGeometryBoundsFunction(geometry, bilinear_bounds_function, nullptr);
+  rtcSetGeometryIntersectFunction(geometry, bilinear_intersect);
+  rtcSetGeometryOccludedFunction(geometry, bilinear_occluded);
+  shape.bilinear = std::move(mesh);
+  const unsigned id = unsigned(shapes_.size());
+  shapes_.push_back(std::move(shape));
+  attach(geometry, id, prototype);
+  return id;
+}
+
 int EmbreeScene::create_prototype() {
   Prototype p;
   p.scene = rtcNewScene(device_);
@@ -291,14 +341,19 @@ const Sphere* EmbreeScene::sphere(unsigned shape) const {
   return shape < shapes_.size() ? shapes_[shape].sphere.get() : nullptr;
 }
 
+const BilinearMesh* EmbreeScene::bilinear_mesh(unsigned shape) const {
+  return shape < shapes_.size() ? shapes_[shape].bilinear.get() : nullptr;
+}
+
 const Quadric* EmbreeScene::quadric(unsigned shape) const {
   return shape < shapes_.size() ? shapes_[shape].quadric.get() : nullptr;
 }
 
 SurfaceHit EmbreeScene::object_space_hit(const Shape& shape, const RTCRayHit& rh) const {
   SurfaceHit hit;
-  if (shape.quadric) {
-    hit = quadric_hit(*shape.quadric, Point3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
+  if (shape.quadric || shape.bilinear) {
+    hit = shape.quadric ? quadric_hit(*shape.quadric, Point3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z))
+                        : bilinear_patch_hit(*shape.bilinear, rh.hit.primID, rh.hit.u, rh.hit.v);
     hit.t = rh.ray.tfar;
     hit.primitive = rh.hit.primID;
     return hit;

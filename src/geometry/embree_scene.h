@@ -1,11 +1,12 @@
 #pragma once
 // The render scene's ray queries, all through Embree 3: triangle meshes (Embree reads prism's
-// vertex and index buffers in place, no copies), exact spheres and the other quadrics (partial
-// spheres, cylinders, disks: user geometry intersected in double precision) and instances of prototypes (Embree instances: one copy of the prototype's
+// vertex and index buffers in place, no copies), exact spheres, the other quadrics (partial
+// spheres, cylinders, disks) and bilinear patches (user geometry intersected in double
+// precision) and instances of prototypes (Embree instances: one copy of the prototype's
 // geometry whatever the number of instances). Built once, then immutable and safe to query from
 // many threads.
 //
-// Every mesh, sphere or quadric gets a shape id, in the order added; a hit names the shape it hit (for an
+// Every mesh, sphere, quadric or bilinear mesh gets a shape id, in the order added; a hit names the shape it hit (for an
 // instance, the prototype's shape) and the instance, if any.
 //
 // Self-intersection policy: a hit carries a conservative bound on its position's floating-point
@@ -21,6 +22,7 @@
 #include <optional>
 #include <vector>
 
+#include "geometry/bilinear_patch.h"
 #include "geometry/quadric.h"
 #include "geometry/transform.h"
 #include "geometry/vector.h"
@@ -76,6 +78,8 @@ class EmbreeScene {
   unsigned add_sphere(const Sphere& sphere, int prototype = -1);
   // A partial sphere, cylinder or disk (geometry/quadric.h), in its parent space's coordinates.
   unsigned add_quadric(const Quadric& quadric, int prototype = -1);
+  // Exact bilinear patches (geometry/bilinear_patch.h), one Embree primitive each.
+  unsigned add_bilinear_mesh(std::shared_ptr<const BilinearMesh> mesh, int prototype = -1);
   int create_prototype();
   // Places the prototype in the scene; returns the instance index hits report.
   int add_instance(int prototype, const Transform& render_from_instance);
@@ -91,6 +95,7 @@ class EmbreeScene {
   const TriangleMesh* mesh(unsigned shape) const;
   const Sphere* sphere(unsigned shape) const;
   const Quadric* quadric(unsigned shape) const;
+  const BilinearMesh* bilinear_mesh(unsigned shape) const;
   std::size_t shape_count() const { return shapes_.size(); }
 
   // An error Embree reported from inside a call (see check_errors).
@@ -109,6 +114,7 @@ class EmbreeScene {
     std::unique_ptr<AlphaTest> alpha;  // set when the mesh is cut out somewhere
     std::unique_ptr<Sphere> sphere;
     std::unique_ptr<Quadric> quadric;
+    std::shared_ptr<const BilinearMesh> bilinear;
     std::vector<float> padded_positions;  // Embree reads 16 bytes at the last vertex
   };
   struct Prototype {

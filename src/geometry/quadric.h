@@ -68,10 +68,6 @@ SurfaceHit quadric_hit(const Quadric& q, const Point3& p_object);
 bool quadric_area_sampling_exact(const Quadric& q);
 // The area in the parent space (exact under the condition above).
 float quadric_area(const Quadric& q);
-struct ShapeSample {
-  Point3 p;
-  Normal3 n;  // the geometric normal hits there report
-};
 ShapeSample sample_quadric(const Quadric& q, std::array<float, 2> u);
 
 }  // namespace prism

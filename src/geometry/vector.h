@@ -80,6 +80,12 @@ struct Ray {
   Point3 at(float t) const { return origin + t * direction; }
 };
 
+// A point sampled on a shape (for area lights) and the geometric normal a hit there reports.
+struct ShapeSample {
+  Point3 p;
+  Normal3 n;
+};
+
 struct Bounds3 {
   Point3 min{INFINITY, INFINITY, INFINITY}, max{-INFINITY, -INFINITY, -INFINITY};
   void extend(const Point3& p) {

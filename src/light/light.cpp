@@ -33,6 +33,7 @@ DiffuseAreaLight make_area_light(Spectrum radiance, bool two_sided, unsigned geo
   light.mesh = scene.mesh(geometry);
   light.sphere = scene.sphere(geometry);
   light.quadric = scene.quadric(geometry);
+  light.bilinear = scene.bilinear_mesh(geometry);
   if (light.mesh) {
     const TriangleMesh& m = *light.mesh;
     double total = 0.0;
@@ -46,6 +47,12 @@ DiffuseAreaLight make_area_light(Spectrum radiance, bool two_sided, unsigned geo
     light.area = float(total);
   } else if (light.sphere) {
     light.area = float(4.0 * std::numbers::pi * double(light.sphere->radius) * light.sphere->radius);
+  } else if (light.bilinear) {
+    double total = 0.0;
+    for (std::size_t i = 0; i < light.bilinear->patch_count(); ++i)
+      light.triangle_cdf.push_back(float(total += bilinear_patch_area(*light.bilinear, i)));
+    for (float& c : light.triangle_cdf) c = float(c / total);
+    light.area = float(total);
   } else if (light.quadric) {
     if (!quadric_area_sampling_exact(*light.quadric))
       throw InputError("an area light on a non-uniformly scaled sphere or cylinder is not supported");
@@ -58,6 +65,14 @@ DiffuseAreaLight make_area_light(Spectrum radiance, bool two_sided, unsigned geo
 AreaPoint sample_area(const DiffuseAreaLight& light, std::array<float, 2> u, float u_triangle) {
   if (light.quadric) {
     const ShapeSample s = sample_quadric(*light.quadric, u);
+    return {s.p, s.n, 1.0f / light.area};
+  }
+  if (light.bilinear) {
+    const std::size_t patch = std::min<std::size_t>(
+        std::size_t(std::upper_bound(light.triangle_cdf.begin(), light.triangle_cdf.end(), u_triangle) -
+                    light.triangle_cdf.begin()),
+        light.bilinear->patch_count() - 1);
+    const ShapeSample s = sample_bilinear_patch(*light.bilinear, patch, u);
     return {s.p, s.n, 1.0f / light.area};
   }
   if (light.sphere) {

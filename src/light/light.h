@@ -53,7 +53,8 @@ struct UniformInfiniteLight {
 };
 
 // A diffuse emitter over a whole shape: a triangle mesh (uniform area sampling over its
-// triangles), a sphere or another quadric (uniform over its area: sample_quadric).
+// triangles), a bilinear mesh (uniform over its patches' area), a sphere or another quadric
+// (uniform over its area: sample_quadric).
 struct DiffuseAreaLight {
   Spectrum radiance;  // W·m⁻²·sr⁻¹·nm⁻¹, scale applied
   bool two_sided = false;
@@ -61,7 +62,8 @@ struct DiffuseAreaLight {
   const TriangleMesh* mesh = nullptr;
   const Sphere* sphere = nullptr;
   const Quadric* quadric = nullptr;
-  std::vector<float> triangle_cdf;  // cumulative area fractions, mesh only
+  const BilinearMesh* bilinear = nullptr;
+  std::vector<float> triangle_cdf;  // cumulative area fractions of the triangles or patches, meshes only
   float area = 0.0f;
 };
 

@@ -200,6 +200,60 @@ FileLocation where_of(const EntityBase& e, const char* name) {
   return e.params.has(name) ? e.params.find(name)->where : e.where;
 }
 
+struct BilinearMeshData {
+  std::vector<Point3> p;
+  std::vector<int> indices;
+  std::vector<Normal3> n;
+  std::vector<Point2> uv;
+};
+
+// A bilinearmesh's parameters, checked (object space).
+BilinearMeshData read_bilinear_data(const ShapeEntity& shape) {
+  BilinearMeshData b;
+  b.p = shape.params.get_point3s("P");
+  b.indices = shape.params.get_ints("indices");
+  b.n = shape.params.get_normals("N");
+  const auto uv = shape.params.get_point2s("uv");
+  if (b.indices.empty() && b.p.size() == 4) b.indices = {0, 1, 2, 3};  // as pbrt-v4: one patch needs no indices
+  if (b.p.empty() || b.indices.empty() || b.indices.size() % 4 != 0)
+    throw InputError(shape.where, "bilinearmesh: expected \"point3 P\" and a multiple of 4 \"integer indices\"");
+  if (!b.n.empty() && b.n.size() != b.p.size())
+    throw InputError(where_of(shape, "N"), "bilinearmesh: expected one normal per vertex");
+  if (!uv.empty() && uv.size() != b.p.size())
+    throw InputError(where_of(shape, "uv"), "bilinearmesh: expected one \"uv\" per vertex");
+  for (const int i : b.indices)
+    if (i < 0 || std::size_t(i) >= b.p.size())
+      throw InputError(where_of(shape, "indices"), fmt::format("bilinearmesh: vertex index {} out of range", i));
+  const auto finite = [](const auto& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); };
+  for (std::size_t i = 0; i < b.p.size(); ++i)
+    if (!finite(b.p[i]) || (i < b.n.size() && !finite(b.n[i])))
+      throw InputError(shape.where, fmt::format("bilinearmesh: vertex {} is not finite (NaN or infinite)", i));
+  for (const auto& t : uv) {
+    if (!std::isfinite(t[0]) || !std::isfinite(t[1]))
+      throw InputError(where_of(shape, "uv"), "bilinearmesh: a \"uv\" is not finite (NaN or infinite)");
+    b.uv.push_back({t[0], t[1]});
+  }
+  return b;
+}
+
+// The exact bilinear mesh in render space: vertices and normals transformed (normals turned by
+// ReverseOrientation, as meshes'), the geometric normal flipped by ReverseOrientation xor a
+// handedness swap, as pbrt-v4's patches.
+std::shared_ptr<BilinearMesh> make_bilinear_mesh(const ShapeEntity& shape, const Transform& render_from_object) {
+  const BilinearMeshData b = read_bilinear_data(shape);
+  auto mesh = std::make_shared<BilinearMesh>();
+  for (const Point3& p : b.p) mesh->positions.push_back(render_from_object(p));
+  for (const int i : b.indices) mesh->indices.push_back(std::uint32_t(i));
+  for (const Normal3& n : b.n) {
+    const Normal3 m = render_from_object(n);
+    const Normal3 unit = dot(m, m) > 0.0f ? normalize(m) : m;
+    mesh->normals.push_back(shape.reverse_orientation ? -unit : unit);
+  }
+  mesh->uvs = b.uv;
+  mesh->flip_normal = shape.reverse_orientation != render_from_object.swaps_handedness();
+  return mesh;
+}
+
 // A mesh's vertices and triangles as the shape gives them (object space).
 TriangleMeshData read_mesh_data(const ShapeEntity& shape) {
   TriangleMeshData data;
@@ -228,23 +282,9 @@ TriangleMeshData read_mesh_data(const ShapeEntity& shape) {
     } catch (const std::invalid_argument& e) {
       throw InputError(shape.where, fmt::format("loopsubdiv: {}", e.what()));
     }
-  } else if (shape.type == "bilinearmesh") {
-    const std::vector<Point3> p = shape.params.get_point3s("P");
-    const std::vector<int> indices = shape.params.get_ints("indices");
-    const std::vector<Normal3> n = shape.params.get_normals("N");
-    const auto uv_params = shape.params.get_point2s("uv");
-    if (p.empty() || indices.empty() || indices.size() % 4 != 0)
-      throw InputError(shape.where, "bilinearmesh: expected \"point3 P\" and a multiple of 4 \"integer indices\"");
-    if (!n.empty() && n.size() != p.size())
-      throw InputError(where_of(shape, "N"), "bilinearmesh: expected one normal per vertex");
-    if (!uv_params.empty() && uv_params.size() != p.size())
-      throw InputError(where_of(shape, "uv"), "bilinearmesh: expected one \"uv\" per vertex");
-    for (const int i : indices)
-      if (i < 0 || std::size_t(i) >= p.size())
-        throw InputError(where_of(shape, "indices"), fmt::format("bilinearmesh: vertex index {} out of range", i));
-    std::vector<Point2> uv;
-    for (const auto& t : uv_params) uv.push_back({t[0], t[1]});
-    BilinearTessellation t = tessellate_bilinear_mesh(p, indices, n, uv);
+  } else if (shape.type == "bilinearmesh") {  // tessellated: with "alpha" (cut-outs work on triangles)
+    const BilinearMeshData b = read_bilinear_data(shape);
+    BilinearTessellation t = tessellate_bilinear_mesh(b.p, b.indices, b.n, b.uv);
     data.p = std::move(t.p);
     data.n = std::move(t.n);
     for (const Point2& q : t.uv) data.uv.push_back({q.x, q.y});
@@ -370,6 +410,8 @@ void add_shape(RenderScene& scene, const SceneDescription& d, const ShapeEntity&
       throw InputError(where_of(shape, "innerradius"), "disk \"innerradius\": expected 0 or more and less than \"radius\"");
     const float phi = phi_max();
     geometry = scene.geometry.add_quadric(make_disk(height, radius, inner, phi, flip_normal, render_from_object), prototype);
+  } else if (shape.type == "bilinearmesh" && !params.has("alpha")) {
+    geometry = scene.geometry.add_bilinear_mesh(make_bilinear_mesh(shape, render_from_object), prototype);
   } else if (shape.type == "trianglemesh" || shape.type == "plymesh" || shape.type == "objmesh" ||
              shape.type == "loopsubdiv" || shape.type == "bilinearmesh") {
     geometry = scene.geometry.add_triangle_mesh(make_mesh(shape, render_from_object), prototype,

@@ -1,6 +1,6 @@
 // Loop subdivision: limit positions against many rounds of the plain rules (interior vertices of
 // valence 4, 5 and 6, and boundary vertices), planar meshes stay planar, closed meshes stay
-// closed, limit normals; and the bilinear-patch tessellation.
+// closed, limit normals.
 #include "geometry/loop_subdivision.h"
 
 #include <gtest/gtest.h>
@@ -11,7 +11,6 @@
 #include <stdexcept>
 #include <utility>
 
-#include "geometry/bilinear_patch.h"
 
 namespace prism {
 namespace {
@@ -128,36 +127,6 @@ TEST(LoopSubdivision, RejectsNonManifoldMeshes) {
   const SubdividedMesh m = loop_subdivide({{9, 9, 9}, {0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {1, 2, 3}, 0);
   ASSERT_EQ(m.p.size(), 3u);
   EXPECT_EQ(m.indices, (std::vector<int>{0, 1, 2}));
-}
-
-TEST(BilinearPatch, PlanarPatchesAreTwoTrianglesTwistedOnesAGrid) {
-  // pbrt-v4's corner order: p00 p10 p01 p11.
-  const std::vector<Point3> flat = {{0, 0, 0}, {2, 0, 0}, {0, 1, 0}, {2.5f, 1.5f, 0}};
-  const BilinearTessellation t = tessellate_bilinear_mesh(flat, {0, 1, 2, 3}, {}, {});
-  ASSERT_EQ(t.indices.size(), 6u);
-  for (std::size_t f = 0; f < t.indices.size(); f += 3) {
-    const Vector3 n = cross(t.p[std::size_t(t.indices[f + 1])] - t.p[std::size_t(t.indices[f])],
-                            t.p[std::size_t(t.indices[f + 2])] - t.p[std::size_t(t.indices[f])]);
-    EXPECT_GT(n.z, 0.0f);  // along ∂p/∂u × ∂p/∂v = +z
-  }
-  EXPECT_EQ(t.uv[3].x, 1.0f);
-  EXPECT_EQ(t.uv[3].y, 1.0f);
-  // The hyperbolic paraboloid z = u·v: grid vertices on it, triangle centroids within 1e-3 of its size.
-  const std::vector<Point3> twisted = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 1}};
-  const BilinearTessellation h = tessellate_bilinear_mesh(twisted, {0, 1, 2, 3}, {}, {});
-  const int g = bilinear_patch_grid_size(twisted[0], twisted[1], twisted[2], twisted[3]);
-  EXPECT_GT(g, 4);
-  EXPECT_EQ(h.indices.size(), std::size_t(6 * g * g));
-  for (std::size_t v = 0; v < h.p.size(); ++v) {
-    EXPECT_NEAR(h.p[v].z, h.p[v].x * h.p[v].y, 1e-6f);
-    EXPECT_NEAR(h.uv[v].x, h.p[v].x, 1e-6f);
-  }
-  const float size = std::sqrt(3.0f);
-  for (std::size_t f = 0; f < h.indices.size(); f += 3) {
-    const Point3 &a = h.p[std::size_t(h.indices[f])], &b = h.p[std::size_t(h.indices[f + 1])], &c = h.p[std::size_t(h.indices[f + 2])];
-    const float x = (a.x + b.x + c.x) / 3, y = (a.y + b.y + c.y) / 3, z = (a.z + b.z + c.z) / 3;
-    EXPECT_LT(std::abs(z - x * y), 1e-3f * size);
-  }
 }
 
 }  // namespace
