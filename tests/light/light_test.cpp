@@ -118,6 +118,31 @@ TEST(Lights, QuadLightIrradiance) {
   EXPECT_NEAR(mean, expected, 4.0 * error);
 }
 
+// The same square as two trapezoidal bilinear patches (planar, but with a Jacobian that varies
+// over each): patch choice by area and uniform sampling within a patch give the same irradiance.
+TEST(Lights, BilinearPatchLightIrradiance) {
+  EmbreeScene scene;
+  auto mesh = std::make_shared<BilinearMesh>();
+  mesh->positions = {{-1, 2, -1}, {0.3f, 2, -1}, {-1, 2, 1}, {-0.2f, 2, 1}, {1, 2, -1}, {1, 2, 1}};
+  mesh->indices = {0, 1, 2, 3, 1, 4, 3, 5};  // ∂p/∂u × ∂p/∂v = x × z = −y: faces the origin
+  const unsigned id = scene.add_bilinear_mesh(mesh);
+  scene.commit();
+  const Light light = make_area_light(Spectrum::constant(1.0f), false, id, scene);
+  ASSERT_NEAR(std::get<DiffuseAreaLight>(light).area, 4.0f, 1e-5f);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  double sum = 0.0, sum2 = 0.0;
+  constexpr int n = 200000;
+  for (int i = 0; i < n; ++i) {
+    const auto s = sample_li(light, Point3(0, 0, 0), {u(rng), u(rng)}, u(rng), flat_wavelengths());
+    const double e = s ? s->L[0] * std::max(0.0f, s->wi.y) / s->pdf : 0.0;
+    sum += e, sum2 += e * e;
+  }
+  const double mean = sum / n, error = std::sqrt((sum2 / n - mean * mean) / n);
+  const double a = 1.0, h = 2.0, c = a / std::sqrt(a * a + h * h);
+  EXPECT_NEAR(mean, 4.0 * c * std::atan(c), 4.0 * error);
+}
+
 TEST(Lights, SamplerChoosesByPower) {
   std::vector<Light> lights = {PointLight{{0, 0, 0}, Spectrum::constant(1.0f)},
                                PointLight{{0, 0, 0}, Spectrum::constant(3.0f)}};
