@@ -35,7 +35,7 @@ prism_test(fuzz_regressions_test unit fuzz/regressions_test.cpp)
 prism_test(scene_test unit scene/tokenizer_test.cpp scene/parameters_test.cpp scene/parser_test.cpp scene/ply_test.cpp
   scene/scene_builder_test.cpp scene/shapes_test.cpp)
 target_link_libraries(scene_test PRIVATE ZLIB::ZLIB)  # writes gzip files
-prism_test(integrator_test render integrator/path_integrator_test.cpp)
+prism_test(integrator_test render integrator/path_integrator_test.cpp integrator/shapes_render_test.cpp)
 prism_test(integrator_factory_test unit integrator/integrator_factory_test.cpp integrator/transport_test.cpp
   integrator/radius_schedule_test.cpp)
 prism_test(cornell_box_test render integrator/cornell_box_test.cpp)
