@@ -1,4 +1,5 @@
 find_package(benchmark REQUIRED)
-add_executable(prism_bench spectrum_bench.cpp render_bench.cpp photon_bench.cpp texture_bench.cpp material_bench.cpp)
+add_executable(prism_bench spectrum_bench.cpp render_bench.cpp photon_bench.cpp texture_bench.cpp material_bench.cpp
+  shape_bench.cpp)
 target_link_libraries(prism_bench PRIVATE prism_core benchmark::benchmark_main)
 target_compile_definitions(prism_bench PRIVATE PRISM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
