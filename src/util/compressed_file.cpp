@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <fstream>
-#include <iterator>
 #include <limits>
 
 #include "util/error.h"
@@ -72,10 +71,11 @@ std::string gunzip(std::string_view bytes, const std::string& file, std::uint64_
 std::optional<std::string> read_maybe_compressed_file(const std::filesystem::path& path, std::uint64_t max_bytes) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return std::nullopt;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
   std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) return std::nullopt;
+  if (ec || !in) return std::nullopt;
+  std::string bytes(std::size_t(size), '\0');
+  if (!in.read(bytes.data(), std::streamsize(size))) return std::nullopt;
   const bool named_gz = path.extension() == ".gz";
   if (named_gz || is_gzip(bytes)) return gunzip(bytes, path.string(), max_bytes);
   return bytes;
