@@ -128,14 +128,17 @@ struct ImageInfiniteLight {
 };
 
 // A diffuse emitter over a whole shape: a triangle mesh (uniform area sampling over its
-// triangles) or a sphere (uniform over its area).
+// triangles), a bilinear mesh (uniform over its patches' area), a sphere or another quadric
+// (uniform over its area: sample_quadric).
 struct DiffuseAreaLight {
   Spectrum radiance;  // W·m⁻²·sr⁻¹·nm⁻¹, scale applied
   bool two_sided = false;
   unsigned geometry = 0;  // the Embree geometry it covers
   const TriangleMesh* mesh = nullptr;
   const Sphere* sphere = nullptr;
-  std::vector<float> triangle_cdf;  // cumulative area fractions, mesh only
+  const Quadric* quadric = nullptr;
+  const BilinearMesh* bilinear = nullptr;
+  std::vector<float> triangle_cdf;  // cumulative area fractions of the triangles or patches, meshes only
   float area = 0.0f;
 };
 
