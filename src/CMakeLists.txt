@@ -65,6 +65,7 @@ add_library(prism_core STATIC
   film/image.cpp
   film/image_io.cpp
   film/film.cpp
+  film/filter.cpp
   camera/camera.cpp
   light/light.cpp
   scene/render_scene.cpp

@@ -1,31 +1,94 @@
 #pragma once
-// The perspective camera of pbrt-v4's scene format: camera space looks down +z with +y up and
-// +x to the right of the image; fov spans the shorter image axis; raster (0, 0) is the top left.
+// The cameras of pbrt-v4's scene format. Camera space looks down +z with +y up and +x to the
+// right of the image; raster (0, 0) is the top left corner of the full-resolution image (a crop
+// window or pixel bounds select part of it; the film holds only that part).
+//
+// A Camera maps a raster position and a lens sample to a world-space ray, one virtual call per
+// camera ray.
 #include <array>
+#include <memory>
 
 #include "geometry/transform.h"
 
 namespace prism {
 
-struct PerspectiveCameraSettings {
-  float fov_degrees = 90.0f;
+// What perspective and orthographic projections share: the screen window (all zero: [−a, a] ×
+// [−1, 1] for aspect a ≥ 1, else [−1, 1] × [−1/a, 1/a]) and the thin lens.
+struct ProjectiveCameraSettings {
   float lens_radius = 0.0f;
   float focal_distance = 1e6f;
-  std::array<float, 4> screen_window{0, 0, 0, 0};  // x0 x1 y0 y1; all zero: derived from the aspect ratio
+  std::array<float, 4> screen_window{0, 0, 0, 0};  // x0 x1 y0 y1
 };
 
-class PerspectiveCamera {
+struct PerspectiveCameraSettings : ProjectiveCameraSettings {
+  float fov_degrees = 90.0f;  // spans the shorter image axis
+};
+
+using OrthographicCameraSettings = ProjectiveCameraSettings;
+
+enum class SphericalCameraMapping { equal_area, equirectangular };
+
+class Camera {
+ public:
+  Camera(const Transform& camera_from_world, int width, int height);
+  virtual ~Camera() = default;
+  // A world-space ray through raster position (x, y) (continuous pixel coordinates of the full
+  // image), with u_lens choosing the point on the lens. The direction is unit length.
+  virtual Ray generate_ray(float raster_x, float raster_y, std::array<float, 2> u_lens) const = 0;
+  const Transform& camera_from_world() const { return camera_from_world_; }
+  const Transform& world_from_camera() const { return world_from_camera_; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+ protected:
+  Ray to_world(const Point3& origin, const Vector3& direction) const;
+  Transform camera_from_world_, world_from_camera_;
+  int width_, height_;
+};
+
+// Screen space of the projective cameras: raster → screen window.
+class ProjectiveCamera : public Camera {
+ public:
+  ProjectiveCamera(const Transform& camera_from_world, const ProjectiveCameraSettings& settings, int width, int height);
+
+ protected:
+  // The screen-window point of a raster position (y flips: raster rows go down, screen y up).
+  std::array<float, 2> screen(float raster_x, float raster_y) const;
+  // Refocuses a camera-space ray (origin, unit direction) through a point on the thin lens so
+  // that it meets the plane z = focal_distance where the pinhole ray did.
+  void thin_lens(Point3& origin, Vector3& direction, std::array<float, 2> u_lens) const;
+  ProjectiveCameraSettings projective_;
+  float screen_x0_, screen_x1_, screen_y0_, screen_y1_;
+};
+
+class PerspectiveCamera : public ProjectiveCamera {
  public:
   PerspectiveCamera(const Transform& camera_from_world, const PerspectiveCameraSettings& settings, int width, int height);
-  // A world-space ray through raster position (x, y) (continuous pixel coordinates), with
-  // u_lens choosing the point on the lens.
-  Ray generate_ray(float raster_x, float raster_y, std::array<float, 2> u_lens) const;
+  Ray generate_ray(float raster_x, float raster_y, std::array<float, 2> u_lens) const override;
 
  private:
-  Transform world_from_camera_;
-  PerspectiveCameraSettings settings_;
-  float screen_x0_, screen_x1_, screen_y0_, screen_y1_, tan_half_fov_;
-  int width_, height_;
+  float tan_half_fov_;
+};
+
+// Parallel rays along +z from the screen-window point on the plane z = 0.
+class OrthographicCamera : public ProjectiveCamera {
+ public:
+  OrthographicCamera(const Transform& camera_from_world, const OrthographicCameraSettings& settings, int width, int height);
+  Ray generate_ray(float raster_x, float raster_y, std::array<float, 2> u_lens) const override;
+};
+
+// Every direction from the camera's origin: the image's (u, v) = raster / resolution maps to the
+// sphere by Clarberg's equal-area octahedral map (equal_area_square_to_sphere; pbrt-v4's default)
+// or by latitude-longitude (θ = πv from +z, φ = 2πu), and camera-space (x, y, z) become
+// (x, z, y), so that +y (up) is the map's pole, as pbrt-v4 does.
+class SphericalCamera : public Camera {
+ public:
+  SphericalCamera(const Transform& camera_from_world, SphericalCameraMapping mapping, int width, int height);
+  Ray generate_ray(float raster_x, float raster_y, std::array<float, 2> u_lens) const override;
+  SphericalCameraMapping mapping() const { return mapping_; }
+
+ private:
+  SphericalCameraMapping mapping_;
 };
 
 }  // namespace prism

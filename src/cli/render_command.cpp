@@ -153,8 +153,7 @@ Command add_render_command(CLI::App& app) {
             const std::filesystem::path& output = outputs[0];
 
             const bool spectral_film = scene->film.spectral && !scene->rgb();
-            Film film(scene->film.width, scene->film.height,
-                      spectral_film ? scene->film.spectral : std::optional<SpectralBuckets>());
+            Film film = make_film(*scene);
             RenderStats stats;
             RenderControl control;
             control.time_budget_seconds = o->time;
@@ -171,11 +170,24 @@ Command add_render_command(CLI::App& app) {
               warn(fmt::format("{} non-finite samples or photon contributions (NaN or infinite) were counted as zero",
                                nonfinite));
 
+            if (film.clamped_samples() > 0)
+              warn(fmt::format("{} samples were scaled down to the film's \"maxcomponentvalue\" {}", film.clamped_samples(),
+                               scene->film.max_component_value));
             const float scale = scene->film.imaging_ratio();
-            const Image image = film.to_image(RgbColorSpace::srgb(), scale);
-            for (const std::filesystem::path& file : outputs) {
-              if (spectral_film && file.extension() == ".exr") write_spectral_exr(file, film.to_spectral_image(scale), &image);
-              else write_image(file, image);
+            const Image image = film.to_image(scene->film.output_from_xyz(), scale);
+            const ImageChannels gbuffer = film.gbuffer_channels(scene->film.color_space->xyz_to_rgb_matrix());
+            const ExrPixelType pixel_type = scene->film.save_fp16 ? ExrPixelType::half : ExrPixelType::float32;
+            std::uint64_t half_clamped = 0;  // of the first file written (every file holds the same image)
+            for (std::size_t k = 0; k < outputs.size(); ++k) {
+              const std::filesystem::path& file = outputs[k];
+              std::uint64_t clamped = 0;
+              if (spectral_film && file.extension() == ".exr") clamped = write_spectral_exr(file, film.to_spectral_image(scale), &image);
+              else clamped = write_image(file, image, pixel_type, film.has_gbuffer() ? &gbuffer : nullptr);
+              if (clamped > 0 && half_clamped == 0) {
+                half_clamped = clamped;
+                warn(fmt::format("{}: {} values above the half-float range were clamped to 65504 (Film \"bool savefp16\" "
+                                 "false writes 32-bit floats)", file.string(), clamped));
+              }
             }
             const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             if (!o->quiet)
@@ -189,10 +201,12 @@ Command add_render_command(CLI::App& app) {
               const std::string json = fmt::format(
                   "{{\"integrator\": \"{}\", \"mode\": \"{}\", \"resolution\": [{}, {}], \"samples_per_pixel\": {}, "
                   "\"stopped_early\": {}, \"seed\": {}, \"camera_rays\": {}, \"rays\": {}, \"wall_seconds\": {}, "
-                  "\"peak_memory_bytes\": {}, \"nonfinite_samples\": {}, \"settings\": {{{}}}{}{}}}\n",
+                  "\"peak_memory_bytes\": {}, \"nonfinite_samples\": {}, \"clamped_samples\": {}, \"half_clamped_values\": {}, "
+                  "\"film\": {{{}}}, \"settings\": {{{}}}{}{}}}\n",
                   integrator->name(), scene->rgb() ? "rgb" : "spectral", film.width(), film.height(), stats.passes,
                   stats.stopped_early, o->seed, stats.camera_rays.load(), stats.rays.load(), json_number(seconds),
-                  std::int64_t(usage.ru_maxrss) * 1024, nonfinite, integrator->settings_json(), own.empty() ? "" : ", ",
+                  std::int64_t(usage.ru_maxrss) * 1024, nonfinite, film.clamped_samples(), half_clamped,
+                  film_settings_json(scene->film), integrator->settings_json(), own.empty() ? "" : ", ",
                   own);
               write_text_atomically(o->stats, json);
             }

@@ -1,5 +1,6 @@
 #include "film/film.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
 
@@ -27,19 +28,100 @@ Film::Film(int width, int height, std::optional<SpectralBuckets> buckets) : widt
   }
 }
 
-void Film::add_xyz(int x, int y, const Xyz& xyz) {
+float Film::add_xyz(int x, int y, const Xyz& xyz, float weight) {
   Pixel& p = pixels_[index(x, y)];
-  p.weight += 1.0;
+  if (!std::isfinite(weight)) weight = 1.0f;  // (filter weights are finite; a caller's bug must not spoil the sum)
+  p.weight += weight;
   if (!is_finite(xyz)) {
     nonfinite_.fetch_add(1, std::memory_order_relaxed);  // counted as a zero sample
-    return;
+    return 0.0f;
   }
-  p.x += xyz.x, p.y += xyz.y, p.z += xyz.z;
+  float scale = 1.0f;
+  const float m = std::max({xyz.x, xyz.y, xyz.z});
+  if (m > max_component_) {  // pbrt-v4 scales the whole triple so that its largest component is the maximum
+    scale = max_component_ / m;
+    clamped_.fetch_add(1, std::memory_order_relaxed);
+  }
+  const Xyz c = scale * xyz;
+  p.x += double(weight) * c.x, p.y += double(weight) * c.y, p.z += double(weight) * c.z;
+  if (!aux_.empty()) {
+    // The sample variance (unweighted, over every sample of the pixel) of its output RGB.
+    Aux& a = aux_[index(x, y)];
+    const auto& m3 = variance_from_xyz_.m;
+    const double v[3] = {m3[0][0] * c.x + m3[0][1] * c.y + m3[0][2] * c.z, m3[1][0] * c.x + m3[1][1] * c.y + m3[1][2] * c.z,
+                         m3[2][0] * c.x + m3[2][1] * c.y + m3[2][2] * c.z};
+    a.count += 1.0;
+    for (int k = 0; k < 3; ++k) {
+      const double delta = v[k] - a.mean[k];
+      a.mean[k] += delta / a.count;
+      a.m2[k] += delta * (v[k] - a.mean[k]);  // Welford 1962
+    }
+  }
+  return scale * weight;
+}
+
+void Film::enable_gbuffer(const Matrix3& output_from_xyz) {
+  check_fits_in_memory(std::uint64_t(pixels_.size()) * (sizeof(Aux) + 23 * sizeof(float)),
+                       fmt::format("a {}×{} gbuffer film", width_, height_));
+  variance_from_xyz_ = output_from_xyz;
+  aux_.assign(pixels_.size(), Aux{});
+}
+
+void Film::add_gbuffer(int x, int y, const GBufferSample& g, float weight) {
+  if (aux_.empty()) return;
+  Aux& a = aux_[index(x, y)];
+  a.weight += weight;
+  if (!g.hit) return;
+  const double w = weight;
+  const auto add3 = [w](double* sum, float u, float v, float s) {
+    if (!std::isfinite(u) || !std::isfinite(v) || !std::isfinite(s)) return;
+    sum[0] += w * u, sum[1] += w * v, sum[2] += w * s;
+  };
+  add3(a.albedo, g.albedo.x, g.albedo.y, g.albedo.z);
+  add3(a.p, g.p.x, g.p.y, g.p.z);
+  add3(a.n, g.n.x, g.n.y, g.n.z);
+  add3(a.ns, g.ns.x, g.ns.y, g.ns.z);
+  if (std::isfinite(g.uv.x) && std::isfinite(g.uv.y)) a.uv[0] += w * g.uv.x, a.uv[1] += w * g.uv.y;
+}
+
+ImageChannels Film::gbuffer_channels(const Matrix3& rgb_from_xyz) const {
+  ImageChannels out;
+  if (aux_.empty()) return out;
+  out.names = {"Albedo.R", "Albedo.G", "Albedo.B", "P.X", "P.Y", "P.Z", "N.X", "N.Y", "N.Z", "Ns.X", "Ns.Y", "Ns.Z",
+               "u", "v", "Variance.R", "Variance.G", "Variance.B", "RelativeVariance.R", "RelativeVariance.G",
+               "RelativeVariance.B"};
+  out.planes.assign(out.names.size(), std::vector<float>(aux_.size(), 0.0f));
+  const auto& m = rgb_from_xyz.m;
+  for (std::size_t i = 0; i < aux_.size(); ++i) {
+    const Aux& a = aux_[i];
+    const double inv = a.weight != 0.0 ? 1.0 / a.weight : 0.0;
+    const double al[3] = {a.albedo[0] * inv, a.albedo[1] * inv, a.albedo[2] * inv};
+    for (int k = 0; k < 3; ++k) {
+      out.planes[std::size_t(k)][i] = float(m[k][0] * al[0] + m[k][1] * al[1] + m[k][2] * al[2]);
+      out.planes[std::size_t(3 + k)][i] = float(a.p[k] * inv);
+    }
+    // Normals are averaged, then made unit again (a pixel across an edge keeps a direction).
+    const auto unit = [&](const double* n, std::size_t first) {
+      const double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      for (std::size_t k = 0; k < 3; ++k) out.planes[first + k][i] = l > 0.0 ? float(n[k] / l) : 0.0f;
+    };
+    unit(a.n, 6);
+    unit(a.ns, 9);
+    out.planes[12][i] = float(a.uv[0] * inv);
+    out.planes[13][i] = float(a.uv[1] * inv);
+    for (std::size_t k = 0; k < 3; ++k) {
+      const double variance = a.count > 1.0 ? a.m2[k] / (a.count - 1.0) : 0.0;
+      out.planes[14 + k][i] = float(variance);
+      const double mean = a.mean[k];
+      out.planes[17 + k][i] = mean != 0.0 ? float(variance / (mean * mean)) : 0.0f;
+    }
+  }
+  return out;
 }
 
 bool Film::empty() const {
   for (const Pixel& p : pixels_)
-    if (p.weight > 0.0) return false;
+    if (p.weight != 0.0) return false;  // (negative filter lobes can make a sum negative)
   return true;
 }
 
@@ -64,11 +146,14 @@ Xyz Film::mean(int x, int y) const {
   return {float(p.x / p.weight), float(p.y / p.weight), float(p.z / p.weight)};
 }
 
-Image Film::to_image(const RgbColorSpace& cs, float scale) const {
+Image Film::to_image(const Matrix3& rgb_from_xyz, float scale) const {
   Image image(width_, height_);
+  const auto& m = rgb_from_xyz.m;
   for (int y = 0; y < height_; ++y)
     for (int x = 0; x < width_; ++x) {
-      const Rgb c = cs.rgb_from_xyz(mean(x, y));
+      const Xyz v = mean(x, y);
+      const Rgb c{float(m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z), float(m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z),
+                  float(m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z)};
       image.set_pixel(x, y, {c.r * scale, c.g * scale, c.b * scale});
     }
   return image;
@@ -82,7 +167,7 @@ SpectralImage Film::to_spectral_image(float scale) const {
     std::vector<float> plane(pixels_.size());
     for (std::size_t i = 0; i < pixels_.size(); ++i) {
       const double w = pixels_[i].weight;
-      plane[i] = w > 0.0 ? float(buckets_[i * std::size_t(bucket_count_) + std::size_t(b)] / (w * bucket_width_)) * scale : 0.0f;
+      plane[i] = w != 0.0 ? float(buckets_[i * std::size_t(bucket_count_) + std::size_t(b)] / (w * bucket_width_)) * scale : 0.0f;
     }
     out.channels.push_back(std::move(plane));
   }

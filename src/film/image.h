@@ -25,6 +25,13 @@ class Image {
   std::vector<Rgb> pixels_;
 };
 
+// Named float channels beside an image (Film "gbuffer": "Albedo.R", "P.X", …), written to EXR as
+// 32-bit floats.
+struct ImageChannels {
+  std::vector<std::string> names;
+  std::vector<std::vector<float>> planes;  // one width·height plane per name
+};
+
 // Per-wavelength radiance images, one channel per band centre (Fichet et al. 2021 layout when
 // written to EXR).
 struct SpectralImage {

@@ -30,15 +30,25 @@ namespace prism {
 namespace {
 
 // Planar copies of an image's channels, in the pixel type the file will hold (OpenEXR's
-// OutputFile does not convert between frame-buffer and file types).
+// OutputFile does not convert between frame-buffer and file types). Half floats hold at most
+// 65504: larger magnitudes would become infinities, so they are clamped there and counted.
+constexpr float kHalfMax = 65504.0f;
 struct Planes {
   Imf::PixelType type;
   std::vector<float> r, g, b;
   std::vector<half> hr, hg, hb;
+  std::uint64_t clamped = 0;
   Planes(const Image& image, Imf::PixelType pixel_type) : type(pixel_type) {
+    const auto to_half = [&](float v) {
+      if (v > kHalfMax || v < -kHalfMax) {
+        ++clamped;
+        v = std::clamp(v, -kHalfMax, kHalfMax);
+      }
+      return half(v);
+    };
     for (const Rgb& p : image.pixels()) {
       if (type == Imf::HALF) {
-        hr.push_back(half(p.r)), hg.push_back(half(p.g)), hb.push_back(half(p.b));
+        hr.push_back(to_half(p.r)), hg.push_back(to_half(p.g)), hb.push_back(to_half(p.b));
       } else {
         r.push_back(p.r), g.push_back(p.g), b.push_back(p.b);
       }
@@ -107,19 +117,31 @@ std::optional<float> channel_wavelength_nm(std::string text) {
 
 }  // namespace
 
-void write_exr(const std::filesystem::path& path, const Image& image, ExrPixelType type) {
+std::uint64_t write_exr(const std::filesystem::path& path, const Image& image, ExrPixelType type, const ImageChannels* extra) {
   const Planes planes(image, type == ExrPixelType::half ? Imf::HALF : Imf::FLOAT);
+  const std::size_t pixels = std::size_t(image.width()) * std::size_t(image.height());
+  if (extra && extra->names.size() != extra->planes.size())
+    throw InputError(fmt::format("{}: extra channels have inconsistent names and planes", path.string()));
+  if (extra)
+    for (const auto& plane : extra->planes)
+      if (plane.size() != pixels) throw InputError(fmt::format("{}: an extra channel of the wrong size", path.string()));
   write_atomically(path, [&](const std::filesystem::path& temporary) {
     Imf::Header header(image.width(), image.height());
     Imf::FrameBuffer fb;
     add_rgb(header, fb, planes, image.width());
+    if (extra)
+      for (std::size_t i = 0; i < extra->names.size(); ++i) {
+        header.channels().insert(extra->names[i], Imf::Channel(Imf::FLOAT));
+        insert_slice(fb, extra->names[i].c_str(), Imf::FLOAT, extra->planes[i].data(), image.width());
+      }
     Imf::OutputFile file(temporary.c_str(), header);
     file.setFrameBuffer(fb);
     file.writePixels(image.height());
   });
+  return planes.clamped;
 }
 
-void write_spectral_exr(const std::filesystem::path& path, const SpectralImage& spectral, const Image* rgb) {
+std::uint64_t write_spectral_exr(const std::filesystem::path& path, const SpectralImage& spectral, const Image* rgb) {
   const std::size_t pixels = std::size_t(spectral.width) * std::size_t(spectral.height);
   if (spectral.channels.size() != spectral.lambda_nm.size() || spectral.width <= 0 || spectral.height <= 0)
     throw InputError(fmt::format("{}: spectral image has inconsistent channels", path.string()));
@@ -144,6 +166,7 @@ void write_spectral_exr(const std::filesystem::path& path, const SpectralImage& 
     file.setFrameBuffer(fb);
     file.writePixels(spectral.height);
   });
+  return planes ? planes->clamped : 0;
 }
 
 void write_png(const std::filesystem::path& path, const Image& image) {
@@ -165,10 +188,13 @@ void write_png(const std::filesystem::path& path, const Image& image) {
   });
 }
 
-void write_image(const std::filesystem::path& path, const Image& image) {
+std::uint64_t write_image(const std::filesystem::path& path, const Image& image, ExrPixelType type, const ImageChannels* extra) {
   const std::string ext = path.extension().string();
-  if (ext == ".exr") return write_exr(path, image);
-  if (ext == ".png") return write_png(path, image);
+  if (ext == ".exr") return write_exr(path, image, type, extra);
+  if (ext == ".png") {
+    write_png(path, image);
+    return 0;
+  }
   throw InputError(fmt::format("{}: unknown image format \"{}\": expected .exr or .png", path.string(), ext));
 }
 

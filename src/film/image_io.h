@@ -2,6 +2,7 @@
 // Image output. Every writer is atomic: it writes a temporary file in the target's folder and
 // renames it over the target only when complete, so an interrupted run never leaves a truncated
 // image. Errors throw InputError naming the file.
+#include <cstdint>
 #include <filesystem>
 
 #include "film/image.h"
@@ -10,18 +11,24 @@ namespace prism {
 
 enum class ExrPixelType { half, float32 };
 
-// Linear RGB OpenEXR.
-void write_exr(const std::filesystem::path& path, const Image& image, ExrPixelType type = ExrPixelType::half);
+// Linear RGB OpenEXR, with `extra` channels (32-bit floats) beside R, G, B when given. Returns
+// how many values a half-float file clamped to ±65504, the largest half (beyond it they would be
+// stored as infinities).
+std::uint64_t write_exr(const std::filesystem::path& path, const Image& image, ExrPixelType type = ExrPixelType::half,
+                        const ImageChannels* extra = nullptr);
 // 8-bit sRGB-encoded PNG (values clamped to [0, 1]).
 void write_png(const std::filesystem::path& path, const Image& image);
-// By extension: .exr or .png; anything else throws InputError.
-void write_image(const std::filesystem::path& path, const Image& image);
+// By extension: .exr (as write_exr; returns its clamped count) or .png (type and extra
+// unused); anything else throws InputError.
+std::uint64_t write_image(const std::filesystem::path& path, const Image& image, ExrPixelType type = ExrPixelType::half,
+                          const ImageChannels* extra = nullptr);
 
 // A spectral OpenEXR following Fichet et al. 2021, "An OpenEXR Layout for Spectral Images"
 // (JCGT 10(3)): channels "S0.<λ>nm" (λ with a comma as decimal separator) holding emissive
 // spectral radiance, the "spectralLayoutVersion" and "emissiveUnits" attributes, and, when
 // `rgb` is given, its R, G, B channels for viewers that do not read spectra.
-void write_spectral_exr(const std::filesystem::path& path, const SpectralImage& spectral, const Image* rgb = nullptr);
+// Returns the RGB values clamped to the half range, as write_exr.
+std::uint64_t write_spectral_exr(const std::filesystem::path& path, const SpectralImage& spectral, const Image* rgb = nullptr);
 
 // Whether `path` is an OpenEXR file holding spectra in that layout: a channel named "S0.<λ><unit>"
 // (emissive) or "T.<λ><unit>" (reflective, the layout's reflectance and transmittance spectra).

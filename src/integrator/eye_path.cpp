@@ -25,7 +25,10 @@ template <typename W>
 CameraSample<W> sample_camera(const RenderScene& scene, int x, int y, Rng& rng) {
   CameraSample<W> c;
   c.wavelengths = sample_camera_wavelengths<W>(scene, rng.uniform());
-  const float px = float(x) + rng.uniform(), py = float(y) + rng.uniform();
+  const float ux = rng.uniform(), uy = rng.uniform();
+  const FilterSample fs = scene.film.filter.sample({ux, uy});
+  const float px = float(x + scene.film.x0) + 0.5f + fs.dx, py = float(y + scene.film.y0) + 0.5f + fs.dy;
+  c.filter_weight = fs.weight;
   c.ray = scene.camera->generate_ray(px, py, {rng.uniform(), rng.uniform()});
   return c;
 }
@@ -101,10 +104,43 @@ void EyeWalk<W>::add_emission(const std::optional<SurfaceHit>& hit) {
 }
 
 template <typename W>
+void EyeWalk<W>::record_gbuffer() {
+  // The directional albedo ρ(wo) = ∫ f |cos| dωi, estimated from 16 stratified BSDF samples
+  // (the same for every pixel, so that a flat surface gives a flat channel).
+  constexpr int kSide = 4;
+  Spectrum rho(0.0f);
+  for (int i = 0; i < kSide * kSide; ++i) {
+    const float u_lobe = (float(i) + 0.5f) / float(kSide * kSide);
+    const std::array<float, 2> u{(float(i % kSide) + 0.5f) / kSide, (float(i / kSide) + 0.5f) / kSide};
+    const auto bs = bsdf_->sample(wo_, u_lobe, u, wavelengths_, TransportMode::radiance);
+    if (!bs || !(bs->pdf > 0.0f)) continue;
+    rho += bs->f * (std::abs(dot(bs->wi, bsdf_->frame().n)) / bs->pdf);
+  }
+  rho *= 1.0f / float(kSide * kSide);
+  const FilmSettings& film = scene_->film;
+  if constexpr (is_spectral_v<W>) {
+    gbuffer_.albedo = sampled_to_xyz(rho * film.albedo_white.sample(wavelengths_), wavelengths_);
+  } else {
+    gbuffer_.albedo = RgbColorSpace::srgb().xyz_from_rgb({rho[0], rho[1], rho[2]});
+  }
+  const SurfaceHit& h = *hit_;
+  const Normal3 n = face_forward(h.ng, wo_), ns = face_forward(Normal3(bsdf_->frame().n), wo_);
+  if (film.gbuffer_camera_space) {
+    const Transform& t = scene_->camera->camera_from_world();
+    gbuffer_.p = t(h.p), gbuffer_.n = normalize(t(n)), gbuffer_.ns = normalize(t(ns));
+  } else {
+    gbuffer_.p = h.p, gbuffer_.n = n, gbuffer_.ns = ns;
+  }
+  gbuffer_.uv = h.uv;
+  gbuffer_.hit = true;
+}
+
+template <typename W>
 bool EyeWalk<W>::next_vertex(Rng& rng, RenderStats& stats) {
   const RenderScene& scene = *scene_;
   for (;;) {
     stats.rays.fetch_add(1, std::memory_order_relaxed);
+    const bool camera_ray = !hit_;  // (a walk ends at its first miss)
     hit_ = scene.geometry.intersect(ray_);
     add_emission(hit_);
     if (!hit_) return false;
@@ -112,6 +148,7 @@ bool EyeWalk<W>::next_vertex(Rng& rng, RenderStats& stats) {
     material_index_ = scene.material_at(*hit_, wo_);
     shading_ = scene.shading(material_index_, *hit_);
     bsdf_.emplace(make_bsdf(scene.materials[std::size_t(material_index_)], shading_.texture, shading_.frame, wavelengths_));
+    if (camera_ray && options_.gbuffer) record_gbuffer();
     if (!bsdf_->is_specular()) return true;
     if (depth_ == options_.max_depth || (options_.record_chain && chain_.full())) return false;
     const float u_lobe = rng.uniform();

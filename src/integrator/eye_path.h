@@ -39,8 +39,10 @@ template <typename W>
 struct CameraSample {
   Ray ray;
   W wavelengths;
+  float filter_weight = 1.0f;  // the pixel filter's f/pdf, normalised so that its mean is 1
 };
-// A camera ray through pixel (x, y), jittered in the pixel and on the lens.
+// A camera ray through film pixel (x, y) (offset by the film's pixel bounds into the full
+// image), its position drawn from the pixel filter about the pixel's centre, and a lens point.
 template <typename W>
 CameraSample<W> sample_camera(const RenderScene& scene, int x, int y, Rng& rng);
 
@@ -90,6 +92,7 @@ struct EyeWalkOptions {
   EmissionAfterScatter emission = EmissionAfterScatter::none;
   int roulette_depth = -1;    // Russian roulette on bounces from this depth on; < 0: none
   bool record_chain = false;  // keep the EyeChain (photon mappers); the walk ends when it is full
+  bool gbuffer = false;       // record the first hit for Film "gbuffer" (EyeWalk::gbuffer)
 };
 
 template <typename W>
@@ -123,9 +126,13 @@ class EyeWalk {
   const EyeChain& chain() const { return chain_; }
   Spectrum& radiance() { return L_; }
   const Spectrum& radiance() const { return L_; }
+  // The camera ray's first hit, specular or not (EyeWalkOptions::gbuffer), in the film's
+  // coordinate system; no hit until next_vertex has traced the camera ray.
+  const GBufferSample& gbuffer() const { return gbuffer_; }
 
  private:
   void add_emission(const std::optional<SurfaceHit>& hit);
+  void record_gbuffer();
   // Takes a sampled direction: throughput, chain, ray; roulette. False when the path ends.
   bool take(const BsdfSample<W>& bs, Rng& rng);
 
@@ -144,6 +151,7 @@ class EyeWalk {
   float previous_pdf_ = 1.0f;
   Point3 previous_p_;
   EyeChain chain_;
+  GBufferSample gbuffer_;
 };
 
 // A point where photons are gathered (sppm, ppm, photonmap): the surface, the direction to the

@@ -13,20 +13,22 @@ namespace prism {
 template <typename W>
 void PathIntegrator::render_pass(Film& film, RenderStats& stats, const RenderControl& control, int s) const {
   const int width = film.width(), height = film.height();
-  const EyeWalkOptions options{settings_.max_depth, EmissionAfterScatter::mis, 3, false};
+  const EyeWalkOptions options{settings_.max_depth, EmissionAfterScatter::mis, 3, false, film.has_gbuffer()};
   tbb::parallel_for(tbb::blocked_range2d<int>(0, height, 8, 0, width, 8), [&](const tbb::blocked_range2d<int>& tile) {
     if (control.stop_requested()) return;
     for (int y = tile.rows().begin(); y < tile.rows().end(); ++y)
       for (int x = tile.cols().begin(); x < tile.cols().end(); ++x) {
         Rng rng(hash_indices(settings_.seed, std::uint64_t(y) * std::uint64_t(width) + std::uint64_t(x), std::uint64_t(s)));
-        EyeWalk<W> walk(scene_, sample_camera<W>(scene_, x, y, rng), options);
+        const CameraSample<W> camera = sample_camera<W>(scene_, x, y, rng);
+        EyeWalk<W> walk(scene_, camera, options);
         stats.camera_rays.fetch_add(1, std::memory_order_relaxed);
         while (walk.next_vertex(rng, stats)) {
           if (walk.depth() == settings_.max_depth) break;
           walk.radiance() += walk.direct_light(rng, stats, true);
           if (!walk.scatter(rng)) break;
         }
-        film.add_sample(x, y, walk.radiance(), walk.wavelengths());
+        film.add_sample(x, y, walk.radiance(), walk.wavelengths(), camera.filter_weight);
+        film.add_gbuffer(x, y, walk.gbuffer(), camera.filter_weight);
       }
   });
 }

@@ -167,7 +167,7 @@ void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const Rend
 
   const Bounds3 b = scene.geometry.bounds();
   const float max_distance = settings.max_distance > 0.0f ? settings.max_distance : 0.05f * 0.5f * length(b.diagonal());
-  const EyeWalkOptions eye_options{settings.photons.max_depth, EmissionAfterScatter::none, -1, true};
+  const EyeWalkOptions eye_options{settings.photons.max_depth, EmissionAfterScatter::none, -1, true, film.has_gbuffer()};
 
   // Pass 2: the eye pass, one sample per pixel per pass.
   for (int s = 0; s < settings.samples_per_pixel; ++s) {
@@ -177,7 +177,8 @@ void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const Rend
       for (int i = range.begin(); i < range.end(); ++i) {
         const int x = i % width, y = i / width;
         Rng rng(hash_indices(settings.seed, std::uint64_t(i), std::uint64_t(s) + 1000003));
-        EyeWalk<W> walk(scene, sample_camera<W>(scene, x, y, rng), eye_options);
+        const CameraSample<W> camera = sample_camera<W>(scene, x, y, rng);
+        EyeWalk<W> walk(scene, camera, eye_options);
         Xyz photon_light;
         spectral.clear();
         SpectralValues* sv = film.has_buckets() ? &spectral : nullptr;
@@ -201,10 +202,13 @@ void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const Rend
             }
           }
         }
-        film.add_xyz(x, y, radiance_to_xyz(walk.radiance(), walk.wavelengths()) + photon_light);
+        // The pixel filter's weight: Σ w·L / Σ w, as the path tracer's film.
+        const float scale = film.add_xyz(x, y, radiance_to_xyz(walk.radiance(), walk.wavelengths()) + photon_light,
+                                         camera.filter_weight);
+        film.add_gbuffer(x, y, walk.gbuffer(), camera.filter_weight);
         if (sv) {
           append_spectral_values(walk.radiance(), walk.wavelengths(), spectral);
-          for (const auto& [lambda, value] : spectral) film.add_spectral(x, y, film.bucket_of(lambda), value);
+          for (const auto& [lambda, value] : spectral) film.add_spectral(x, y, film.bucket_of(lambda), scale * value);
         }
       }
     });

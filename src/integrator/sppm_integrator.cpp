@@ -47,7 +47,8 @@ double local_radius_update(double r, double n, int m, float alpha, bool behind_d
 SppmIntegrator::SppmIntegrator(const RenderScene& scene, const SppmSettings& settings)
     : scene_(scene), settings_(settings) {
   if (settings_.ppm) settings_.local_radius = true;
-  if (settings_.photons_per_iteration <= 0) settings_.photons_per_iteration = std::max(1, scene.film.width * scene.film.height);
+  if (settings_.photons_per_iteration <= 0)
+    settings_.photons_per_iteration = std::max(1, scene.film.film_width() * scene.film.film_height());
 }
 
 void SppmIntegrator::render(Film& film, RenderStats& stats, const RenderControl& control) {
@@ -97,7 +98,8 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
   std::vector<std::array<double, 3>> flux;
   std::vector<int> photon_hits;
   std::vector<double> flux_buckets;
-  const EyeWalkOptions eye_options{settings.photons.max_depth, EmissionAfterScatter::none, -1, true};
+  const EyeWalkOptions eye_options{settings.photons.max_depth, EmissionAfterScatter::none, -1, true, film.has_gbuffer()};
+  std::vector<float> filter_weight(pixel_count, 1.0f);  // this pass's camera samples'
 
   double phase_start = 0.0;
   const auto phase_seconds = [&] {
@@ -114,7 +116,9 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
       SpectralValues spectral;
       for (int i = r.begin(); i < r.end(); ++i) {
         Rng rng(hash_indices(settings.seed, std::uint64_t(i), std::uint64_t(pass)));
-        EyeWalk<W> walk(scene, sample_camera<W>(scene, i % width, i / width, rng), eye_options);
+        const CameraSample<W> camera = sample_camera<W>(scene, i % width, i / width, rng);
+        filter_weight[std::size_t(i)] = camera.filter_weight;
+        EyeWalk<W> walk(scene, camera, eye_options);
         bool has = false;
         while (walk.next_vertex(rng, stats)) {
           if (walk.depth() >= settings.photons.max_depth) break;  // as the path tracer: no light from here on
@@ -130,14 +134,18 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
           break;
         }
         has_point[std::size_t(i)] = has;
-        direct[std::size_t(i)] = radiance_to_xyz(walk.radiance(), walk.wavelengths());
+        // The camera sample's filter weight scales everything the pixel gets this pass (its
+        // direct light here, its visible point's photons below), as pbrt-v4's camera throughput.
+        const float w = camera.filter_weight;
+        direct[std::size_t(i)] = w * radiance_to_xyz(walk.radiance(), walk.wavelengths());
         if (buckets) {
           spectral.clear();
           append_spectral_values(walk.radiance(), walk.wavelengths(), spectral);
           for (const auto& [lambda, value] : spectral)
             if (const int b = film.bucket_of(lambda); b >= 0)
-              direct_buckets[std::size_t(i) * std::size_t(buckets) + std::size_t(b)] += value;
+              direct_buckets[std::size_t(i) * std::size_t(buckets) + std::size_t(b)] += w * value;
         }
+        if (film.has_gbuffer()) film.add_gbuffer(i % width, i / width, walk.gbuffer(), w);
       }
     });
     if (control.stop_requested()) {  // an incomplete eye pass: this pass is dropped
@@ -154,16 +162,21 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
       if (!(radius > 0.0f)) {
         // Two pixel footprints at the median visible-point distance.
         std::vector<float> distances;
-        for (int i : alive) distances.push_back(distance(points[std::size_t(i)].p, scene.camera->generate_ray(float(i % width) + 0.5f, float(i / width) + 0.5f, {0.5f, 0.5f}).origin));
-        const Ray a = scene.camera->generate_ray(0.5f * width, 0.5f * height, {0.5f, 0.5f});
-        const Ray b = scene.camera->generate_ray(0.5f * width + 1.0f, 0.5f * height, {0.5f, 0.5f});
+        // (Raster positions in the full image: the film may hold a crop of it.)
+        const float x0 = float(scene.film.x0), y0 = float(scene.film.y0);
+        for (int i : alive)
+          distances.push_back(distance(points[std::size_t(i)].p,
+                                       scene.camera->generate_ray(x0 + float(i % width) + 0.5f, y0 + float(i / width) + 0.5f, {0.5f, 0.5f}).origin));
+        const Ray a = scene.camera->generate_ray(x0 + 0.5f * width, y0 + 0.5f * height, {0.5f, 0.5f});
+        const Ray b = scene.camera->generate_ray(x0 + 0.5f * width + 1.0f, y0 + 0.5f * height, {0.5f, 0.5f});
         const float angle = std::acos(std::clamp(dot(normalize(a.direction), normalize(b.direction)), -1.0f, 1.0f));
         float median = 1.0f;
         if (!distances.empty()) {
           std::nth_element(distances.begin(), distances.begin() + std::ptrdiff_t(distances.size() / 2), distances.end());
           median = distances[distances.size() / 2];
         }
-        radius = std::max(2.0f * median * angle, 1e-5f);
+        // (An orthographic camera's footprint is the distance between neighbouring rays.)
+        radius = std::max(2.0f * (median * angle + distance(a.origin, b.origin)), 1e-5f);
       }
       sppm_stats.initial_radius = radius;
       for (double& r : stat_radius) r = radius;
@@ -251,6 +264,12 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
       sppm_stats.deposits += chunk_stats[std::size_t(c)].deposits;
       stats.nonfinite += chunk_stats[std::size_t(c)].nonfinite;
       stats.rays += chunk_stats[std::size_t(c)].rays;
+    }
+    for (std::size_t i = 0; i < pixel_count; ++i) {  // the visible points' share of the camera's filter weight
+      const double w = filter_weight[i];
+      if (w == 1.0) continue;
+      for (double& f : flux[i]) f *= w;
+      for (int b = 0; b < buckets; ++b) flux_buckets[i * std::size_t(buckets) + std::size_t(b)] *= w;
     }
     sppm_stats.photons += std::uint64_t(photon_count);
     emitted_total += std::uint64_t(photon_count);

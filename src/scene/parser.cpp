@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "scene/tokenizer.h"
+#include "spectrum/color_space.h"
 #include "spectrum/named_spectra.h"
 #include "spectrum/spectrum_io.h"
 
@@ -51,6 +52,7 @@ struct GraphicsState {
   int material = 0;
   int area_light = -1;
   std::string inside_medium, outside_medium;
+  std::string color_space = "srgb";  // ColorSpace: the default of a following Film's "colorspace"
 };
 
 enum class ActiveTransform { start, end, all };
@@ -427,6 +429,7 @@ class Parser {
     } else if (d == "WorldBegin") {
       require_options(t, tok);
       in_world_ = true;
+      if (!film_given_) scene_.film_color_space = gs_.color_space;
       gs_.ctm = Transform();
       named_coordinate_systems_["world"] = Transform();
     } else if (d == "WorldEnd") {
@@ -440,14 +443,23 @@ class Parser {
     } else if (d == "Film" || d == "Sampler" || d == "Integrator") {
       require_options(t, tok);
       EntityBase e = entity<EntityBase>(tok, t, folder, d + " type");
+      if (d == "Film") scene_.film_color_space = gs_.color_space, film_given_ = true;
       (d == "Film" ? scene_.film : d == "Sampler" ? scene_.sampler : scene_.integrator) = std::move(e);
-    } else if (d == "PixelFilter" || d == "Accelerator") {
+    } else if (d == "PixelFilter") {
+      require_options(t, tok);
+      scene_.pixel_filter = entity<EntityBase>(tok, t, folder, d + " type");
+    } else if (d == "Accelerator") {
       require_options(t, tok);
       const EntityBase e = entity<EntityBase>(tok, t, folder, d + " type");
       warn(where, fmt::format("{} \"{}\" ignored", d, e.type));
     } else if (d == "ColorSpace") {
       const std::string name = read_string(tok, "colour space name");
-      warn(where, fmt::format("ColorSpace \"{}\" ignored (prism uses sRGB)", name));
+      if (!RgbColorSpace::named(name))
+        throw InputError(where, fmt::format("unknown colour space \"{}\": expected one of {}", name, RgbColorSpace::kNames));
+      gs_.color_space = name;
+      if (name != "srgb")
+        warn(where, fmt::format("ColorSpace \"{}\": the output colour space of a Film that follows; prism reads rgb "
+                                "parameters as sRGB", name));
     } else if (d == "Option") {
       if (tok.peek().kind != Token::Kind::string) {
         const Token& next = tok.peek();
@@ -599,6 +611,7 @@ class Parser {
   std::map<std::string, int> instance_index_;
   int current_instance_ = -1;
   bool in_world_ = false;
+  bool film_given_ = false;
 };
 
 }  // namespace

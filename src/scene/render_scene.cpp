@@ -2,8 +2,12 @@
 
 #include <algorithm>
 #include <bit>
+#include <cmath>
+
+#include <fmt/format.h>
 
 #include "spectrum/cie.h"
+#include "util/json.h"
 #include "util/random.h"
 
 namespace prism {
@@ -64,6 +68,38 @@ void RenderScene::finalize() {
   const double total = line_share + continuous_share;
   camera_wavelengths = CameraWavelengthSampler(std::move(weighted), total > 0.0 ? float(line_share / total) : 0.0f,
                                                wavelength_range());
+}
+
+}  // namespace prism
+
+namespace prism {
+
+std::string film_settings_json(const FilmSettings& f) {
+  const FilterSettings& fs = f.filter.settings();
+  return fmt::format(
+      "\"filter\": \"{}\", \"xradius\": {}, \"yradius\": {}, \"resolution\": [{}, {}], \"pixelbounds\": [{}, {}, {}, {}], "
+      "\"iso\": {}, \"exposuretime\": {}, \"whitebalance\": {}, \"sensor\": \"{}\", \"colorspace\": \"{}\", "
+      "\"maxcomponentvalue\": {}, \"savefp16\": {}, \"gbuffer\": {}",
+      filter_name(fs.type), json_number(fs.radius_x), json_number(fs.radius_y), f.width, f.height, f.x0,
+      f.x0 + f.film_width(), f.y0, f.y0 + f.film_height(), json_number(f.iso), json_number(f.exposure_time),
+      json_number(f.white_balance), f.sensor, f.color_space_name, json_number(f.max_component_value), f.save_fp16,
+      f.gbuffer);
+}
+
+Film make_film(const RenderScene& scene) {
+  const FilmSettings& f = scene.film;
+  const bool spectral = f.spectral && !scene.rgb();
+  Film film(f.film_width(), f.film_height(), spectral ? f.spectral : std::optional<SpectralBuckets>());
+  const float ratio = f.imaging_ratio();
+  // pbrt-v4 clamps the sensor's values, the XYZ times the imaging ratio.
+  if (std::isfinite(f.max_component_value)) film.set_max_component(f.max_component_value / ratio);
+  if (f.gbuffer) {
+    Matrix3 output = f.output_from_xyz();
+    for (auto& row : output.m)
+      for (double& v : row) v *= ratio;
+    film.enable_gbuffer(output);
+  }
+  return film;
 }
 
 }  // namespace prism

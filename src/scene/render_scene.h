@@ -2,6 +2,7 @@
 // The immutable scene the integrators render: committed Embree geometry, per-geometry material
 // and area light, the lights with their power-proportional sampler, the camera and the film
 // settings. Built from a SceneDescription by build_render_scene() (scene_builder.h).
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -9,6 +10,7 @@
 
 #include "camera/camera.h"
 #include "film/film.h"
+#include "film/filter.h"
 #include "geometry/embree_scene.h"
 #include "light/light.h"
 #include "material/material.h"
@@ -17,13 +19,34 @@
 
 namespace prism {
 
+// The Film's and PixelFilter's settings, pbrt-v4's names in the comments; docs/scene-format.md
+// has the table.
 struct FilmSettings {
-  int width = 1280, height = 720;
+  int width = 1280, height = 720;  // the full image: "xresolution", "yresolution"
+  // The pixels rendered, [x0, x1) × [y0, y1) of the full image ("pixelbounds", or "cropwindow"
+  // rounded up as pbrt-v4 does); x1 < 0: all. The film and the image hold these alone.
+  int x0 = 0, y0 = 0, x1 = -1, y1 = -1;
+  int film_width() const { return x1 < 0 ? width : x1 - x0; }
+  int film_height() const { return y1 < 0 ? height : y1 - y0; }
   std::optional<SpectralBuckets> spectral;  // Film "spectral"
   std::string filename = "pbrt.exr";
-  float iso = 100.0f, exposure_time = 1.0f;
+  float iso = 100.0f, exposure_time = 1.0f;  // "iso", "exposuretime"
+  float white_balance = 0.0f;                // "whitebalance" (K): 0, none
+  std::string sensor = "cie1931";            // "sensor": the XYZ matching functions
+  float max_component_value = std::numeric_limits<float>::infinity();  // "maxcomponentvalue"
+  bool save_fp16 = true;                      // "savefp16": half-float EXR
+  const RgbColorSpace* color_space = &RgbColorSpace::srgb();  // "colorspace", or the ColorSpace directive
+  std::string color_space_name = "srgb";
+  // XYZ → XYZ: the white balance's chromatic adaptation (identity without one).
+  Matrix3 adaptation = Matrix3::identity();
+  bool gbuffer = false;             // Film "gbuffer"
+  bool gbuffer_camera_space = true;  // its "coordinatesystem": "camera" (default) or "world"
+  Spectrum albedo_white;            // the output white at Y = 1: gbuffer albedos are reflectances under it
+  PixelFilter filter{FilterSettings{FilterType::box}};  // PixelFilter (the builder's default is gaussian)
   // pbrt-v4's imaging ratio for the default sensor: exposure · ISO / 100.
   float imaging_ratio() const { return exposure_time * iso / 100.0f; }
+  // Mean XYZ → the output colour space's linear RGB: colour space · white balance.
+  Matrix3 output_from_xyz() const { return color_space->xyz_to_rgb_matrix() * adaptation; }
 };
 
 // What the scene's spectra were built for: spectral transport, or the paper's RGB rendering,
@@ -52,7 +75,7 @@ struct RenderScene {
   std::vector<int> infinite_lights;  // indices of the infinite lights, seen by rays that escape (set by finalize)
   std::unique_ptr<LightSampler> light_sampler;
   CameraWavelengthSampler camera_wavelengths;  // set by finalize
-  std::optional<PerspectiveCamera> camera;
+  std::unique_ptr<const Camera> camera;  // built for the full image (FilmSettings::width, height)
   FilmSettings film;
   Transport transport = Transport::spectral;
   bool rgb() const { return transport == Transport::rgb; }
@@ -67,5 +90,12 @@ struct RenderScene {
   // Commits the geometry and builds the light sampler; call once everything is added.
   void finalize();
 };
+
+// The settings as JSON members (for the stats file): filter, resolution and bounds, sensor, …
+std::string film_settings_json(const FilmSettings& film);
+
+// The film the scene's settings ask for: the rendered pixels, spectral buckets (not in RGB
+// transport), the component clamp, the gbuffer's channels.
+Film make_film(const RenderScene& scene);
 
 }  // namespace prism

@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <tuple>
 #include <utility>
 #include <fmt/format.h>
 
+#include "film/filter.h"
 #include "scene/obj.h"
 #include "scene/ply.h"
 #include "scene/texture_builder.h"
@@ -341,6 +343,174 @@ Light make_light(const LightEntity& l, bool rgb, const Warn& warn) {
   return light;
 }
 
+
+FileLocation where_of(const EntityBase& e, const char* name) { return e.params.has(name) ? e.params.find(name)->where : e.where; }
+
+void build_film(FilmSettings& film, const SceneDescription& d, const SceneOverrides& overrides, const Warn& warn) {
+  const EntityBase& f = d.film;
+  const ParameterList& p = f.params;
+  if (f.type != "rgb" && f.type != "spectral" && f.type != "gbuffer") unsupported(f, "film", "rgb, gbuffer, spectral");
+  film.width = p.get_int("xresolution", 1280);
+  film.height = p.get_int("yresolution", 720);
+  film.filename = p.get_string("filename", "pbrt.exr");
+  const auto positive = [&](const char* name, float fallback) {
+    const float v = p.get_float(name, fallback);
+    if (!(v > 0.0f))
+      throw InputError(where_of(f, name), fmt::format("film \"{}\": expected a positive number, got {}", name, v));
+    return v;
+  };
+  film.iso = positive("iso", 100.0f);
+  film.exposure_time = positive("exposuretime", 1.0f);
+  film.max_component_value = positive("maxcomponentvalue", std::numeric_limits<float>::infinity());
+  film.save_fp16 = p.get_bool("savefp16", true);
+  if (p.has("diagonal")) {  // the film's size (mm) matters to pbrt-v4's realistic camera alone
+    p.get_float("diagonal", 35.0f);
+    warn(fmt::format("{}: film \"diagonal\" is read but unused (it sizes the film of a realistic camera, which prism "
+                     "does not have)", where_of(f, "diagonal").to_string()));
+  }
+  // Colour space: the film's "colorspace", else the ColorSpace directive's.
+  const std::string cs_name = p.get_string("colorspace", d.film_color_space);
+  film.color_space = RgbColorSpace::named(cs_name);
+  film.color_space_name = cs_name;
+  if (!film.color_space)
+    throw InputError(where_of(f, "colorspace"),
+                     fmt::format("film \"colorspace\": unknown colour space \"{}\": expected one of {}", cs_name, RgbColorSpace::kNames));
+  // The sensor: pbrt-v4's "cie1931" records XYZ (scaled by the imaging ratio). Its named camera
+  // sensors need measured sensitivity curves that prism does not ship: they fall back to cie1931.
+  film.sensor = p.get_string("sensor", "cie1931");
+  if (film.sensor != "cie1931") {
+    warn(fmt::format("{}: film \"sensor\" \"{}\": prism has no measured curves for camera sensors; using \"cie1931\" "
+                     "(XYZ matching) instead", where_of(f, "sensor").to_string(), film.sensor));
+    film.sensor = "cie1931";
+  }
+  film.white_balance = p.get_float("whitebalance", 0.0f);
+  if (film.white_balance != 0.0f) {
+    // von Kries adaptation (Bradford) from the CIE daylight illuminant of that temperature to
+    // the output colour space's white, as pbrt-v4's sensor "cie1931" does.
+    if (!(film.white_balance >= 4000.0f && film.white_balance <= 25000.0f))
+      throw InputError(where_of(f, "whitebalance"),
+                       fmt::format("film \"whitebalance\": expected 0 (none) or a daylight temperature of 4000 to 25000 K, got {}",
+                                   film.white_balance));
+    const Chromaticity source = chromaticity(illuminant_to_xyz(cie_daylight(film.white_balance)));
+    film.adaptation = white_balance(source, film.color_space->white());
+  }
+  {
+    const Spectrum& white = film.color_space->illuminant();
+    film.albedo_white = white.scaled(1.0f / spectrum_to_xyz(white).y);
+  }
+  if (f.type == "spectral") {
+    SpectralBuckets b;
+    b.count = p.get_int("nbuckets", 16);
+    b.lambda_min = p.get_float("lambdamin", 360.0f);
+    b.lambda_max = p.get_float("lambdamax", 830.0f);
+    film.spectral = b;
+  }
+  if (f.type == "gbuffer") {
+    film.gbuffer = true;
+    const std::string system = p.get_string("coordinatesystem", "camera");
+    if (system != "camera" && system != "world")
+      throw InputError(where_of(f, "coordinatesystem"),
+                       fmt::format("gbuffer \"coordinatesystem\": expected \"camera\" or \"world\", got \"{}\"", system));
+    film.gbuffer_camera_space = system == "camera";
+  }
+  if (overrides.width > 0) film.width = overrides.width;
+  if (overrides.height > 0) film.height = overrides.height;
+  if (film.width <= 0 || film.height <= 0) throw InputError(f.where, "film: expected positive xresolution and yresolution");
+  // The pixels rendered: "pixelbounds" [x0 x1 y0 y1], else "cropwindow" [x0 x1 y0 y1] in [0, 1]
+  // rounded up to pixels (pbrt-v4: ⌈res·x0⌉ … ⌈res·x1⌉).
+  const std::vector<int> bounds = p.get_ints("pixelbounds");
+  const std::vector<float> crop = p.get_floats("cropwindow");
+  if (!bounds.empty()) {
+    if (!crop.empty()) {
+      warn(fmt::format("{}: film has both \"pixelbounds\" and \"cropwindow\"; using \"pixelbounds\"",
+                       where_of(f, "cropwindow").to_string()));
+    }
+    if (bounds.size() != 4 || !(0 <= bounds[0] && bounds[0] < bounds[1] && bounds[1] <= film.width) ||
+        !(0 <= bounds[2] && bounds[2] < bounds[3] && bounds[3] <= film.height))
+      throw InputError(where_of(f, "pixelbounds"),
+                       fmt::format("film \"pixelbounds\": expected [x0 x1 y0 y1] with 0 <= x0 < x1 <= {} and 0 <= y0 < y1 <= {}",
+                                   film.width, film.height));
+    film.x0 = bounds[0], film.x1 = bounds[1], film.y0 = bounds[2], film.y1 = bounds[3];
+  } else if (!crop.empty()) {
+    if (crop.size() != 4 || !(0.0f <= crop[0] && crop[0] < crop[1] && crop[1] <= 1.0f) ||
+        !(0.0f <= crop[2] && crop[2] < crop[3] && crop[3] <= 1.0f))
+      throw InputError(where_of(f, "cropwindow"), "film \"cropwindow\": expected [x0 x1 y0 y1] with 0 <= x0 < x1 <= 1 and 0 <= y0 < y1 <= 1");
+    film.x0 = int(std::ceil(float(film.width) * crop[0])), film.x1 = int(std::ceil(float(film.width) * crop[1]));
+    film.y0 = int(std::ceil(float(film.height) * crop[2])), film.y1 = int(std::ceil(float(film.height) * crop[3]));
+    if (film.x1 <= film.x0 || film.y1 <= film.y0)
+      throw InputError(where_of(f, "cropwindow"), "film \"cropwindow\": the window holds no whole pixel at this resolution");
+  }
+  report_unused(f, warn);
+}
+
+PixelFilter build_filter(const EntityBase& e, const Warn& warn) {
+  FilterSettings fs;
+  if (!parse_filter_type(e.type, fs.type)) unsupported(e, "pixel filter", "box, gaussian, triangle, mitchell, lanczos");
+  fs.radius_x = e.params.get_float("xradius", default_filter_radius(fs.type));
+  fs.radius_y = e.params.get_float("yradius", default_filter_radius(fs.type));
+  if (fs.type == FilterType::gaussian) fs.sigma = e.params.get_float("sigma", 0.5f);
+  if (fs.type == FilterType::mitchell) fs.b = e.params.get_float("B", 1.0f / 3.0f), fs.c = e.params.get_float("C", 1.0f / 3.0f);
+  if (fs.type == FilterType::lanczos) fs.tau = e.params.get_float("tau", 3.0f);
+  report_unused(e, warn);
+  try {
+    return PixelFilter(fs);
+  } catch (const InputError& error) {
+    throw InputError(e.where, error.what());
+  }
+}
+
+std::unique_ptr<const Camera> build_camera(const SceneDescription& d, const FilmSettings& film, const Warn& warn) {
+  if (!d.camera) throw InputError(FileLocation{d.base_folder.string()}, "the scene has no Camera");
+  const CameraEntity& c = *d.camera;
+  const ParameterList& p = c.params;
+  // No motion blur: the shutter interval is read and checked, and nothing moves.
+  const float open = p.get_float("shutteropen", 0.0f), close = p.get_float("shutterclose", 1.0f);
+  if (!(close >= open)) throw InputError(where_of(c, "shutterclose"), "camera \"shutterclose\": expected a time not before \"shutteropen\"");
+  const auto projective = [&](ProjectiveCameraSettings& s) {
+    s.lens_radius = p.get_float("lensradius", 0.0f);
+    if (!(s.lens_radius >= 0.0f)) throw InputError(where_of(c, "lensradius"), "camera \"lensradius\": expected 0 or more");
+    s.focal_distance = p.get_float("focaldistance", 1e6f);
+    if (!(s.focal_distance > 0.0f)) throw InputError(where_of(c, "focaldistance"), "camera \"focaldistance\": expected a positive distance");
+    if (p.has("screenwindow")) {
+      const auto w = p.get_floats("screenwindow");
+      if (w.size() != 4 || !(w[0] < w[1] && w[2] < w[3]))
+        throw InputError(where_of(c, "screenwindow"), "camera \"screenwindow\": expected [x0 x1 y0 y1] with x0 < x1 and y0 < y1");
+      s.screen_window = {w[0], w[1], w[2], w[3]};
+    }
+  };
+  std::unique_ptr<const Camera> camera;
+  if (c.type == "perspective") {
+    PerspectiveCameraSettings cs;
+    cs.fov_degrees = p.get_float("fov", 90.0f);
+    if (!(cs.fov_degrees > 0.0f && cs.fov_degrees < 180.0f))
+      throw InputError(where_of(c, "fov"), "camera \"fov\": expected an angle between 0 and 180 degrees");
+    projective(cs);
+    camera = std::make_unique<PerspectiveCamera>(c.camera_from_world, cs, film.width, film.height);
+  } else if (c.type == "orthographic") {
+    OrthographicCameraSettings cs;
+    projective(cs);
+    camera = std::make_unique<OrthographicCamera>(c.camera_from_world, cs, film.width, film.height);
+  } else if (c.type == "spherical") {
+    const std::string mapping = p.get_string("mapping", "equalarea");
+    if (mapping != "equalarea" && mapping != "equirectangular")
+      throw InputError(where_of(c, "mapping"),
+                       fmt::format("spherical camera \"mapping\": expected \"equalarea\" or \"equirectangular\", got \"{}\"", mapping));
+    if (mapping == "equalarea" && film.width != film.height)
+      warn(fmt::format("{}: spherical camera \"equalarea\" on a {}×{} film: the square map is stretched", c.where.to_string(),
+                       film.width, film.height));
+    camera = std::make_unique<SphericalCamera>(
+        c.camera_from_world, mapping == "equalarea" ? SphericalCameraMapping::equal_area : SphericalCameraMapping::equirectangular,
+        film.width, film.height);
+  } else if (c.type == "realistic") {
+    throw InputError(c.where, "camera \"realistic\" (lens description files) is not supported yet; expected perspective, "
+                              "orthographic or spherical");
+  } else {
+    unsupported(c, "camera", "perspective, orthographic, spherical");
+  }
+  report_unused(c, warn);
+  return camera;
+}
+
 }  // namespace
 
 std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const Warn& warn,
@@ -348,47 +518,15 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const
   for (const std::string& w : d.warnings) warn(w);
   auto scene = std::make_unique<RenderScene>();
 
-  // Film (the Sampler and the Integrator are read by create_integrator).
-  if (d.film.type != "rgb" && d.film.type != "spectral")
-    unsupported(d.film, "film", "rgb, spectral");
-  scene->film.width = d.film.params.get_int("xresolution", 1280);
-  scene->film.height = d.film.params.get_int("yresolution", 720);
-  scene->film.filename = d.film.params.get_string("filename", "pbrt.exr");
-  scene->film.iso = d.film.params.get_float("iso", 100.0f);
-  if (d.film.type == "spectral") {
-    SpectralBuckets b;
-    b.count = d.film.params.get_int("nbuckets", 16);
-    b.lambda_min = d.film.params.get_float("lambdamin", 360.0f);
-    b.lambda_max = d.film.params.get_float("lambdamax", 830.0f);
-    scene->film.spectral = b;
-  }
-  if (overrides.width > 0) scene->film.width = overrides.width;
-  if (overrides.height > 0) scene->film.height = overrides.height;
-  if (scene->film.width <= 0 || scene->film.height <= 0)
-    throw InputError(d.film.where, "film: expected positive xresolution and yresolution");
-  report_unused(d.film, warn);
+  // Film (the Sampler and the Integrator are read by create_integrator), pixel filter, camera.
   const bool rgb = overrides.transport == Transport::rgb;
   scene->transport = overrides.transport;
+  build_film(scene->film, d, overrides, warn);
   if (rgb && scene->film.spectral)
     warn(fmt::format("{}: Film \"spectral\" in RGB mode: its spectral channels stay empty (RGB mode has no wavelengths)",
                      d.film.where.to_string()));
-
-  // Camera.
-  if (!d.camera) throw InputError(FileLocation{d.base_folder.string()}, "the scene has no Camera");
-  if (d.camera->type != "perspective") unsupported(*d.camera, "camera", "perspective");
-  PerspectiveCameraSettings cs;
-  const auto camera_where = [&](const char* name) {
-    return d.camera->params.has(name) ? d.camera->params.find(name)->where : d.camera->where;
-  };
-  cs.fov_degrees = d.camera->params.get_float("fov", 90.0f);
-  if (!(cs.fov_degrees > 0.0f && cs.fov_degrees < 180.0f))
-    throw InputError(camera_where("fov"), "camera \"fov\": expected an angle between 0 and 180 degrees");
-  cs.lens_radius = d.camera->params.get_float("lensradius", 0.0f);
-  if (!(cs.lens_radius >= 0.0f)) throw InputError(camera_where("lensradius"), "camera \"lensradius\": expected 0 or more");
-  cs.focal_distance = d.camera->params.get_float("focaldistance", 1e6f);
-  if (const auto w = d.camera->params.get_floats("screenwindow"); w.size() == 4) cs.screen_window = {w[0], w[1], w[2], w[3]};
-  report_unused(*d.camera, warn);
-  scene->camera.emplace(d.camera->camera_from_world, cs, scene->film.width, scene->film.height);
+  scene->film.filter = build_filter(d.pixel_filter, warn);
+  scene->camera = build_camera(d, scene->film, warn);
 
   // Materials, shapes (with their area lights), instances, lights.
   TextureBuilder textures(d, rgb, warn);

@@ -76,6 +76,8 @@ struct InstanceUse {
 struct SceneDescription {
   std::optional<CameraEntity> camera;
   EntityBase film{"rgb", {}, {}};
+  std::string film_color_space = "srgb";  // the ColorSpace current at the Film (or at WorldBegin without one)
+  EntityBase pixel_filter{"gaussian", {}, {}};  // pbrt-v4's default filter
   EntityBase sampler{"zsobol", {}, {}};
   EntityBase integrator{"volpath", {}, {}};
   std::vector<ShapeEntity> shapes;

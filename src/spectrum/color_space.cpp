@@ -32,7 +32,7 @@ Matrix3 operator*(const Matrix3& a, const Matrix3& b) {
 
 RgbColorSpace::RgbColorSpace(Chromaticity r, Chromaticity g, Chromaticity b, Chromaticity white,
                              Spectrum illuminant)
-    : illuminant_(std::move(illuminant)) {
+    : white_(white), illuminant_(std::move(illuminant)) {
   // Columns are the primaries' XYZ at Y = 1, scaled so that RGB (1, 1, 1) is the white at Y = 1.
   auto xyz_of = [](Chromaticity c) {
     return std::array<double, 3>{c.x / c.y, 1.0, (1.0 - c.x - c.y) / c.y};
@@ -54,6 +54,47 @@ const RgbColorSpace& RgbColorSpace::srgb() {
   static const RgbColorSpace space({0.64f, 0.33f}, {0.30f, 0.60f}, {0.15f, 0.06f}, {0.3127f, 0.3290f},
                                    named_spectrum("stdillum-D65"));
   return space;
+}
+
+const RgbColorSpace& RgbColorSpace::dci_p3() {
+  static const RgbColorSpace space({0.680f, 0.320f}, {0.265f, 0.690f}, {0.150f, 0.060f}, {0.3127f, 0.3290f},
+                                   named_spectrum("stdillum-D65"));
+  return space;
+}
+
+const RgbColorSpace& RgbColorSpace::rec2020() {
+  static const RgbColorSpace space({0.708f, 0.292f}, {0.170f, 0.797f}, {0.131f, 0.046f}, {0.3127f, 0.3290f},
+                                   named_spectrum("stdillum-D65"));
+  return space;
+}
+
+const RgbColorSpace& RgbColorSpace::aces2065_1() {
+  static const RgbColorSpace space({0.7347f, 0.2653f}, {0.0f, 1.0f}, {0.0001f, -0.0770f}, {0.32168f, 0.33767f},
+                                   named_spectrum("illum-acesD60"));
+  return space;
+}
+
+const RgbColorSpace* RgbColorSpace::named(std::string_view name) {
+  if (name == "srgb") return &srgb();
+  if (name == "dci-p3") return &dci_p3();
+  if (name == "rec2020") return &rec2020();
+  if (name == "aces2065-1") return &aces2065_1();
+  return nullptr;
+}
+
+Matrix3 white_balance(Chromaticity source_white, Chromaticity target_white) {
+  Matrix3 bradford;
+  bradford.m = {{{0.8951, 0.2664, -0.1614}, {-0.7502, 1.7135, 0.0367}, {0.0389, -0.0685, 1.0296}}};
+  const auto lms = [&](Chromaticity c) {
+    const Xyz w = xyz_from_chromaticity(c, 1.0f);
+    std::array<double, 3> r{};
+    for (int i = 0; i < 3; ++i) r[std::size_t(i)] = bradford.m[i][0] * w.x + bradford.m[i][1] * w.y + bradford.m[i][2] * w.z;
+    return r;
+  };
+  const auto src = lms(source_white), dst = lms(target_white);
+  Matrix3 scale;
+  for (int i = 0; i < 3; ++i) scale.m[i][i] = dst[std::size_t(i)] / src[std::size_t(i)];
+  return bradford.inverse() * scale * bradford;
 }
 
 Rgb RgbColorSpace::rgb_from_xyz(const Xyz& c) const {

@@ -265,8 +265,11 @@ TEST(Parser, IgnoredDirectivesWarn) {
     TransformTimes 0 1
     Shape "a"
     WorldEnd)");
-  EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:1: PixelFilter \"gaussian\" ignored"));
-  EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:2: ColorSpace \"aces2065-1\" ignored"));
+  // PixelFilter and ColorSpace are read (the builder uses them); ColorSpace says inputs stay sRGB.
+  EXPECT_FALSE(has_warning(s, "/scenes/s.pbrt:1:"));
+  EXPECT_EQ(s.pixel_filter.type, "gaussian");
+  EXPECT_EQ(s.film_color_space, "aces2065-1");
+  EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:2: ColorSpace \"aces2065-1\": the output colour space"));
   EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:3: Option 'disablepixeljitter' ignored"));
   EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:4: Accelerator \"bvh\" ignored"));
   EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:6: Attribute \"shape\" ignored"));
