@@ -254,6 +254,7 @@ TEST(PhotonIntegrators, GoldMirrorTintsEveryPhotonWavelength) {
   const std::string scene_text = R"(
     LookAt 0 0 0  0 0 1  0 1 0
     Camera "perspective" "float fov" 10
+    PixelFilter "box"  # the samples stay inside the small view the test is about
     Film "rgb" "integer xresolution" 4 "integer yresolution" 4
     Integrator INTEGRATOR "integer maxdepth" 8
     WorldBegin
@@ -299,6 +300,7 @@ TEST(PhotonIntegrators, LineLampSeenThroughDispersiveGlass) {
   const std::string text = R"(
     LookAt 0 1.2 2.2  0 0.3 0  0 1 0
     Camera "perspective" "float fov" 25
+    PixelFilter "box"  # the samples stay inside the small view the test is about
     Film "rgb" "integer xresolution" 8 "integer yresolution" 8
     Integrator INTEGRATOR "integer maxdepth" 6
     WorldBegin
@@ -442,6 +444,7 @@ TEST(PhotonIntegrators, SodiumLampBlackensANotchedReflectance) {
     const auto scene = build_with_integrator(parse_scene_string(fmt::format(R"(
         LookAt 0 3 0.001  0 0 0  0 1 0
         Camera "perspective" "float fov" 60
+        PixelFilter "box"  # the samples stay inside the small view the test is about
         Film "rgb" "integer xresolution" 16 "integer yresolution" 16
         Integrator "sppm" "integer maxdepth" 2 "integer photonsperiteration" 20000 "integer iterations" 16
           "string wavelengths" "{}" "string wavelengthsampling" "{}" "bool directlighting" false

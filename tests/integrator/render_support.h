@@ -28,6 +28,12 @@ struct SceneAndIntegrator {
     integrator->render(film, stats, {});
     return film;
   }
+  // Renders into the film the scene's settings ask for (make_film: crop, clamp, gbuffer).
+  Film render_scene_film(RenderStats& stats) const {
+    Film film = make_film(*scene);
+    integrator->render(film, stats, {});
+    return film;
+  }
   template <typename T>
   const T& as() const {
     return dynamic_cast<const T&>(*integrator);
