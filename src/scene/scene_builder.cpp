@@ -446,8 +446,12 @@ void build_film(FilmSettings& film, const SceneDescription& d, const SceneOverri
 PixelFilter build_filter(const EntityBase& e, const Warn& warn) {
   FilterSettings fs;
   if (!parse_filter_type(e.type, fs.type)) unsupported(e, "pixel filter", "box, gaussian, triangle, mitchell, lanczos");
-  fs.radius_x = e.params.get_float("xradius", default_filter_radius(fs.type));
-  fs.radius_y = e.params.get_float("yradius", default_filter_radius(fs.type));
+  for (const char* name : {"xradius", "yradius"}) {
+    const float r = e.params.get_float(name, default_filter_radius(fs.type));
+    if (!(r > 0.0f && r <= 64.0f))
+      throw InputError(where_of(e, name), fmt::format("pixel filter \"{}\": expected a radius above 0 and at most 64 pixels, got {}", name, r));
+    (name[0] == 'x' ? fs.radius_x : fs.radius_y) = r;
+  }
   if (fs.type == FilterType::gaussian) fs.sigma = e.params.get_float("sigma", 0.5f);
   if (fs.type == FilterType::mitchell) fs.b = e.params.get_float("B", 1.0f / 3.0f), fs.c = e.params.get_float("C", 1.0f / 3.0f);
   if (fs.type == FilterType::lanczos) fs.tau = e.params.get_float("tau", 3.0f);

@@ -1,11 +1,14 @@
 // The film refuses what would spoil it or cannot fit, and atomic writes clean up after killed ones.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <limits>
 
 #include "film/film.h"
+#include "spectrum/color_space.h"
 #include "film/image_io.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
@@ -29,6 +32,109 @@ TEST(Film, NonFiniteSamplesCountAsZeroAndAreCounted) {
   EXPECT_TRUE(std::isfinite(film.to_spectral_image().channels[1][0]));
   EXPECT_FALSE(film.empty());
   EXPECT_TRUE(Film(3, 3).empty());
+}
+
+// The pixel filter's weights: Σ w·XYZ / Σ w, negative weights included; the spectral buckets get
+// the same factor.
+TEST(Film, SamplesAreWeightedByTheirFilterWeights) {
+  Film film(1, 1, SpectralBuckets{2, 400.0f, 800.0f});
+  EXPECT_EQ(film.add_xyz(0, 0, {1.0f, 1.0f, 1.0f}, 1.5f), 1.5f);
+  EXPECT_EQ(film.add_xyz(0, 0, {3.0f, 3.0f, 3.0f}, -0.5f), -0.5f);
+  EXPECT_DOUBLE_EQ(film.weight_sum(0, 0), 1.0);
+  EXPECT_FLOAT_EQ(film.mean(0, 0).y, 1.5f * 1.0f - 0.5f * 3.0f);  // (1.5 − 1.5) / 1 = 0
+  SampledWavelengths<4> w;
+  w.lambda = {450.0f, 500.0f, 650.0f, 700.0f};
+  w.pdf.fill(1.0f / 400.0f);
+  Film spectral(1, 1, SpectralBuckets{2, 400.0f, 800.0f});
+  spectral.add_sample(0, 0, SampledSpectrum<4>(2.0f), w, 0.25f);
+  // Bucket 0 holds λ 450 and 500: 2 · 0.25 · (400/4) each; per nm of its 200 nm, over Σw = 0.25.
+  EXPECT_FLOAT_EQ(spectral.to_spectral_image().channels[0][0], 2.0f * 0.25f * 100.0f * 2.0f / (0.25f * 200.0f));
+}
+
+// pbrt-v4's maxcomponentvalue: the sample is scaled so that its largest component is the maximum.
+TEST(Film, MaxComponentScalesBrightSamples) {
+  Film film(1, 1);
+  film.set_max_component(2.0f);
+  EXPECT_EQ(film.add_xyz(0, 0, {1.0f, 8.0f, 4.0f}), 0.25f);
+  EXPECT_EQ(film.add_xyz(0, 0, {1.0f, 1.0f, 1.0f}), 1.0f);
+  EXPECT_FLOAT_EQ(film.mean(0, 0).y, (2.0f + 1.0f) / 2.0f);
+  EXPECT_FLOAT_EQ(film.mean(0, 0).z, (1.0f + 1.0f) / 2.0f);
+  EXPECT_EQ(film.clamped_samples(), 1u);
+}
+
+// Film "gbuffer": weighted means of the first hits, unit normals, and the samples' variance.
+TEST(Film, GbufferChannels) {
+  Film film(2, 1);
+  film.enable_gbuffer(Matrix3::identity());
+  GBufferSample g;
+  g.hit = true, g.albedo = {0.5f, 0.5f, 0.5f}, g.p = Point3(1, 2, 3), g.n = Normal3(0, 0, 1), g.ns = Normal3(0, 1, 0);
+  g.uv = {0.25f, 0.75f};
+  film.add_gbuffer(0, 0, g, 1.0f);
+  g.p = Point3(3, 2, 1), g.n = Normal3(1, 0, 0);
+  film.add_gbuffer(0, 0, g, 1.0f);
+  for (const float y : {1.0f, 2.0f, 3.0f}) film.add_xyz(0, 0, {y, y, y});
+  film.add_gbuffer(1, 0, GBufferSample{}, 1.0f);  // a miss: zeros
+  const ImageChannels c = film.gbuffer_channels(Matrix3::identity());
+  const auto channel = [&](const std::string& name) {
+    const auto it = std::find(c.names.begin(), c.names.end(), name);
+    EXPECT_NE(it, c.names.end()) << name;
+    return c.planes[std::size_t(it - c.names.begin())];
+  };
+  EXPECT_FLOAT_EQ(channel("Albedo.G")[0], 0.5f);
+  EXPECT_FLOAT_EQ(channel("P.X")[0], 2.0f);
+  EXPECT_FLOAT_EQ(channel("P.Z")[0], 2.0f);
+  EXPECT_NEAR(channel("N.X")[0], std::sqrt(0.5f), 1e-6f);  // the mean of (0, 0, 1) and (1, 0, 0), made unit
+  EXPECT_NEAR(channel("N.Z")[0], std::sqrt(0.5f), 1e-6f);
+  EXPECT_FLOAT_EQ(channel("Ns.Y")[0], 1.0f);
+  EXPECT_FLOAT_EQ(channel("u")[0], 0.25f);
+  EXPECT_FLOAT_EQ(channel("v")[0], 0.75f);
+  EXPECT_FLOAT_EQ(channel("Variance.R")[0], 1.0f);  // samples 1, 2, 3: sample variance 1
+  EXPECT_FLOAT_EQ(channel("RelativeVariance.B")[0], 0.25f);  // 1 / 2²
+  EXPECT_EQ(channel("P.X")[1], 0.0f);
+  EXPECT_EQ(channel("N.Z")[1], 0.0f);
+  EXPECT_EQ(c.names.size(), 20u);
+}
+
+// Output colour spaces: each space's white (its illuminant's XYZ at Y = 1) is RGB (1, 1, 1).
+TEST(ColorSpaces, WhitesAreOneAndNamesArePbrts) {
+  for (const char* name : {"srgb", "dci-p3", "rec2020", "aces2065-1"}) {
+    const RgbColorSpace* cs = RgbColorSpace::named(name);
+    ASSERT_NE(cs, nullptr) << name;
+    const Rgb w = cs->rgb_from_xyz(xyz_from_chromaticity(cs->white(), 1.0f));
+    EXPECT_NEAR(w.r, 1.0f, 1e-4f) << name;
+    EXPECT_NEAR(w.g, 1.0f, 1e-4f) << name;
+    EXPECT_NEAR(w.b, 1.0f, 1e-4f) << name;
+  }
+  EXPECT_EQ(RgbColorSpace::named("adobe-rgb"), nullptr);
+  // Rec. 2020's red primary is more saturated than sRGB's: pure sRGB red has positive green and
+  // blue deficits… and lies inside Rec. 2020 (all components ≥ 0).
+  const Rgb red = RgbColorSpace::rec2020().rgb_from_xyz(RgbColorSpace::srgb().xyz_from_rgb({1, 0, 0}));
+  EXPECT_GT(red.r, 0.5f);
+  EXPECT_GE(red.g, 0.0f);
+  EXPECT_GE(red.b, 0.0f);
+}
+
+// White balance (Bradford von Kries): the source white becomes the target white, and a colour
+// of the target's white point stays where it is when the source is the target.
+TEST(ColorSpaces, WhiteBalanceMapsTheSourceWhiteToTheTarget) {
+  const Chromaticity a{0.4476f, 0.4074f}, d65{0.3127f, 0.3290f};  // illuminant A, D65
+  const Matrix3 m = white_balance(a, d65);
+  const Xyz src = xyz_from_chromaticity(a, 1.0f);
+  const auto apply = [&](const Xyz& c) {
+    return Xyz{float(m.m[0][0] * c.x + m.m[0][1] * c.y + m.m[0][2] * c.z), float(m.m[1][0] * c.x + m.m[1][1] * c.y + m.m[1][2] * c.z),
+               float(m.m[2][0] * c.x + m.m[2][1] * c.y + m.m[2][2] * c.z)};
+  };
+  const Xyz out = apply(src), target = xyz_from_chromaticity(d65, 1.0f);
+  EXPECT_NEAR(out.x, target.x, 1e-4f);
+  EXPECT_NEAR(out.y, target.y, 1e-4f);
+  EXPECT_NEAR(out.z, target.z, 1e-4f);
+  const Matrix3 same = white_balance(d65, d65);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) EXPECT_NEAR(same.m[i][j], i == j ? 1.0 : 0.0, 1e-9);
+  // Bradford's published A → D65 matrix (Lindbloom), first row.
+  EXPECT_NEAR(m.m[0][0], 0.8446965, 2e-3);
+  EXPECT_NEAR(m.m[0][1], -0.1179225, 2e-3);
+  EXPECT_NEAR(m.m[0][2], 0.3948108, 2e-3);
 }
 
 // A size is checked before anything is allocated: no 65536² image is built to validate 65536².

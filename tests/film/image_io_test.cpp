@@ -3,9 +3,12 @@
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
 #include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
 #include <ImfStringAttribute.h>
 #include <gtest/gtest.h>
 #include <png.h>
+
+#include <cmath>
 
 #include "../spectrum/test_support.h"
 #include "util/error.h"
@@ -75,6 +78,38 @@ TEST(ImageIo, FailedWriteLeavesNothingAndKeepsTheOldFile) {
   std::filesystem::create_directory(existing.folder() / "taken.exr" / "child");
   EXPECT_THROW(write_exr(existing.folder() / "taken.exr", gradient()), InputError);
   EXPECT_EQ(files_in(existing.folder()), 2u);
+}
+
+// Half floats end at 65504: beyond it a value would be stored as infinity, so it is clamped and
+// counted; 32-bit files keep it. Extra channels (Film "gbuffer") are 32-bit floats beside R, G, B.
+TEST(ImageIo, HalfFilesClampAtTheHalfRangeAndExtraChannelsAreFloats) {
+  TemporaryFile scratch("unused", "");
+  Image image(2, 1);
+  image.set_pixel(0, 0, {1e5f, 2.0f, -7e4f});
+  image.set_pixel(1, 0, {65504.0f, 0.5f, 0.0f});
+  const auto half_path = scratch.folder() / "h.exr", float_path = scratch.folder() / "f.exr";
+  EXPECT_EQ(write_exr(half_path, image, ExrPixelType::half), 2u);
+  const Image back = read_exr(half_path);
+  EXPECT_EQ(back.pixel(0, 0).r, 65504.0f);
+  EXPECT_EQ(back.pixel(0, 0).b, -65504.0f);
+  EXPECT_TRUE(std::isfinite(back.pixel(0, 0).r));
+  EXPECT_EQ(back.pixel(1, 0).r, 65504.0f);
+  ImageChannels extra{{"P.Z", "Albedo.R"}, {{123456.75f, 1.0f}, {0.5f, 0.25f}}};
+  EXPECT_EQ(write_exr(float_path, image, ExrPixelType::float32, &extra), 0u);
+  EXPECT_EQ(read_exr(float_path).pixel(0, 0).r, 1e5f);
+  Imf::InputFile file(float_path.c_str());
+  const Imf::Channel* pz = file.header().channels().findChannel("P.Z");
+  ASSERT_NE(pz, nullptr);
+  EXPECT_EQ(pz->type, Imf::FLOAT);
+  ASSERT_NE(file.header().channels().findChannel("Albedo.R"), nullptr);
+  std::vector<float> values(2);
+  Imf::FrameBuffer fb;
+  fb.insert("P.Z", Imf::Slice(Imf::FLOAT, (char*)values.data(), sizeof(float), 2 * sizeof(float)));
+  file.setFrameBuffer(fb);
+  file.readPixels(0, 0);
+  EXPECT_EQ(values[0], 123456.75f);
+  ImageChannels wrong{{"A"}, {{1.0f}}};  // one value for two pixels
+  EXPECT_THROW(write_exr(float_path, image, ExrPixelType::float32, &wrong), InputError);
 }
 
 TEST(ImageIo, SpectralExrFollowsFichetLayout) {

@@ -9,6 +9,7 @@
 #include "integrator/integrator.h"
 #include "scene/parser.h"
 #include "scene/scene_builder.h"
+#include "spectrum/named_spectra.h"
 #include "../spectrum/test_support.h"
 
 namespace prism {
@@ -77,6 +78,118 @@ TEST(SceneBuilder, ObjNormalIndicesOutOfRangeAreErrors) {
   const prism::testing::TemporaryFile file("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nf 1//1 2//1 3//7\n");
   const std::string e = error_of(kCamera, "Shape \"objmesh\" \"string filename\" \"" + file.path().string() + "\"");
   EXPECT_NE(e.find("out of range"), std::string::npos) << e;
+}
+
+
+// Film, PixelFilter and Camera parameters out of range are errors at the parameter (or the
+// directive, for a filter whose values are valid one by one).
+TEST(SceneBuilder, BadFilmFilterAndCameraParametersAreErrorsWithTheirLocation) {
+  struct Case {
+    std::string directives, expected;
+  } cases[] = {
+      {kCamera + "\nPixelFilter \"gaussian\" \"float sigma\" 0", "bad.pbrt:4:1: gaussian filter \"sigma\""},
+      {kCamera + "\nPixelFilter \"box\" \"float xradius\" -1", "bad.pbrt:4:19: pixel filter \"xradius\""},
+      {kCamera + "\nPixelFilter \"sinc\"", "bad.pbrt:4:1: unsupported pixel filter \"sinc\": expected one of box, gaussian"},
+      {kCamera + "\nFilm \"rgb\" \"float iso\" 0", "bad.pbrt:4:12: film \"iso\""},
+      {kCamera + "\nFilm \"rgb\" \"float exposuretime\" -1", "bad.pbrt:4:12: film \"exposuretime\""},
+      {kCamera + "\nFilm \"rgb\" \"float maxcomponentvalue\" 0", "bad.pbrt:4:12: film \"maxcomponentvalue\""},
+      {kCamera + "\nFilm \"rgb\" \"float whitebalance\" 1000", "bad.pbrt:4:12: film \"whitebalance\""},
+      {kCamera + "\nFilm \"rgb\" \"string colorspace\" \"adobe\"", "bad.pbrt:4:12: film \"colorspace\": unknown colour space"},
+      {kCamera + "\nFilm \"rgb\" \"float cropwindow\" [0.5 0.2 0 1]", "bad.pbrt:4:12: film \"cropwindow\""},
+      {kCamera + "\nFilm \"rgb\" \"integer xresolution\" 10 \"integer pixelbounds\" [0 11 0 5]", "film \"pixelbounds\""},
+      {kCamera + "\nFilm \"gbuffer\" \"string coordinatesystem\" \"object\"", "bad.pbrt:4:16: gbuffer \"coordinatesystem\""},
+      {kCamera + "\nFilm \"tiff\"", "bad.pbrt:4:1: unsupported film \"tiff\": expected one of rgb, gbuffer, spectral"},
+      {"Camera \"spherical\" \"string mapping\" \"cube\"", "bad.pbrt:3:26: spherical camera \"mapping\""},
+      {"Camera \"orthographic\" \"float screenwindow\" [1 -1 -1 1]", "bad.pbrt:3:29: camera \"screenwindow\""},
+      {"Camera \"orthographic\" \"float focaldistance\" 0", "bad.pbrt:3:29: camera \"focaldistance\""},
+      {"Camera \"perspective\" \"float shutteropen\" 1 \"float shutterclose\" 0", "camera \"shutterclose\""},
+      {"Camera \"realistic\" \"string lensfile\" \"wide.dat\"", "bad.pbrt:3:7: camera \"realistic\" (lens description files) is not supported"},
+      {"Camera \"fisheye\"", "bad.pbrt:3:7: unsupported camera \"fisheye\": expected one of perspective, orthographic, spherical"},
+      {"ColorSpace \"adobe\"\n" + kCamera, "bad.pbrt:3:7: unknown colour space \"adobe\""},
+  };
+  for (const Case& c : cases) {
+    const std::string e = error_of(c.directives, kSphere);
+    EXPECT_NE(e.find(c.expected), std::string::npos) << c.directives << ": \"" << e << "\"";
+  }
+}
+
+std::unique_ptr<RenderScene> build(const std::string& directives, std::vector<std::string>* warnings = nullptr) {
+  const SceneDescription d = parse_scene_string("LookAt 0 0 5  0 0 0  0 1 0\n" + directives + "\nWorldBegin\n" + kSphere, "ok.pbrt");
+  return build_render_scene(d, [&](const std::string& w) {
+    if (warnings) warnings->push_back(w);
+  });
+}
+
+bool has(const std::vector<std::string>& warnings, const std::string& text) {
+  for (const std::string& w : warnings)
+    if (w.find(text) != std::string::npos) return true;
+  return false;
+}
+
+TEST(SceneBuilder, FilmParametersAsPbrtV4ReadsThem) {
+  std::vector<std::string> warnings;
+  auto scene = build(kCamera + R"(
+    PixelFilter "mitchell" "float xradius" 1.5 "float B" 0.5 "float C" 0.25
+    Film "rgb" "integer xresolution" 40 "integer yresolution" 20 "float iso" 200 "float exposuretime" 0.5
+      "float maxcomponentvalue" 10 "bool savefp16" false "string colorspace" "rec2020" "float cropwindow" [0.25 0.75 0.1 0.5]
+      "string sensor" "canon_eos_100d" "float diagonal" 50)", &warnings);
+  const FilmSettings& f = scene->film;
+  EXPECT_FLOAT_EQ(f.imaging_ratio(), 1.0f);  // 0.5 s · ISO 200 / 100
+  EXPECT_FLOAT_EQ(f.max_component_value, 10.0f);
+  EXPECT_FALSE(f.save_fp16);
+  EXPECT_EQ(f.color_space, &RgbColorSpace::rec2020());
+  // pbrt-v4's crop: ⌈40·0.25⌉ … ⌈40·0.75⌉, ⌈20·0.1⌉ … ⌈20·0.5⌉.
+  EXPECT_EQ(f.x0, 10);
+  EXPECT_EQ(f.film_width(), 20);
+  EXPECT_EQ(f.y0, 2);
+  EXPECT_EQ(f.film_height(), 8);
+  EXPECT_EQ(make_film(*scene).width(), 20);
+  EXPECT_EQ(scene->camera->width(), 40);  // the camera sees the full image
+  EXPECT_EQ(f.filter.settings().type, FilterType::mitchell);
+  EXPECT_FLOAT_EQ(f.filter.radius()[0], 1.5f);
+  EXPECT_FLOAT_EQ(f.filter.radius()[1], 2.0f);
+  EXPECT_FLOAT_EQ(f.filter.settings().b, 0.5f);
+  EXPECT_FLOAT_EQ(f.filter.settings().c, 0.25f);
+  EXPECT_TRUE(has(warnings, "ok.pbrt:6:7: film \"sensor\" \"canon_eos_100d\": prism has no measured curves"));
+  EXPECT_TRUE(has(warnings, "film \"diagonal\" is read but unused"));
+  EXPECT_FALSE(has(warnings, "unused parameter"));
+  // The default filter is pbrt-v4's gaussian; pixel bounds win over a crop window (warned).
+  warnings.clear();
+  scene = build(kCamera + R"(
+    Film "rgb" "integer xresolution" 8 "integer yresolution" 8 "integer pixelbounds" [1 3 2 8] "float cropwindow" [0 1 0 1])",
+                &warnings);
+  EXPECT_EQ(scene->film.filter.settings().type, FilterType::gaussian);
+  EXPECT_FLOAT_EQ(scene->film.filter.radius()[0], 1.5f);
+  EXPECT_EQ(scene->film.film_width(), 2);
+  EXPECT_EQ(scene->film.film_height(), 6);
+  EXPECT_TRUE(has(warnings, "both \"pixelbounds\" and \"cropwindow\""));
+  // ColorSpace before the Film sets its output space; white balance adapts to that space's white.
+  scene = build("ColorSpace \"aces2065-1\"\n" + kCamera + "\nFilm \"rgb\" \"float whitebalance\" 5000");
+  EXPECT_EQ(scene->film.color_space, &RgbColorSpace::aces2065_1());
+  const Xyz d50ish = illuminant_to_xyz(cie_daylight(5000.0f));
+  const Xyz adapted = [&] {
+    const auto& m = scene->film.adaptation.m;
+    return Xyz{float(m[0][0] * d50ish.x + m[0][1] * d50ish.y + m[0][2] * d50ish.z),
+               float(m[1][0] * d50ish.x + m[1][1] * d50ish.y + m[1][2] * d50ish.z),
+               float(m[2][0] * d50ish.x + m[2][1] * d50ish.y + m[2][2] * d50ish.z)};
+  }();
+  const Rgb white = RgbColorSpace::aces2065_1().rgb_from_xyz(adapted);  // the 5000 K daylight comes out neutral
+  EXPECT_NEAR(white.r / white.g, 1.0f, 1e-3f);
+  EXPECT_NEAR(white.b / white.g, 1.0f, 1e-3f);
+}
+
+TEST(SceneBuilder, CamerasOfEveryType) {
+  auto scene = build(R"(Camera "orthographic" "float screenwindow" [-2 2 -2 2] "float lensradius" 0.1 "float focaldistance" 3
+    Film "rgb" "integer xresolution" 8 "integer yresolution" 8)");
+  EXPECT_NE(dynamic_cast<const OrthographicCamera*>(scene->camera.get()), nullptr);
+  scene = build(R"(Camera "spherical" "string mapping" "equirectangular" "float shutteropen" 0 "float shutterclose" 0.5)");
+  const auto* spherical = dynamic_cast<const SphericalCamera*>(scene->camera.get());
+  ASSERT_NE(spherical, nullptr);
+  EXPECT_EQ(spherical->mapping(), SphericalCameraMapping::equirectangular);
+  std::vector<std::string> warnings;
+  scene = build(R"(Camera "spherical")", &warnings);  // equalarea on the default 1280×720 film
+  EXPECT_EQ(dynamic_cast<const SphericalCamera*>(scene->camera.get())->mapping(), SphericalCameraMapping::equal_area);
+  EXPECT_TRUE(has(warnings, "the square map is stretched"));
 }
 
 }  // namespace
