@@ -270,6 +270,17 @@ SpectralImage read_spectral_exr(const std::filesystem::path& path) {
   }
 }
 
+std::vector<std::string> exr_channel_names(const std::filesystem::path& path) {
+  try {
+    Imf::InputFile file(path.c_str());
+    std::vector<std::string> names;
+    for (auto c = file.header().channels().begin(); c != file.header().channels().end(); ++c) names.emplace_back(c.name());
+    return names;
+  } catch (const std::exception& e) {
+    throw InputError(fmt::format("{}: cannot read OpenEXR: {}", path.string(), e.what()));
+  }
+}
+
 Image read_exr(const std::filesystem::path& path) {
   try {
     Imf::InputFile file(path.c_str());

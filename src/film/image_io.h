@@ -4,6 +4,8 @@
 // image. Errors throw InputError naming the file.
 #include <cstdint>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "film/image.h"
 
@@ -41,6 +43,9 @@ bool is_spectral_exr(const std::filesystem::path& path);
 // fit the layout: an unparsable wavelength or unit, two channels at one wavelength, emissive and
 // reflective spectra in one file, or subsampled channels.
 SpectralImage read_spectral_exr(const std::filesystem::path& path);
+
+// The channel names of an OpenEXR file (used by tests and tools); InputError if unreadable.
+std::vector<std::string> exr_channel_names(const std::filesystem::path& path);
 
 // Reads back an RGB OpenEXR (used by tests and tools).
 Image read_exr(const std::filesystem::path& path);

@@ -1,6 +1,7 @@
 // The prism command as a user runs it: output on stdout, errors on stderr, exit statuses.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <regex>
@@ -108,6 +109,51 @@ TEST(Cli, RenderWritesTheImageAndStats) {
   for (const char* key : {"\"integrator\": \"path\"", "\"mode\": \"rgb\"", "\"resolution\": [32, 32]",
                           "\"samples_per_pixel\": 2", "\"rays\"", "\"wall_seconds\"", "\"peak_memory_bytes\""})
     EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
+}
+
+// Film "gbuffer" writes pbrt-v4's extra channels; a half-float file clamps what exceeds 65504,
+// says so once, and counts it in the stats, which also record the film's settings.
+TEST(Cli, GbufferChannelsAndHalfFloatClamping) {
+  const prism::testing::TemporaryFile scene("bright.pbrt", R"(
+    LookAt 0 0 0  0 0 1  0 1 0
+    Camera "perspective" "float fov" 30
+    PixelFilter "triangle"
+    Film "gbuffer" "integer xresolution" 6 "integer yresolution" 4 "float iso" 400
+    WorldBegin
+    AttributeBegin
+      AreaLightSource "diffuse" "rgb L" [100000 1 1]
+      Shape "trianglemesh" "integer indices" [0 1 2 0 2 3] "point3 P" [-9 -9 3  -9 9 3  9 9 3  9 -9 3]
+    AttributeEnd
+  )");
+  const auto exr = scene.folder() / "g.exr", stats = scene.folder() / "stats.json";
+  const Result r = run("render " + scene.path().string() + " -o " + exr.string() + " --spp 2 --stats " + stats.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("values above the half-float range were clamped to 65504"), std::string::npos) << r.err;
+  const prism::Image image = prism::read_exr(exr);
+  EXPECT_EQ(image.width(), 6);
+  const std::vector<std::string> channels = prism::exr_channel_names(exr);
+  for (const char* name : {"R", "Albedo.R", "P.Z", "N.X", "Ns.Y", "u", "v", "Variance.B", "RelativeVariance.R"})
+    EXPECT_NE(std::find(channels.begin(), channels.end(), name), channels.end()) << name;
+  EXPECT_EQ(image.pixel(2, 2).r, 65504.0f);
+  std::ifstream in(stats);
+  const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(json.find("\"half_clamped_values\": 24"), std::string::npos) << json;
+  for (const char* key : {"\"filter\": \"triangle\"", "\"iso\": 400", "\"gbuffer\": true", "\"colorspace\": \"srgb\""})
+    EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
+  // savefp16 false: 32-bit floats, nothing clamped.
+  const prism::testing::TemporaryFile full("full.pbrt", R"(
+    Camera "perspective"
+    Film "rgb" "integer xresolution" 2 "integer yresolution" 2 "bool savefp16" false
+    WorldBegin
+    AttributeBegin
+      AreaLightSource "diffuse" "rgb L" [200000 200000 200000]
+      Shape "trianglemesh" "integer indices" [0 1 2 0 2 3] "point3 P" [-9 -9 3  -9 9 3  9 9 3  9 -9 3]
+    AttributeEnd
+  )");
+  const Result f = run("render " + full.path().string() + " -o " + exr.string() + " --spp 1");
+  ASSERT_EQ(f.status, 0) << f.err;
+  EXPECT_EQ(f.err.find("clamped"), std::string::npos) << f.err;
+  EXPECT_GT(prism::read_exr(exr).pixel(0, 0).r, 65504.0f);
 }
 
 TEST(Cli, OneRenderWritesSeveralOutputs) {
