@@ -174,7 +174,8 @@ Command add_render_command(CLI::App& app) {
               warn(fmt::format("{} samples were scaled down to the film's \"maxcomponentvalue\" {}", film.clamped_samples(),
                                scene->film.max_component_value));
             const float scale = scene->film.imaging_ratio();
-            const Image image = film.to_image(scene->film.output_from_xyz(), scale);
+            Image image = film.to_image(scene->film.output_from_xyz(), scale);
+            image.set_display_window(scene->film.x0, scene->film.y0, scene->film.width, scene->film.height);
             const ImageChannels gbuffer = film.gbuffer_channels(scene->film.color_space->xyz_to_rgb_matrix());
             const ExrPixelType pixel_type = scene->film.save_fp16 ? ExrPixelType::half : ExrPixelType::float32;
             std::uint64_t half_clamped = 0;  // of the first file written (every file holds the same image)

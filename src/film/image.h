@@ -18,10 +18,20 @@ class Image {
   Rgb pixel(int x, int y) const { return pixels_[index(x, y)]; }
   void set_pixel(int x, int y, const Rgb& rgb) { pixels_[index(x, y)] = rgb; }
   const std::vector<Rgb>& pixels() const { return pixels_; }
+  // Where the image lies in a larger one (a crop of a render): its top left pixel and the full
+  // size, written to EXR as the data and display windows. Default: the image is the whole.
+  void set_display_window(int x0, int y0, int full_width, int full_height) {
+    x0_ = x0, y0_ = y0, full_width_ = full_width, full_height_ = full_height;
+  }
+  int x0() const { return x0_; }
+  int y0() const { return y0_; }
+  int full_width() const { return full_width_ > 0 ? full_width_ : width_; }
+  int full_height() const { return full_height_ > 0 ? full_height_ : height_; }
 
  private:
   std::size_t index(int x, int y) const { return std::size_t(y) * std::size_t(width_) + std::size_t(x); }
   int width_ = 0, height_ = 0;
+  int x0_ = 0, y0_ = 0, full_width_ = 0, full_height_ = 0;
   std::vector<Rgb> pixels_;
 };
 

@@ -56,21 +56,33 @@ struct Planes {
   }
 };
 
+// OpenEXR addresses a slice by absolute pixel coordinates: with a data window at (x0, y0) the
+// base pointer is shifted back by it.
 template <typename T>
-void insert_slice(Imf::FrameBuffer& fb, const char* name, Imf::PixelType type, const T* base, int width) {
-  fb.insert(name, Imf::Slice(type, (char*)base, sizeof(T), sizeof(T) * std::size_t(width)));
+void insert_slice(Imf::FrameBuffer& fb, const char* name, Imf::PixelType type, const T* base, int width, int x0 = 0,
+                  int y0 = 0) {
+  const std::ptrdiff_t offset = std::ptrdiff_t(x0) + std::ptrdiff_t(y0) * std::ptrdiff_t(width);
+  fb.insert(name, Imf::Slice(type, (char*)(base - offset), sizeof(T), sizeof(T) * std::size_t(width)));
 }
 
-void add_rgb(Imf::Header& header, Imf::FrameBuffer& fb, const Planes& planes, int width) {
+// The header of an image that may be a crop: its data window inside the full display window.
+Imf::Header exr_header(const Image& image) {
+  const Imath::Box2i display(Imath::V2i(0, 0), Imath::V2i(image.full_width() - 1, image.full_height() - 1));
+  const Imath::Box2i data(Imath::V2i(image.x0(), image.y0()),
+                          Imath::V2i(image.x0() + image.width() - 1, image.y0() + image.height() - 1));
+  return Imf::Header(display, data);
+}
+
+void add_rgb(Imf::Header& header, Imf::FrameBuffer& fb, const Planes& planes, int width, int x0 = 0, int y0 = 0) {
   for (const char* name : {"R", "G", "B"}) header.channels().insert(name, Imf::Channel(planes.type));
   if (planes.type == Imf::HALF) {
-    insert_slice(fb, "R", Imf::HALF, planes.hr.data(), width);
-    insert_slice(fb, "G", Imf::HALF, planes.hg.data(), width);
-    insert_slice(fb, "B", Imf::HALF, planes.hb.data(), width);
+    insert_slice(fb, "R", Imf::HALF, planes.hr.data(), width, x0, y0);
+    insert_slice(fb, "G", Imf::HALF, planes.hg.data(), width, x0, y0);
+    insert_slice(fb, "B", Imf::HALF, planes.hb.data(), width, x0, y0);
   } else {
-    insert_slice(fb, "R", Imf::FLOAT, planes.r.data(), width);
-    insert_slice(fb, "G", Imf::FLOAT, planes.g.data(), width);
-    insert_slice(fb, "B", Imf::FLOAT, planes.b.data(), width);
+    insert_slice(fb, "R", Imf::FLOAT, planes.r.data(), width, x0, y0);
+    insert_slice(fb, "G", Imf::FLOAT, planes.g.data(), width, x0, y0);
+    insert_slice(fb, "B", Imf::FLOAT, planes.b.data(), width, x0, y0);
   }
 }
 
@@ -126,13 +138,13 @@ std::uint64_t write_exr(const std::filesystem::path& path, const Image& image, E
     for (const auto& plane : extra->planes)
       if (plane.size() != pixels) throw InputError(fmt::format("{}: an extra channel of the wrong size", path.string()));
   write_atomically(path, [&](const std::filesystem::path& temporary) {
-    Imf::Header header(image.width(), image.height());
+    Imf::Header header = exr_header(image);
     Imf::FrameBuffer fb;
-    add_rgb(header, fb, planes, image.width());
+    add_rgb(header, fb, planes, image.width(), image.x0(), image.y0());
     if (extra)
       for (std::size_t i = 0; i < extra->names.size(); ++i) {
         header.channels().insert(extra->names[i], Imf::Channel(Imf::FLOAT));
-        insert_slice(fb, extra->names[i].c_str(), Imf::FLOAT, extra->planes[i].data(), image.width());
+        insert_slice(fb, extra->names[i].c_str(), Imf::FLOAT, extra->planes[i].data(), image.width(), image.x0(), image.y0());
       }
     Imf::OutputFile file(temporary.c_str(), header);
     file.setFrameBuffer(fb);

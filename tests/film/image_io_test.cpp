@@ -112,6 +112,26 @@ TEST(ImageIo, HalfFilesClampAtTheHalfRangeAndExtraChannelsAreFloats) {
   EXPECT_THROW(write_exr(float_path, image, ExrPixelType::float32, &wrong), InputError);
 }
 
+// A crop of a render keeps its place: the data window inside the full display window.
+TEST(ImageIo, CropsKeepTheirPlaceInTheDisplayWindow) {
+  TemporaryFile scratch("unused", "");
+  Image crop = gradient();
+  crop.set_display_window(3, 2, 20, 10);
+  const auto path = scratch.folder() / "crop.exr";
+  write_exr(path, crop, ExrPixelType::float32);
+  Imf::InputFile file(path.c_str());
+  const Imath::Box2i data = file.header().dataWindow(), display = file.header().displayWindow();
+  EXPECT_EQ(data.min.x, 3);
+  EXPECT_EQ(data.min.y, 2);
+  EXPECT_EQ(data.max.x, 3 + 7 - 1);
+  EXPECT_EQ(display.max.x, 19);
+  EXPECT_EQ(display.max.y, 9);
+  const Image back = read_exr(path);
+  ASSERT_EQ(back.width(), 7);
+  EXPECT_EQ(back.pixel(6, 4).r, crop.pixel(6, 4).r);
+  EXPECT_EQ(back.pixel(2, 3).g, crop.pixel(2, 3).g);
+}
+
 TEST(ImageIo, SpectralExrFollowsFichetLayout) {
   TemporaryFile scratch("unused", "");
   SpectralImage spectral{3, 2, {450.0f, 550.5f}, {std::vector<float>(6, 1.0f), std::vector<float>(6, 2.0f)}};
