@@ -39,13 +39,14 @@ std::filesystem::path two_texel_png(const std::string& name, float left, float r
   return path;
 }
 
-// A quad facing the camera, lit by a uniform sky, seen by a 16×8 camera; `material` is the
+// A quad facing the camera, lit by a uniform sky, seen by a 16×8 camera (box filter); `material` is the
 // quad's. pbrt's camera space is left-handed: looking down −z with +y up, world +x (u = 1) is on
 // the image's left.
 std::string quad_scene(const std::string& textures, const std::string& material, const std::string& quad_parameters = "") {
   return R"(
     LookAt 0 0 1.2  0 0 0  0 1 0
     Camera "perspective" "float fov" 45
+    PixelFilter "box"  # the halves are compared: samples stay in their pixel
     Film "rgb" "integer xresolution" 16 "integer yresolution" 8
     Sampler "independent" "integer pixelsamples" 16
     Integrator "path" "integer maxdepth" 1
