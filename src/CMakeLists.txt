@@ -41,6 +41,8 @@ add_library(prism_core STATIC
   util/memory.cpp
   spectrum/rgb_spectrum_table.cpp
   spectrum/wavelength_sampling.cpp
+  geometry/piecewise_constant.cpp
+  sampler/pixel_sampler.cpp
   geometry/transform.cpp
   texture/mapping.cpp
   texture/noise.cpp
@@ -67,6 +69,8 @@ add_library(prism_core STATIC
   film/film.cpp
   film/filter.cpp
   camera/camera.cpp
+  light/environment_map.cpp
+  light/projection_image.cpp
   light/light.cpp
   scene/render_scene.cpp
   scene/transport_spectra.cpp

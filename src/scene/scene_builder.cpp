@@ -17,6 +17,8 @@
 #include "spectrum/cie.h"
 #include "spectrum/color_space.h"
 #include "spectrum/named_spectra.h"
+#include "spectrum/rgb_to_spectrum.h"
+#include "texture/image_texture.h"
 
 namespace prism {
 namespace {
@@ -228,7 +230,9 @@ std::shared_ptr<TriangleMesh> make_mesh(const ShapeEntity& shape, const Transfor
       throw InputError(shape.where, fmt::format("{}: a \"uv\" is not finite (NaN or infinite)", shape.type));
     mesh->uvs.push_back({uv[0], uv[1]});
   }
-  for (const Normal3& n : data.n) {
+  // A singular transform flattens the mesh (pbrt-v4 accepts it): its triangles have no area and
+  // its normals no meaning, so they are dropped.
+  for (const Normal3& n : render_from_object.is_invertible() ? data.n : std::vector<Normal3>{}) {
     // A zero normal (scanned meshes have some) stays zero rather than NaN: the interpolated
     // normal of its triangles then leans on the other vertices, or falls back to the face's.
     const Normal3 m = render_from_object(n);
@@ -254,6 +258,13 @@ void add_shape(RenderScene& scene, const SceneDescription& d, const ShapeEntity&
   if (material == -1) {
     if (shape.area_light >= 0) throw InputError(shape.where, "an \"interface\" shape cannot be an area light");
     for (const Parameter& p : shape.params.parameters()) p.used = true;  // deliberately not built, not unread
+    return;
+  }
+  const bool mesh_type = shape.type == "trianglemesh" || shape.type == "plymesh" || shape.type == "objmesh";
+  if (!render_from_object.is_invertible() && !mesh_type) {
+    // A quadric under a singular transform has no area, so nothing to render (as in pbrt-v4,
+    // whose rays never hit it); its parameters are not unread.
+    for (const Parameter& p : shape.params.parameters()) p.used = true;
     return;
   }
   unsigned geometry = 0;
@@ -302,6 +313,138 @@ void add_shape(RenderScene& scene, const SceneDescription& d, const ShapeEntity&
   }
 }
 
+// A light's image ("string filename"): linear RGB texels (grey images repeated; 8-bit files
+// decoded from sRGB), finite and clamped to ≥ 0 as pbrt-v4 does.
+struct LightImage {
+  std::filesystem::path path;
+  int width = 0, height = 0;
+  std::vector<Rgb> texels;
+};
+
+LightImage read_light_image(const LightEntity& l) {
+  const Parameter* p = l.params.find("filename");
+  if (!p) throw InputError(l.where, fmt::format("{} light: expected an image (\"string filename\")", l.type));
+  LightImage result;
+  result.path = l.params.get_filename("filename");
+  const TextureImage image = read_image(result.path, ColorEncoding{ColorEncoding::Kind::srgb});
+  result.width = image.width(), result.height = image.height();
+  result.texels.resize(std::size_t(result.width) * std::size_t(result.height));
+  for (int y = 0; y < result.height; ++y) {
+    for (int x = 0; x < result.width; ++x) {
+      float c[3];
+      for (int k = 0; k < 3; ++k) c[k] = image.texel(x, y, image.channels() >= 3 ? k : 0, WrapMode::clamp);
+      for (float v : c)
+        if (!std::isfinite(v))
+          throw InputError(p->where, fmt::format("{}: texel ({}, {}) is not finite; a light's image needs finite values",
+                                                 result.path.string(), x, y));
+      result.texels[std::size_t(y) * std::size_t(result.width) + std::size_t(x)] = {std::max(c[0], 0.0f), std::max(c[1], 0.0f),
+                                                                                      std::max(c[2], 0.0f)};
+    }
+  }
+  return result;
+}
+
+// pbrt-v4's "goniometric" light: intensity I × a grey equal-area image (the RGB average), in
+// light space with y and z swapped; "power" scales by the image's mean, as pbrt-v4 does.
+GoniometricLight make_goniometric_light(const LightEntity& l, bool rgb) {
+  LightImage image;
+  if (l.params.has("filename")) {
+    image = read_light_image(l);
+    if (image.width != image.height)
+      throw InputError(l.params.find("filename")->where, fmt::format("{}: a goniometric light's image is an equal-area square; "
+                                                                    "this one is {}×{}", image.path.string(), image.width, image.height));
+  } else {  // pbrt-v4 accepts that too: uniform in every direction
+    image = {{}, 1, 1, {Rgb{1, 1, 1}}};
+  }
+  for (Rgb& c : image.texels) c.r = c.g = c.b = (c.r + c.g + c.b) / 3.0f;
+  GoniometricLight light;
+  light.image = std::make_shared<const EnvironmentMap>(image.width, image.height, std::move(image.texels), EnvironmentLayout::equal_area);
+  Matrix4 swap_yz;
+  swap_yz.m = {{{1, 0, 0, 0}, {0, 0, 1, 0}, {0, 1, 0, 0}, {0, 0, 0, 1}}};
+  light.render_from_light = l.render_from_light * Transform(swap_yz, swap_yz);
+  if (!light.render_from_light.is_invertible()) throw InputError(l.where, "goniometric light: the light's transform is singular");
+  light.position = light.render_from_light(Point3(0, 0, 0));
+  const float k_e = 4.0f * std::numbers::pi_v<float> * light.image->mean().r;
+  light.intensity = spectrum_for_transport(emission(l, "I", "power", k_e), SpectrumUsage::emission, rgb);
+  return light;
+}
+
+// pbrt-v4's "projection" light: an RGB slide projected with "fov" (90) down the light's +z, y
+// flipped as pbrt-v4 does; "power" scales by ∫ luminance dω over the slide.
+ProjectionLight make_projection_light(const LightEntity& l, bool rgb) {
+  LightImage image = read_light_image(l);
+  const float fov = l.params.get_float("fov", 90.0f);
+  if (!(fov > 0.0f && fov < 180.0f))
+    throw InputError(l.params.find("fov")->where, "projection light \"fov\": expected an angle between 0 and 180 degrees");
+  ProjectionLight light;
+  light.image = std::make_shared<const ProjectionImage>(image.width, image.height, std::move(image.texels), fov);
+  light.render_from_light = l.render_from_light * Transform::scale(1, -1, 1);
+  if (!light.render_from_light.is_invertible()) throw InputError(l.where, "projection light: the light's transform is singular");
+  light.position = light.render_from_light(Point3(0, 0, 0));
+  light.scale = l.params.get_float("scale", 1.0f);
+  const Rgb mean = light.image->mean_projected();
+  if (const float phi_v = l.params.get_float("power", -1.0f); phi_v > 0.0f) {
+    const float k_e = light.image->plane_area() * RgbColorSpace::srgb().xyz_from_rgb(mean).y;
+    if (!(k_e > 0.0f)) throw InputError(l.params.find("power")->where, "projection light \"power\": the image is black");
+    light.scale *= phi_v / k_e;
+  }
+  light.mean_intensity = spectrum_for_transport(
+      rgb_illuminant_spectrum({mean.r * light.scale, mean.g * light.scale, mean.b * light.scale}), SpectrumUsage::emission, rgb);
+  return light;
+}
+
+// pbrt-v4's image "infinite" light. The image is square (pbrt-v4's equal-area layout) or twice
+// as wide as high (equirectangular, prism's extension); its texels are linear sRGB (8-bit files
+// decoded from sRGB). "illuminance" scales it as pbrt-v4 does (see below); "portal" (4 points)
+// limits it to what is seen through that rectangle.
+ImageInfiniteLight make_image_infinite_light(const LightEntity& l, bool rgb) {
+  const ParameterList& p = l.params;
+  const auto where = [&](const char* name) { return p.has(name) ? p.find(name)->where : l.where; };
+  if (p.has("L") && p.has("filename"))
+    throw InputError(where("L"), "infinite light: give \"L\" or \"filename\", not both");
+  if (!p.has("filename")) throw InputError(where("portal"), "infinite light: a \"portal\" needs an image (\"filename\")");
+  LightImage image = read_light_image(l);
+  const int width = image.width, height = image.height;
+  EnvironmentLayout layout;
+  if (width == height) layout = EnvironmentLayout::equal_area;
+  else if (width == 2 * height) layout = EnvironmentLayout::equirectangular;
+  else
+    throw InputError(where("filename"), fmt::format("{}: an environment map is square (equal-area) or twice as wide as high "
+                                                    "(equirectangular); this one is {}×{}", image.path.string(), width, height));
+  ImageInfiniteLight light;
+  light.map = std::make_shared<const EnvironmentMap>(width, height, std::move(image.texels), layout);
+  if (!l.render_from_light.is_invertible()) throw InputError(l.where, "infinite light: the light's transform is singular");
+  light.render_from_light = l.render_from_light;
+  light.scale = p.get_float("scale", 1.0f);
+  if (const float e_v = p.get_float("illuminance", -1.0f); e_v > 0.0f) {
+    // pbrt-v4's estimate of the map's illuminance: its texel sum weighted by 2π/N, half the
+    // true value (each texel subtends 4π/N); kept, so that the scene renders as in pbrt-v4.
+    const float k_e = 0.5f * light.map->upper_hemisphere_illuminance();
+    if (!(k_e > 0.0f)) throw InputError(where("illuminance"), "infinite light \"illuminance\": the map is black above the horizon");
+    light.scale *= e_v / k_e;
+  }
+  const Rgb mean = light.map->mean();
+  light.mean_radiance = spectrum_for_transport(
+      rgb_illuminant_spectrum({mean.r * light.scale, mean.g * light.scale, mean.b * light.scale}), SpectrumUsage::emission, rgb);
+  if (p.has("portal")) {
+    const std::vector<Point3> v = p.get_point3s("portal");
+    if (v.size() != 4) throw InputError(where("portal"), "infinite light \"portal\": expected 4 points");
+    LightPortal portal;
+    // pbrt-v4 gives the portal in world space, as prism's render space.
+    portal.corner = v[0], portal.edge_u = v[1] - v[0], portal.edge_v = v[3] - v[0];
+    const Vector3 n = cross(portal.edge_u, portal.edge_v);
+    portal.area = length(n);
+    const Vector3 closing = (v[2] - v[0]) - (portal.edge_u + portal.edge_v);
+    const float size = std::max(length(portal.edge_u), length(portal.edge_v));
+    if (!(portal.area > 0.0f) || length(closing) > 1e-3f * size ||
+        std::abs(dot(portal.edge_u, portal.edge_v)) > 1e-3f * length(portal.edge_u) * length(portal.edge_v))
+      throw InputError(where("portal"), "infinite light \"portal\": expected the 4 corners of a rectangle, in order");
+    portal.n = Normal3(n / portal.area);
+    light.portal = portal;
+  }
+  return light;
+}
+
 Light make_light(const LightEntity& l, bool rgb, const Warn& warn) {
   constexpr float pi = std::numbers::pi_v<float>;
   const Transform& t = l.render_from_light;
@@ -322,6 +465,10 @@ Light make_light(const LightEntity& l, bool rgb, const Warn& warn) {
     const float k_e = 2.0f * pi * (1.0f - 0.5f * (spot.cos_falloff_start + spot.cos_falloff_end));
     spot.intensity = spectrum_for_transport(emission(l, "I", "power", k_e), SpectrumUsage::emission, rgb);
     light = std::move(spot);
+  } else if (l.type == "goniometric") {
+    light = make_goniometric_light(l, rgb);
+  } else if (l.type == "projection") {
+    light = make_projection_light(l, rgb);
   } else if (l.type == "distant") {
     const Point3 from = l.params.get_point3("from", Point3(0, 0, 0)), to = l.params.get_point3("to", Point3(0, 0, 1));
     const Vector3 w = t(from - to);
@@ -330,14 +477,14 @@ Light make_light(const LightEntity& l, bool rgb, const Warn& warn) {
     distant.w_to_light = normalize(w);
     distant.radiance = spectrum_for_transport(emission(l, "L", "illuminance", 1.0f), SpectrumUsage::emission, rgb);
     light = std::move(distant);
+  } else if (l.type == "infinite" && (l.params.has("filename") || l.params.has("portal"))) {
+    light = make_image_infinite_light(l, rgb);
   } else if (l.type == "infinite") {
-    if (l.params.has("filename"))
-      throw InputError(l.params.find("filename")->where, "infinite light: image maps are not supported yet; give \"L\"");
     UniformInfiniteLight infinite;
     infinite.radiance = spectrum_for_transport(emission(l, "L", "illuminance", pi), SpectrumUsage::emission, rgb);
     light = std::move(infinite);
   } else {
-    unsupported(l, "light", "point, spot, distant, infinite (and area lights through AreaLightSource)");
+    unsupported(l, "light", "point, spot, goniometric, projection, distant, infinite (and area lights through AreaLightSource)");
   }
   report_unused(l, warn);
   return light;
@@ -467,6 +614,7 @@ std::unique_ptr<const Camera> build_camera(const SceneDescription& d, const Film
   if (!d.camera) throw InputError(FileLocation{d.base_folder.string()}, "the scene has no Camera");
   const CameraEntity& c = *d.camera;
   const ParameterList& p = c.params;
+  if (!c.camera_from_world.is_invertible()) throw InputError(c.where, "Camera: the camera transform is singular");
   // No motion blur: the shutter interval is read and checked, and nothing moves.
   const float open = p.get_float("shutteropen", 0.0f), close = p.get_float("shutterclose", 1.0f);
   if (!(close >= open)) throw InputError(where_of(c, "shutterclose"), "camera \"shutterclose\": expected a time not before \"shutteropen\"");
@@ -548,7 +696,8 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const
         for (const ShapeEntity& shape : def.shapes)
           add_shape(*scene, d, shape, shape.render_from_object, material_index, prototype, textures, warn);
       }
-      scene->geometry.add_instance(prototype, use.render_from_instance);
+      // A singular placement flattens the instance to nothing: skipped, as it has no area.
+      if (use.render_from_instance.is_invertible()) scene->geometry.add_instance(prototype, use.render_from_instance);
     }
   }
   textures.finish();
