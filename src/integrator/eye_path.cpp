@@ -27,6 +27,8 @@ CameraSample<W> sample_camera(const RenderScene& scene, int x, int y, Rng& rng) 
   c.wavelengths = sample_camera_wavelengths<W>(scene, rng.uniform());
   const float ux = rng.uniform(), uy = rng.uniform();
   const FilterSample fs = scene.film.filter.sample({ux, uy});
+  // (For the box of radius ½, dx = u − ½ exactly: (x + ½) + dx rounds x + u once, as the jitter
+  // x + u before filters did.)
   const float px = float(x + scene.film.x0) + 0.5f + fs.dx, py = float(y + scene.film.y0) + 0.5f + fs.dy;
   c.filter_weight = fs.weight;
   c.ray = scene.camera->generate_ray(px, py, {rng.uniform(), rng.uniform()});

@@ -164,14 +164,20 @@ TEST(PixelFilter, SampledOffsetsFollowTheTabulatedDensity) {
   }
 }
 
-// Box at radius 0.5 is today's pixel jitter: offset u − ½, weight 1 (the same image as before).
+// Box at radius 0.5 is the earlier pixel jitter: offset exactly u − ½ for the random stream's
+// u (multiples of 2⁻²⁴), weight 1; the raster position (x + ½) + (u − ½) then rounds the exact
+// x + u once, as float(x) + u did, so box images are bit for bit those of before.
 TEST(PixelFilter, BoxIsUniformJitterWithUnitWeight) {
   const PixelFilter box = filter_of(FilterType::box);
-  for (const float u : {0.0f, 0.1f, 0.5f, 0.9999f}) {
-    const FilterSample s = box.sample({u, 1.0f - u});
-    EXPECT_FLOAT_EQ(s.dx, u - 0.5f);
-    EXPECT_FLOAT_EQ(s.dy, 0.5f - u);
-    EXPECT_EQ(s.weight, 1.0f);
+  std::mt19937 rng(1);
+  for (int i = 0; i < 100000; ++i) {
+    const float u = float(rng() >> 8) * 0x1p-24f, v = float(rng() >> 8) * 0x1p-24f;
+    const FilterSample s = box.sample({u, v});
+    ASSERT_EQ(s.dx, u - 0.5f);
+    ASSERT_EQ(s.dy, v - 0.5f);
+    ASSERT_EQ(s.weight, 1.0f);
+    const int x = int(rng() % 4096);
+    ASSERT_EQ(float(x) + 0.5f + s.dx, float(x) + u);
   }
   // The gaussian's weights are all exactly one (it is positive everywhere inside its radius).
   const PixelFilter g = filter_of(FilterType::gaussian);
