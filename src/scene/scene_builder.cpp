@@ -532,14 +532,17 @@ void build_film(FilmSettings& film, const SceneDescription& d, const SceneOverri
   }
   film.white_balance = p.get_float("whitebalance", 0.0f);
   if (film.white_balance != 0.0f) {
-    // von Kries adaptation (Bradford) from the CIE daylight illuminant of that temperature to
-    // the output colour space's white, as pbrt-v4's sensor "cie1931" does.
-    if (!(film.white_balance >= 4000.0f && film.white_balance <= 25000.0f))
+    // von Kries adaptation (Bradford) from the illuminant of that temperature to the output
+    // colour space's white, as pbrt-v4's sensor "cie1931" does. pbrt-v4's illuminant: the
+    // temperature rescaled to the current value of Planck's c₂ (T·1.4388/1.4380), a blackbody
+    // below 4000 K and the CIE daylight illuminant from there on.
+    const float cct = film.white_balance * 1.4388f / 1.4380f;
+    if (!(film.white_balance > 0.0f) || cct > 25000.0f)
       throw InputError(where_of(f, "whitebalance"),
-                       fmt::format("film \"whitebalance\": expected 0 (none) or a daylight temperature of 4000 to 25000 K, got {}",
-                                   film.white_balance));
-    const Chromaticity source = chromaticity(illuminant_to_xyz(cie_daylight(film.white_balance)));
-    film.adaptation = white_balance(source, film.color_space->white());
+                       fmt::format("film \"whitebalance\": expected 0 (none) or a temperature above 0 and up to 25000 K "
+                                   "(the CIE daylight illuminants' range), got {}", film.white_balance));
+    const Spectrum illuminant = cct < 4000.0f ? Spectrum::blackbody(cct) : cie_daylight(cct);
+    film.adaptation = white_balance(chromaticity(illuminant_to_xyz(illuminant)), film.color_space->white());
   }
   {
     const Spectrum& white = film.color_space->illuminant();

@@ -93,7 +93,8 @@ TEST(SceneBuilder, BadFilmFilterAndCameraParametersAreErrorsWithTheirLocation) {
       {kCamera + "\nFilm \"rgb\" \"float iso\" 0", "bad.pbrt:4:12: film \"iso\""},
       {kCamera + "\nFilm \"rgb\" \"float exposuretime\" -1", "bad.pbrt:4:12: film \"exposuretime\""},
       {kCamera + "\nFilm \"rgb\" \"float maxcomponentvalue\" 0", "bad.pbrt:4:12: film \"maxcomponentvalue\""},
-      {kCamera + "\nFilm \"rgb\" \"float whitebalance\" 1000", "bad.pbrt:4:12: film \"whitebalance\""},
+      {kCamera + "\nFilm \"rgb\" \"float whitebalance\" -1000", "bad.pbrt:4:12: film \"whitebalance\""},
+      {kCamera + "\nFilm \"rgb\" \"float whitebalance\" 40000", "bad.pbrt:4:12: film \"whitebalance\""},
       {kCamera + "\nFilm \"rgb\" \"string colorspace\" \"adobe\"", "bad.pbrt:4:12: film \"colorspace\": unknown colour space"},
       {kCamera + "\nFilm \"rgb\" \"float cropwindow\" [0.5 0.2 0 1]", "bad.pbrt:4:12: film \"cropwindow\""},
       {kCamera + "\nFilm \"rgb\" \"integer xresolution\" 10 \"integer pixelbounds\" [0 11 0 5]", "film \"pixelbounds\""},
@@ -166,7 +167,7 @@ TEST(SceneBuilder, FilmParametersAsPbrtV4ReadsThem) {
   // ColorSpace before the Film sets its output space; white balance adapts to that space's white.
   scene = build("ColorSpace \"aces2065-1\"\n" + kCamera + "\nFilm \"rgb\" \"float whitebalance\" 5000");
   EXPECT_EQ(scene->film.color_space, &RgbColorSpace::aces2065_1());
-  const Xyz d50ish = illuminant_to_xyz(cie_daylight(5000.0f));
+  const Xyz d50ish = illuminant_to_xyz(cie_daylight(5000.0f * 1.4388f / 1.4380f));
   const Xyz adapted = [&] {
     const auto& m = scene->film.adaptation.m;
     return Xyz{float(m[0][0] * d50ish.x + m[0][1] * d50ish.y + m[0][2] * d50ish.z),
@@ -176,6 +177,15 @@ TEST(SceneBuilder, FilmParametersAsPbrtV4ReadsThem) {
   const Rgb white = RgbColorSpace::aces2065_1().rgb_from_xyz(adapted);  // the 5000 K daylight comes out neutral
   EXPECT_NEAR(white.r / white.g, 1.0f, 1e-3f);
   EXPECT_NEAR(white.b / white.g, 1.0f, 1e-3f);
+  // Below 4000 K the source white is a blackbody's (pbrt-v4's choice): warm light made neutral.
+  scene = build(kCamera + "\nFilm \"rgb\" \"float whitebalance\" 3000");
+  const Xyz warm = illuminant_to_xyz(Spectrum::blackbody(3000.0f * 1.4388f / 1.4380f));
+  const auto& m = scene->film.adaptation.m;
+  const Rgb neutral = RgbColorSpace::srgb().rgb_from_xyz(
+      {float(m[0][0] * warm.x + m[0][1] * warm.y + m[0][2] * warm.z), float(m[1][0] * warm.x + m[1][1] * warm.y + m[1][2] * warm.z),
+       float(m[2][0] * warm.x + m[2][1] * warm.y + m[2][2] * warm.z)});
+  EXPECT_NEAR(neutral.r / neutral.g, 1.0f, 1e-3f);
+  EXPECT_NEAR(neutral.b / neutral.g, 1.0f, 1e-3f);
 }
 
 TEST(SceneBuilder, CamerasOfEveryType) {
