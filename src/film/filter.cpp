@@ -79,14 +79,24 @@ FilterAxis::FilterAxis(float radius, std::vector<float> values) : radius_(radius
   }
   for (float& c : cdf_) c = abs_sum > 0.0 ? float(c / abs_sum) : 0.0f;
   cdf_.back() = 1.0f;
+  // A guide table (Chen & Wu's cutpoint method): guide_[k] is the cell holding u = k/n, from
+  // which the cell of any u in [k/n, (k+1)/n) is a short forward scan away.
+  guide_.resize(std::size_t(n));
+  int i = 0;
+  for (int k = 0; k < n; ++k) {
+    const float u = float(k) / float(n);
+    while (i < n - 1 && !(cdf_[std::size_t(i) + 1] > u)) ++i;
+    guide_[std::size_t(k)] = i;
+  }
   abs_integral_ = float(abs_sum * cell_);
   integral_ = float(sum * cell_);
 }
 
 float FilterAxis::sample(float u, float& weight) const {
   // The cell whose cdf interval holds u (zero-width cells are never chosen), then uniform in it.
-  const auto it = std::upper_bound(cdf_.begin(), cdf_.end(), u);
-  const int i = std::clamp(int(it - cdf_.begin()) - 1, 0, int(values_.size()) - 1);
+  const int n = int(values_.size());
+  int i = guide_[std::size_t(std::clamp(int(u * float(n)), 0, n - 1))];
+  while (i < n - 1 && !(cdf_[std::size_t(i) + 1] > u)) ++i;
   const float width = cdf_[std::size_t(i) + 1] - cdf_[std::size_t(i)];
   const float t = width > 0.0f ? std::clamp((u - cdf_[std::size_t(i)]) / width, 0.0f, 1.0f) : 0.5f;
   // f/pdf with pdf = |fᵢ|/∫|f|, normalised by ∫f: ±∫|f|/∫f.

@@ -51,6 +51,7 @@ class FilterAxis {
  private:
   float radius_ = 0.5f, cell_ = 1.0f;
   std::vector<float> values_, cdf_;  // cdf_: cells + 1 entries, 0 … 1
+  std::vector<int> guide_;            // the cell of u = k/cells
   float abs_integral_ = 1.0f, integral_ = 1.0f;
 };
 
