@@ -78,11 +78,11 @@ std::string film_settings_json(const FilmSettings& f) {
   return fmt::format(
       "\"filter\": \"{}\", \"xradius\": {}, \"yradius\": {}, \"resolution\": [{}, {}], \"pixelbounds\": [{}, {}, {}, {}], "
       "\"iso\": {}, \"exposuretime\": {}, \"whitebalance\": {}, \"sensor\": \"{}\", \"colorspace\": \"{}\", "
-      "\"maxcomponentvalue\": {}, \"savefp16\": {}, \"gbuffer\": {}",
+      "\"maxcomponentvalue\": {}, \"savefp16\": {}, \"diagonal\": {}, \"gbuffer\": {}",
       filter_name(fs.type), json_number(fs.radius_x), json_number(fs.radius_y), f.width, f.height, f.x0,
       f.x0 + f.film_width(), f.y0, f.y0 + f.film_height(), json_number(f.iso), json_number(f.exposure_time),
       json_number(f.white_balance), f.sensor, f.color_space_name, json_number(f.max_component_value), f.save_fp16,
-      f.gbuffer);
+      json_number(f.diagonal_mm), f.gbuffer);
 }
 
 Film make_film(const RenderScene& scene) {

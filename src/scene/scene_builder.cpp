@@ -510,8 +510,8 @@ void build_film(FilmSettings& film, const SceneDescription& d, const SceneOverri
   film.exposure_time = positive("exposuretime", 1.0f);
   film.max_component_value = positive("maxcomponentvalue", std::numeric_limits<float>::infinity());
   film.save_fp16 = p.get_bool("savefp16", true);
+  film.diagonal_mm = positive("diagonal", 35.0f);
   if (p.has("diagonal")) {  // the film's size (mm) matters to pbrt-v4's realistic camera alone
-    p.get_float("diagonal", 35.0f);
     warn(fmt::format("{}: film \"diagonal\" is read but unused (it sizes the film of a realistic camera, which prism "
                      "does not have)", where_of(f, "diagonal").to_string()));
   }

@@ -138,7 +138,8 @@ TEST(Cli, GbufferChannelsAndHalfFloatClamping) {
   std::ifstream in(stats);
   const std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(json.find("\"half_clamped_values\": 24"), std::string::npos) << json;
-  for (const char* key : {"\"filter\": \"triangle\"", "\"iso\": 400", "\"gbuffer\": true", "\"colorspace\": \"srgb\""})
+  for (const char* key : {"\"filter\": \"triangle\"", "\"iso\": 400", "\"gbuffer\": true", "\"colorspace\": \"srgb\"",
+                          "\"diagonal\": 35"})
     EXPECT_NE(json.find(key), std::string::npos) << key << " in " << json;
   // savefp16 false: 32-bit floats, nothing clamped.
   const prism::testing::TemporaryFile full("full.pbrt", R"(
