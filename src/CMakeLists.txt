@@ -71,6 +71,7 @@ add_library(prism_core STATIC
   film/image.cpp
   film/image_io.cpp
   film/film.cpp
+  film/filter.cpp
   camera/camera.cpp
   light/environment_map.cpp
   light/projection_image.cpp

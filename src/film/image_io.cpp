@@ -30,15 +30,25 @@ namespace prism {
 namespace {
 
 // Planar copies of an image's channels, in the pixel type the file will hold (OpenEXR's
-// OutputFile does not convert between frame-buffer and file types).
+// OutputFile does not convert between frame-buffer and file types). Half floats hold at most
+// 65504: larger magnitudes would become infinities, so they are clamped there and counted.
+constexpr float kHalfMax = 65504.0f;
 struct Planes {
   Imf::PixelType type;
   std::vector<float> r, g, b;
   std::vector<half> hr, hg, hb;
+  std::uint64_t clamped = 0;
   Planes(const Image& image, Imf::PixelType pixel_type) : type(pixel_type) {
+    const auto to_half = [&](float v) {
+      if (v > kHalfMax || v < -kHalfMax) {
+        ++clamped;
+        v = std::clamp(v, -kHalfMax, kHalfMax);
+      }
+      return half(v);
+    };
     for (const Rgb& p : image.pixels()) {
       if (type == Imf::HALF) {
-        hr.push_back(half(p.r)), hg.push_back(half(p.g)), hb.push_back(half(p.b));
+        hr.push_back(to_half(p.r)), hg.push_back(to_half(p.g)), hb.push_back(to_half(p.b));
       } else {
         r.push_back(p.r), g.push_back(p.g), b.push_back(p.b);
       }
@@ -46,21 +56,33 @@ struct Planes {
   }
 };
 
+// OpenEXR addresses a slice by absolute pixel coordinates: with a data window at (x0, y0) the
+// base pointer is shifted back by it.
 template <typename T>
-void insert_slice(Imf::FrameBuffer& fb, const char* name, Imf::PixelType type, const T* base, int width) {
-  fb.insert(name, Imf::Slice(type, (char*)base, sizeof(T), sizeof(T) * std::size_t(width)));
+void insert_slice(Imf::FrameBuffer& fb, const char* name, Imf::PixelType type, const T* base, int width, int x0 = 0,
+                  int y0 = 0) {
+  const std::ptrdiff_t offset = std::ptrdiff_t(x0) + std::ptrdiff_t(y0) * std::ptrdiff_t(width);
+  fb.insert(name, Imf::Slice(type, (char*)(base - offset), sizeof(T), sizeof(T) * std::size_t(width)));
 }
 
-void add_rgb(Imf::Header& header, Imf::FrameBuffer& fb, const Planes& planes, int width) {
+// The header of an image that may be a crop: its data window inside the full display window.
+Imf::Header exr_header(const Image& image) {
+  const Imath::Box2i display(Imath::V2i(0, 0), Imath::V2i(image.full_width() - 1, image.full_height() - 1));
+  const Imath::Box2i data(Imath::V2i(image.x0(), image.y0()),
+                          Imath::V2i(image.x0() + image.width() - 1, image.y0() + image.height() - 1));
+  return Imf::Header(display, data);
+}
+
+void add_rgb(Imf::Header& header, Imf::FrameBuffer& fb, const Planes& planes, int width, int x0 = 0, int y0 = 0) {
   for (const char* name : {"R", "G", "B"}) header.channels().insert(name, Imf::Channel(planes.type));
   if (planes.type == Imf::HALF) {
-    insert_slice(fb, "R", Imf::HALF, planes.hr.data(), width);
-    insert_slice(fb, "G", Imf::HALF, planes.hg.data(), width);
-    insert_slice(fb, "B", Imf::HALF, planes.hb.data(), width);
+    insert_slice(fb, "R", Imf::HALF, planes.hr.data(), width, x0, y0);
+    insert_slice(fb, "G", Imf::HALF, planes.hg.data(), width, x0, y0);
+    insert_slice(fb, "B", Imf::HALF, planes.hb.data(), width, x0, y0);
   } else {
-    insert_slice(fb, "R", Imf::FLOAT, planes.r.data(), width);
-    insert_slice(fb, "G", Imf::FLOAT, planes.g.data(), width);
-    insert_slice(fb, "B", Imf::FLOAT, planes.b.data(), width);
+    insert_slice(fb, "R", Imf::FLOAT, planes.r.data(), width, x0, y0);
+    insert_slice(fb, "G", Imf::FLOAT, planes.g.data(), width, x0, y0);
+    insert_slice(fb, "B", Imf::FLOAT, planes.b.data(), width, x0, y0);
   }
 }
 
@@ -107,19 +129,31 @@ std::optional<float> channel_wavelength_nm(std::string text) {
 
 }  // namespace
 
-void write_exr(const std::filesystem::path& path, const Image& image, ExrPixelType type) {
+std::uint64_t write_exr(const std::filesystem::path& path, const Image& image, ExrPixelType type, const ImageChannels* extra) {
   const Planes planes(image, type == ExrPixelType::half ? Imf::HALF : Imf::FLOAT);
+  const std::size_t pixels = std::size_t(image.width()) * std::size_t(image.height());
+  if (extra && extra->names.size() != extra->planes.size())
+    throw InputError(fmt::format("{}: extra channels have inconsistent names and planes", path.string()));
+  if (extra)
+    for (const auto& plane : extra->planes)
+      if (plane.size() != pixels) throw InputError(fmt::format("{}: an extra channel of the wrong size", path.string()));
   write_atomically(path, [&](const std::filesystem::path& temporary) {
-    Imf::Header header(image.width(), image.height());
+    Imf::Header header = exr_header(image);
     Imf::FrameBuffer fb;
-    add_rgb(header, fb, planes, image.width());
+    add_rgb(header, fb, planes, image.width(), image.x0(), image.y0());
+    if (extra)
+      for (std::size_t i = 0; i < extra->names.size(); ++i) {
+        header.channels().insert(extra->names[i], Imf::Channel(Imf::FLOAT));
+        insert_slice(fb, extra->names[i].c_str(), Imf::FLOAT, extra->planes[i].data(), image.width(), image.x0(), image.y0());
+      }
     Imf::OutputFile file(temporary.c_str(), header);
     file.setFrameBuffer(fb);
     file.writePixels(image.height());
   });
+  return planes.clamped;
 }
 
-void write_spectral_exr(const std::filesystem::path& path, const SpectralImage& spectral, const Image* rgb) {
+std::uint64_t write_spectral_exr(const std::filesystem::path& path, const SpectralImage& spectral, const Image* rgb) {
   const std::size_t pixels = std::size_t(spectral.width) * std::size_t(spectral.height);
   if (spectral.channels.size() != spectral.lambda_nm.size() || spectral.width <= 0 || spectral.height <= 0)
     throw InputError(fmt::format("{}: spectral image has inconsistent channels", path.string()));
@@ -144,6 +178,7 @@ void write_spectral_exr(const std::filesystem::path& path, const SpectralImage& 
     file.setFrameBuffer(fb);
     file.writePixels(spectral.height);
   });
+  return planes ? planes->clamped : 0;
 }
 
 void write_png(const std::filesystem::path& path, const Image& image) {
@@ -165,10 +200,13 @@ void write_png(const std::filesystem::path& path, const Image& image) {
   });
 }
 
-void write_image(const std::filesystem::path& path, const Image& image) {
+std::uint64_t write_image(const std::filesystem::path& path, const Image& image, ExrPixelType type, const ImageChannels* extra) {
   const std::string ext = path.extension().string();
-  if (ext == ".exr") return write_exr(path, image);
-  if (ext == ".png") return write_png(path, image);
+  if (ext == ".exr") return write_exr(path, image, type, extra);
+  if (ext == ".png") {
+    write_png(path, image);
+    return 0;
+  }
   throw InputError(fmt::format("{}: unknown image format \"{}\": expected .exr or .png", path.string(), ext));
 }
 
@@ -241,6 +279,17 @@ SpectralImage read_spectral_exr(const std::filesystem::path& path) {
     throw;
   } catch (const std::exception& e) {
     throw InputError(fmt::format("{}: cannot read the spectral OpenEXR: {}", file_name, e.what()));
+  }
+}
+
+std::vector<std::string> exr_channel_names(const std::filesystem::path& path) {
+  try {
+    Imf::InputFile file(path.c_str());
+    std::vector<std::string> names;
+    for (auto c = file.header().channels().begin(); c != file.header().channels().end(); ++c) names.emplace_back(c.name());
+    return names;
+  } catch (const std::exception& e) {
+    throw InputError(fmt::format("{}: cannot read OpenEXR: {}", path.string(), e.what()));
   }
 }
 

@@ -1,11 +1,12 @@
 #pragma once
-// Warps of uniform samples in [0,1)² to the disk, hemisphere and sphere, shared by the camera,
-// the lights and the BSDFs.
+// Warps of uniform samples in [0,1)² to the disk, hemisphere and sphere, shared by the cameras,
+// the lights and the BSDFs; the equal-area map's edge folding (the map: geometry/equal_area.h).
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <numbers>
 
+#include "geometry/equal_area.h"
 #include "geometry/vector.h"
 
 namespace prism {
@@ -40,6 +41,17 @@ inline Vector3 sample_uniform_sphere(std::array<float, 2> u) {
   const float z = 1.0f - 2.0f * u[0], r = std::sqrt(std::max(0.0f, 1.0f - z * z));
   const float phi = 2.0f * std::numbers::pi_v<float> * u[1];
   return {r * std::cos(phi), r * std::sin(phi), z};
+}
+
+// A point outside [0,1]² folded back by the equal-area octahedral map's symmetry: crossing an edge of the
+// square reflects the other coordinate (the map is continuous across the folded edges), so
+// that a filter footprint reaching past the image wraps onto the sphere.
+inline Point2 wrap_equal_area_square(Point2 p) {
+  if (p.x < 0.0f) p.x = -p.x, p.y = 1.0f - p.y;
+  else if (p.x > 1.0f) p.x = 2.0f - p.x, p.y = 1.0f - p.y;
+  if (p.y < 0.0f) p.x = 1.0f - p.x, p.y = -p.y;
+  else if (p.y > 1.0f) p.x = 1.0f - p.x, p.y = 2.0f - p.y;
+  return p;
 }
 
 }  // namespace prism
