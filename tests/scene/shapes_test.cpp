@@ -204,6 +204,13 @@ TEST(Gzip, BombsTruncatedAndCorruptDataAreErrorsNamingTheFile) {
     EXPECT_STREQ(e.what(), "bomb.ply.gz: gzip data decompresses to more than 1 MiB");
   }
   EXPECT_EQ(gunzip(bomb, "bomb.ply.gz", std::uint64_t(8) << 20).size(), zeros.size());  // exactly at the limit
+  const prism::testing::TemporaryFile bomb_file("bomb.pbrt.gz", bomb);
+  try {
+    read_maybe_compressed_file(bomb_file.path(), std::uint64_t(2) << 20);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), bomb_file.path().string() + ": gzip data decompresses to more than 2 MiB");
+  }
 
   const std::string scene = gzip(std::string(kHeader) + "Shape \"sphere\"\n");
   const prism::testing::TemporaryFile truncated("cut.pbrt.gz", scene.substr(0, scene.size() / 2));
