@@ -1,4 +1,4 @@
-// Ray hits with their full hit record on one shape each: the exact sphere, the same sphere as a
+// Ray hits with their full hit record on one shape each, and the cost of Loop subdivision: the exact sphere, the same sphere as a
 // general quadric (with a cut that no ray meets, so the cut tests run), a cylinder, a disk, one
 // twisted bilinear patch exactly and the same patch tessellated (as with "alpha"). Rays from a
 // sphere of radius 4 around the shape towards random points of its bounding box.
@@ -10,6 +10,7 @@
 
 #include "geometry/bilinear_patch.h"
 #include "geometry/embree_scene.h"
+#include "geometry/loop_subdivision.h"
 #include "geometry/sampling.h"
 
 namespace prism {
@@ -59,6 +60,28 @@ void BM_ShapeIntersect(benchmark::State& state) {
   state.counters["hit fraction"] = double(hits) / double(state.iterations());
 }
 BENCHMARK(BM_ShapeIntersect)->DenseRange(0, 5);
+
+}  // namespace
+}  // namespace prism
+
+namespace prism {
+namespace {
+
+// Loop subdivision of an octahedron refined to 2048 triangles, by `levels` more rounds, to the
+// limit surface with normals (the loopsubdiv shape's set-up cost); per output triangle.
+void BM_LoopSubdivide(benchmark::State& state) {
+  const std::vector<Point3> p = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  const std::vector<int> octahedron = {0, 2, 4, 2, 1, 4, 1, 3, 4, 3, 0, 4, 2, 0, 5, 1, 2, 5, 3, 1, 5, 0, 3, 5};
+  const SubdividedMesh base = loop_subdivide(p, octahedron, 4, false);
+  std::size_t triangles = 0;
+  for (auto _ : state) {
+    const SubdividedMesh m = loop_subdivide(base.p, base.indices, int(state.range(0)));
+    triangles += m.indices.size() / 3;
+    benchmark::DoNotOptimize(m);
+  }
+  state.SetItemsProcessed(std::int64_t(triangles));
+}
+BENCHMARK(BM_LoopSubdivide)->DenseRange(1, 3)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace prism
