@@ -1,7 +1,8 @@
-// Ray hits with their full hit record on one shape each, and the cost of Loop subdivision: the exact sphere, the same sphere as a
-// general quadric (with a cut that no ray meets, so the cut tests run), a cylinder, a disk, one
-// twisted bilinear patch exactly and the same patch tessellated (as with "alpha"). Rays from a
-// sphere of radius 4 around the shape towards random points of its bounding box.
+// Ray hits with their full hit record on one shape each: the exact sphere, the same sphere as
+// a general quadric (with a cut that no ray meets, so the cut tests run), a cylinder, a disk, one
+// twisted bilinear patch exactly and the same patch tessellated (as with "alpha"); rays from a
+// sphere of radius 4 around the shape towards random points of its bounding box. And the cost
+// of Loop subdivision.
 #include <benchmark/benchmark.h>
 #include <fmt/format.h>
 
