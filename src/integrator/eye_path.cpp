@@ -22,16 +22,15 @@ W sample_camera_wavelengths(const RenderScene& scene, float u) {
 }
 
 template <typename W>
-CameraSample<W> sample_camera(const RenderScene& scene, int x, int y, Rng& rng) {
+CameraSample<W> sample_camera(const RenderScene& scene, int x, int y, PixelSampler& sampler) {
   CameraSample<W> c;
-  c.wavelengths = sample_camera_wavelengths<W>(scene, rng.uniform());
-  const float ux = rng.uniform(), uy = rng.uniform();
-  const FilterSample fs = scene.film.filter.sample({ux, uy});
+  c.wavelengths = sample_camera_wavelengths<W>(scene, sampler.uniform());
+  const FilterSample fs = scene.film.filter.sample(sampler.uniform2());
   // (For the box of radius ½, dx = u − ½ exactly: (x + ½) + dx rounds x + u once, as the jitter
   // x + u before filters did.)
   const float px = float(x + scene.film.x0) + 0.5f + fs.dx, py = float(y + scene.film.y0) + 0.5f + fs.dy;
   c.filter_weight = fs.weight;
-  c.ray = scene.camera->generate_ray(px, py, {rng.uniform(), rng.uniform()});
+  c.ray = scene.camera->generate_ray(px, py, sampler.uniform2());
   return c;
 }
 
@@ -144,7 +143,7 @@ void EyeWalk<W>::record_gbuffer() {
 }
 
 template <typename W>
-bool EyeWalk<W>::next_vertex(Rng& rng, RenderStats& stats) {
+bool EyeWalk<W>::next_vertex(PixelSampler& sampler, RenderStats& stats) {
   const RenderScene& scene = *scene_;
   for (;;) {
     stats.rays.fetch_add(1, std::memory_order_relaxed);
@@ -159,25 +158,25 @@ bool EyeWalk<W>::next_vertex(Rng& rng, RenderStats& stats) {
     if (camera_ray && options_.gbuffer) record_gbuffer();
     if (!bsdf_->is_specular()) return true;
     if (depth_ == options_.max_depth || (options_.record_chain && chain_.full())) return false;
-    const float u_lobe = rng.uniform();
-    const std::array<float, 2> u{rng.uniform(), rng.uniform()};
+    const float u_lobe = sampler.uniform();
+    const std::array<float, 2> u = sampler.uniform2();
     const auto bs = bsdf_->sample(wo_, u_lobe, u, wavelengths_, TransportMode::radiance);
-    if (!bs || !(bs->pdf > 0.0f) || !take(*bs, rng)) return false;
+    if (!bs || !(bs->pdf > 0.0f) || !take(*bs, sampler)) return false;
   }
 }
 
 template <typename W>
-bool EyeWalk<W>::scatter(Rng& rng) {
+bool EyeWalk<W>::scatter(PixelSampler& sampler) {
   if (options_.record_chain && chain_.full()) return false;
-  const float u_lobe = rng.uniform();
-  const std::array<float, 2> u{rng.uniform(), rng.uniform()};
+  const float u_lobe = sampler.uniform();
+  const std::array<float, 2> u = sampler.uniform2();
   const auto bs = bsdf_->sample(wo_, u_lobe, u, wavelengths_, TransportMode::radiance);
   if (!bs || !(bs->pdf > 0.0f)) return false;
-  return take(*bs, rng);
+  return take(*bs, sampler);
 }
 
 template <typename W>
-bool EyeWalk<W>::take(const BsdfSample<W>& bs, Rng& rng) {
+bool EyeWalk<W>::take(const BsdfSample<W>& bs, PixelSampler& sampler) {
   const ShadingFrame& frame = bsdf_->frame();
   const Vector3 wi_local = frame.to_local(bs.wi);
   beta_ *= bs.f * (std::abs(wi_local.z) / bs.pdf);
@@ -191,7 +190,7 @@ bool EyeWalk<W>::take(const BsdfSample<W>& bs, Rng& rng) {
   // Russian roulette (unbiased: survivors are divided by the survival probability).
   if (options_.roulette_depth >= 0 && depth_ >= options_.roulette_depth) {
     const float survive = std::min(0.95f, beta_.max_value());
-    if (rng.uniform() >= survive) return false;
+    if (sampler.uniform() >= survive) return false;
     beta_ /= survive;
   }
   ++depth_;
@@ -199,11 +198,11 @@ bool EyeWalk<W>::take(const BsdfSample<W>& bs, Rng& rng) {
 }
 
 template <typename W>
-SpectrumOf<W> EyeWalk<W>::direct_light(Rng& rng, RenderStats& stats, bool mis) const {
+SpectrumOf<W> EyeWalk<W>::direct_light(PixelSampler& sampler, RenderStats& stats, bool mis) const {
   const RenderScene& scene = *scene_;
-  const float u_light = rng.uniform();
-  const std::array<float, 2> u_point{rng.uniform(), rng.uniform()};
-  const float u_triangle = rng.uniform();
+  const float u_light = sampler.uniform();
+  const std::array<float, 2> u_point = sampler.uniform2();
+  const float u_triangle = sampler.uniform();
   const auto chosen = scene.light_sampler->sample(u_light);
   if (!chosen) return Spectrum(0.0f);
   const auto& [index, probability] = *chosen;
@@ -239,7 +238,7 @@ VisiblePoint make_visible_point(const EyeWalk<W>& walk) {
 
 #define PRISM_EYE_PATH_INSTANTIATE(W)                                                       \
   template W sample_camera_wavelengths<W>(const RenderScene&, float);                       \
-  template CameraSample<W> sample_camera<W>(const RenderScene&, int, int, Rng&);            \
+  template CameraSample<W> sample_camera<W>(const RenderScene&, int, int, PixelSampler&);   \
   template Xyz radiance_to_xyz<W>(const SpectrumOf<W>&, const W&);                          \
   template void append_spectral_values<W>(const SpectrumOf<W>&, const W&, SpectralValues&); \
   template SpectrumOf<W> EyeChain::weight<W>(const RenderScene&, const W&) const;           \

@@ -11,10 +11,12 @@
 // a walk whose secondaries were terminated is valid at its hero wavelength alone, and its visible
 // point says so (VisiblePoint::lambda_e).
 //
-// Random numbers are drawn in a fixed order from the pixel's stream — camera: λ, pixel x, y, lens
-// u, v; at a vertex, direct_light() draws the light choice, point u, v and triangle, scatter()
-// the lobe, u, v and then the roulette — so a walk is reproducible from its stream whatever the
-// thread; which calls an integrator makes, and so how much it draws, is its own.
+// Random numbers come from the pixel sample's PixelSampler (sampler/pixel_sampler.h), dimension
+// by dimension in a fixed order — camera: λ, the filter's (x, y), the lens (u, v); at a vertex,
+// direct_light() takes the light choice, the point (u, v) and the triangle, scatter() the lobe,
+// (u, v) and then the roulette — so a walk is reproducible from (pixel, sample index) whatever
+// the thread, and pairs that are sampled together get the sampler's 2D stratification; which
+// calls an integrator makes, and so how many dimensions it uses, is its own.
 #include <cstdint>
 #include <optional>
 
@@ -22,6 +24,7 @@
 #include "material/material.h"
 #include "scene/render_scene.h"
 #include "spectrum/cie.h"
+#include "sampler/pixel_sampler.h"
 #include "util/random.h"
 
 namespace prism {
@@ -44,7 +47,7 @@ struct CameraSample {
 // A camera ray through film pixel (x, y) (offset by the film's pixel bounds into the full
 // image), its position drawn from the pixel filter about the pixel's centre, and a lens point.
 template <typename W>
-CameraSample<W> sample_camera(const RenderScene& scene, int x, int y, Rng& rng);
+CameraSample<W> sample_camera(const RenderScene& scene, int x, int y, PixelSampler& sampler);
 
 // Radiance at W's wavelengths as XYZ (RGB: the channels are linear sRGB), and as spectral
 // values (λ, L/pdf/N) for Film "spectral" (nothing for RGB).
@@ -105,14 +108,14 @@ class EyeWalk {
   // Traces the current ray and follows specular surfaces to the next non-specular vertex,
   // adding the emission seen. False when the path escapes, is absorbed, or ends at max_depth
   // on a specular surface.
-  bool next_vertex(Rng& rng, RenderStats& stats);
+  bool next_vertex(PixelSampler& sampler, RenderStats& stats);
   // Samples the BSDF at the current (non-specular) vertex and continues from it. False when the
   // path is absorbed (or the chain is full).
-  bool scatter(Rng& rng);
+  bool scatter(PixelSampler& sampler);
   // Direct light at the current vertex at the walk's wavelengths, by next-event estimation (one
   // light chosen by power, one point on it), times the throughput; MIS-weighted against BSDF
   // sampling when mis is set (the walk's emission must then be EmissionAfterScatter::mis).
-  Spectrum direct_light(Rng& rng, RenderStats& stats, bool mis) const;
+  Spectrum direct_light(PixelSampler& sampler, RenderStats& stats, bool mis) const;
 
   const SurfaceHit& hit() const { return *hit_; }
   const RenderScene& scene() const { return *scene_; }
@@ -134,7 +137,7 @@ class EyeWalk {
   void add_emission(const std::optional<SurfaceHit>& hit);
   void record_gbuffer();
   // Takes a sampled direction: throughput, chain, ray; roulette. False when the path ends.
-  bool take(const BsdfSample<W>& bs, Rng& rng);
+  bool take(const BsdfSample<W>& bs, PixelSampler& sampler);
 
   const RenderScene* scene_;
   EyeWalkOptions options_;

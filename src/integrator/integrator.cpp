@@ -20,6 +20,12 @@ Transport transport_of(const SceneDescription& d, const std::string& mode_overri
                    fmt::format("integrator mode \"{}\": expected \"spectral\" or \"rgb\"", chosen));
 }
 
+int sampler_pixel_samples(const SceneDescription& d, int fallback) {
+  const ParameterList& p = d.sampler.params;
+  if (d.sampler.type == "stratified") return p.get_int("xsamples", 4) * p.get_int("ysamples", 4);
+  return p.get_int("pixelsamples", fallback);
+}
+
 std::unique_ptr<Integrator> create_integrator(const SceneDescription& d, const RenderScene& scene, const Warn& warn,
                                               const IntegratorOverrides& overrides) {
   const std::string& type = d.integrator.type;

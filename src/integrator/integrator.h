@@ -51,6 +51,10 @@ Transport transport_of(const SceneDescription& description, const std::string& m
 
 // The integrator the description's Integrator directive names, for `scene` (built from the same
 // description). Unknown type: InputError listing the valid ones.
+// The Sampler's samples per pixel: "pixelsamples" (fallback when absent), or for pbrt-v4's
+// "stratified" sampler xsamples × ysamples (4 × 4).
+int sampler_pixel_samples(const SceneDescription& d, int fallback);
+
 std::unique_ptr<Integrator> create_integrator(const SceneDescription& description, const RenderScene& scene,
                                               const Warn& warn, const IntegratorOverrides& overrides = {});
 

@@ -16,16 +16,17 @@ void PathIntegrator::render_pass(Film& film, RenderStats& stats, const RenderCon
   const EyeWalkOptions options{settings_.max_depth, EmissionAfterScatter::mis, 3, false, film.has_gbuffer()};
   tbb::parallel_for(tbb::blocked_range2d<int>(0, height, 8, 0, width, 8), [&](const tbb::blocked_range2d<int>& tile) {
     if (control.stop_requested()) return;
+    PixelSampler sampler(scene_.sampler, settings_.seed, settings_.samples_per_pixel);
     for (int y = tile.rows().begin(); y < tile.rows().end(); ++y)
       for (int x = tile.cols().begin(); x < tile.cols().end(); ++x) {
-        Rng rng(hash_indices(settings_.seed, std::uint64_t(y) * std::uint64_t(width) + std::uint64_t(x), std::uint64_t(s)));
-        const CameraSample<W> camera = sample_camera<W>(scene_, x, y, rng);
+        sampler.start(x, y, std::uint64_t(s));
+        const CameraSample<W> camera = sample_camera<W>(scene_, x, y, sampler);
         EyeWalk<W> walk(scene_, camera, options);
         stats.camera_rays.fetch_add(1, std::memory_order_relaxed);
-        while (walk.next_vertex(rng, stats)) {
+        while (walk.next_vertex(sampler, stats)) {
           if (walk.depth() == settings_.max_depth) break;
-          walk.radiance() += walk.direct_light(rng, stats, true);
-          if (!walk.scatter(rng)) break;
+          walk.radiance() += walk.direct_light(sampler, stats, true);
+          if (!walk.scatter(sampler)) break;
         }
         film.add_sample(x, y, walk.radiance(), walk.wavelengths(), camera.filter_weight);
         film.add_gbuffer(x, y, walk.gbuffer(), camera.filter_weight);
@@ -56,7 +57,7 @@ std::unique_ptr<Integrator> create_path_integrator(const SceneDescription& d, co
                                                    const IntegratorOverrides& overrides) {
   PathSettings s;
   s.samples_per_pixel = overrides.samples_per_pixel > 0 ? overrides.samples_per_pixel
-                                                        : d.sampler.params.get_int("pixelsamples", s.samples_per_pixel);
+                                                        : sampler_pixel_samples(d, s.samples_per_pixel);
   s.max_depth = d.integrator.params.get_int("maxdepth", s.max_depth);
   s.seed = overrides.seed;
   if (s.samples_per_pixel <= 0) throw InputError(d.sampler.where, "pixelsamples: expected a positive number");

@@ -174,16 +174,17 @@ void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const Rend
     tbb::parallel_for(tbb::blocked_range<int>(0, width * height, 16), [&](const tbb::blocked_range<int>& range) {
       if (control.stop_requested()) return;
       SpectralValues spectral;
+      PixelSampler sampler(scene.sampler, settings.seed, settings.samples_per_pixel);
       for (int i = range.begin(); i < range.end(); ++i) {
         const int x = i % width, y = i / width;
-        Rng rng(hash_indices(settings.seed, std::uint64_t(i), std::uint64_t(s) + 1000003));
-        const CameraSample<W> camera = sample_camera<W>(scene, x, y, rng);
+        sampler.start(x, y, std::uint64_t(s));
+        const CameraSample<W> camera = sample_camera<W>(scene, x, y, sampler);
         EyeWalk<W> walk(scene, camera, eye_options);
         Xyz photon_light;
         spectral.clear();
         SpectralValues* sv = film.has_buckets() ? &spectral : nullptr;
-        if (walk.next_vertex(rng, stats) && walk.depth() < settings.photons.max_depth) {
-          walk.radiance() += walk.direct_light(rng, stats, false);
+        if (walk.next_vertex(sampler, stats) && walk.depth() < settings.photons.max_depth) {
+          walk.radiance() += walk.direct_light(sampler, stats, false);
           const VisiblePoint vp = make_visible_point(walk);
           photon_light = photon_light + estimate(scene, caustic_map, vp, settings, max_distance, sv);
           if (!settings.final_gather) {
@@ -193,7 +194,7 @@ void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const Rend
             const float share = 1.0f / float(n);
             for (int g = 0; g < n; ++g) {
               EyeWalk<W> gather = walk;  // x's chain and wavelengths, continued by a BSDF ray to y
-              if (!gather.scatter(rng) || !gather.next_vertex(rng, stats) || gather.depth() >= settings.photons.max_depth)
+              if (!gather.scatter(sampler) || !gather.next_vertex(sampler, stats) || gather.depth() >= settings.photons.max_depth)
                 continue;
               const VisiblePoint gp = make_visible_point(gather);
               photon_light = photon_light + estimate(scene, direct_map, gp, settings, max_distance, sv, share) +
@@ -253,7 +254,7 @@ std::unique_ptr<Integrator> create_photon_map_integrator(const SceneDescription&
   PhotonMapSettings s;
   s.photons = parse_photon_settings(d.integrator, overrides);
   s.samples_per_pixel = overrides.samples_per_pixel > 0 ? overrides.samples_per_pixel
-                                                        : d.sampler.params.get_int("pixelsamples", s.samples_per_pixel);
+                                                        : sampler_pixel_samples(d, s.samples_per_pixel);
   s.photons_global = ip.get_int("photons", s.photons_global);
   if (overrides.photons > 0) s.photons_global = overrides.photons;
   s.photons_caustic = ip.get_int("causticphotons", s.photons_caustic);

@@ -114,19 +114,20 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
     tbb::parallel_for(tbb::blocked_range<int>(0, pixels, 64), [&](const tbb::blocked_range<int>& r) {
       if (control.stop_requested()) return;
       SpectralValues spectral;
+      PixelSampler sampler(scene.sampler, settings.seed, settings.iterations);
       for (int i = r.begin(); i < r.end(); ++i) {
-        Rng rng(hash_indices(settings.seed, std::uint64_t(i), std::uint64_t(pass)));
-        const CameraSample<W> camera = sample_camera<W>(scene, i % width, i / width, rng);
+        sampler.start(i % width, i / width, std::uint64_t(pass));
+        const CameraSample<W> camera = sample_camera<W>(scene, i % width, i / width, sampler);
         filter_weight[std::size_t(i)] = camera.filter_weight;
         EyeWalk<W> walk(scene, camera, eye_options);
         bool has = false;
-        while (walk.next_vertex(rng, stats)) {
+        while (walk.next_vertex(sampler, stats)) {
           if (walk.depth() >= settings.photons.max_depth) break;  // as the path tracer: no light from here on
-          if (settings.direct_lighting) walk.radiance() += walk.direct_light(rng, stats, false);
+          if (settings.direct_lighting) walk.radiance() += walk.direct_light(sampler, stats, false);
           // With direct lighting, visible points pass through glossy surfaces up to the last vertex,
           // as pbrt-v4's; without it (light by photons alone) they stay on the first non-specular one.
           if (settings.direct_lighting && walk.bsdf().is_glossy() && walk.depth() + 1 < settings.photons.max_depth) {
-            if (!walk.scatter(rng)) break;
+            if (!walk.scatter(sampler)) break;
             continue;
           }
           points[std::size_t(i)] = make_visible_point(walk);
@@ -371,7 +372,7 @@ std::unique_ptr<Integrator> create_sppm_integrator(const SceneDescription& d, co
   // pbrt-v4 runs as many iterations as the Sampler has pixel samples (--spp overrides them);
   // "iterations" (and --passes) are prism's.
   const int pixel_samples =
-      overrides.samples_per_pixel > 0 ? overrides.samples_per_pixel : d.sampler.params.get_int("pixelsamples", 16);
+      overrides.samples_per_pixel > 0 ? overrides.samples_per_pixel : sampler_pixel_samples(d, 16);
   s.iterations = ip.has("iterations") ? ip.get_int("iterations", 0) : pixel_samples;
   if (overrides.passes > 0) s.iterations = overrides.passes;
   if (s.iterations <= 0)

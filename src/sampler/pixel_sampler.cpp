@@ -84,7 +84,7 @@ float PixelSampler::uniform() {
     case SamplerType::sobol: {
       const std::uint64_t h = dimension_hash();
       ++dimension_;
-      return to_unit(owen_scramble(sobol_sample(std::uint32_t(index_), 0), std::uint32_t(h)));
+      return to_unit(owen_scramble(sobol_sample(sobol_index(h), 0), std::uint32_t(h)));
     }
   }
   return 0.0f;
@@ -108,7 +108,7 @@ std::array<float, 2> PixelSampler::uniform2() {
     case SamplerType::sobol: {
       const std::uint64_t h = dimension_hash();
       dimension_ += 2;
-      const auto i = std::uint32_t(index_);
+      const std::uint32_t i = sobol_index(h);
       return {to_unit(owen_scramble(sobol_sample(i, 0), std::uint32_t(h))),
               to_unit(owen_scramble(sobol_sample(i, 1), std::uint32_t(h >> 32)))};
     }

@@ -15,6 +15,7 @@
 #include "light/light.h"
 #include "material/material.h"
 #include "material/shading.h"
+#include "sampler/pixel_sampler.h"
 #include "spectrum/wavelength_sampling.h"
 
 namespace prism {
@@ -64,6 +65,7 @@ struct MaterialMix {
 
 struct RenderScene {
   EmbreeScene geometry;
+  SamplerSettings sampler;  // the scene's Sampler: how camera paths draw their random numbers
   std::vector<Material> materials;
   std::vector<NormalPerturbation> normal_perturbations;  // by material: bump or normal map
   std::vector<MaterialMix> material_mixes;

@@ -631,6 +631,41 @@ Light make_light(const LightEntity& l, bool rgb, const Warn& warn) {
 }
 
 
+// pbrt-v4's samplers: "independent", "stratified" (xsamples, ysamples, jitter) and the Sobol
+// family ("zsobol", the default, "sobol", "paddedsobol": prism's padded Owen-scrambled Sobol
+// points for all three); "halton" and "pmj02bn" fall back to those with a warning. Unused
+// parameters are reported with the integrator's.
+SamplerSettings build_sampler(const SceneDescription& d, const Warn& warn) {
+  const EntityBase& e = d.sampler;
+  SamplerSettings s;
+  const ParameterList& p = e.params;
+  s.seed = std::uint64_t(p.get_int("seed", 0));
+  if (e.type == "independent") {
+    s.type = SamplerType::independent;
+  } else if (e.type == "stratified") {
+    s.type = SamplerType::stratified;
+    s.strata_x = p.get_int("xsamples", 4), s.strata_y = p.get_int("ysamples", 4);
+    if (s.strata_x <= 0) throw InputError(where_of(e, "xsamples"), "stratified \"xsamples\": expected a positive number");
+    if (s.strata_y <= 0) throw InputError(where_of(e, "ysamples"), "stratified \"ysamples\": expected a positive number");
+    if (std::int64_t(s.strata_x) * s.strata_y > 65536)
+      throw InputError(e.where, "stratified: xsamples × ysamples above 65536 strata per pixel");
+    s.jitter = p.get_bool("jitter", true);
+  } else if (e.type == "zsobol" || e.type == "sobol" || e.type == "paddedsobol") {
+    s.type = SamplerType::sobol;
+    const std::string randomization = p.get_string("randomization", "owen");
+    if (randomization != "owen" && randomization != "fastowen")
+      warn(fmt::format("{}: sampler \"randomization\" \"{}\": prism's Sobol points are always Owen-scrambled",
+                       where_of(e, "randomization").to_string(), randomization));
+  } else if (e.type == "halton" || e.type == "pmj02bn") {
+    s.type = SamplerType::sobol;
+    warn(fmt::format("{}: sampler \"{}\" is not in prism; Owen-scrambled Sobol points are used (the same image, "
+                     "similar noise)", e.where.to_string(), e.type));
+  } else {
+    unsupported(e, "sampler", "zsobol, sobol, paddedsobol, halton, pmj02bn, stratified, independent");
+  }
+  return s;
+}
+
 void build_film(FilmSettings& film, const SceneDescription& d, const SceneOverrides& overrides, const Warn& warn) {
   const EntityBase& f = d.film;
   const ParameterList& p = f.params;
@@ -815,6 +850,7 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const
   const bool rgb = overrides.transport == Transport::rgb;
   scene->transport = overrides.transport;
   build_film(scene->film, d, overrides, warn);
+  scene->sampler = build_sampler(d, warn);
   if (rgb && scene->film.spectral)
     warn(fmt::format("{}: Film \"spectral\" in RGB mode: its spectral channels stay empty (RGB mode has no wavelengths)",
                      d.film.where.to_string()));

@@ -152,9 +152,11 @@ TEST(PathIntegrator, SpectralFilmBucketsInTheFurnace) {
   }
 }
 
-// The paper's sodium experiment: a sphere whose reflectance is 0 on 575–605 nm and 0.9
+// The paper's sodium experiment: a sphere whose reflectance is 0 on 566–618 nm and 0.9
 // elsewhere, over a white floor, lit by low-pressure sodium. Spectral transport renders it
 // black; RGB transport (the lamp and the reflectance reduced to RGB first) makes it bright.
+// (The notch covers the lamp's weak 568 and 616 nm lines too: they carry about 1% of its
+// luminance, which a sphere notched at the D lines alone does reflect.)
 TEST(PathIntegrator, SodiumLampBlackensANotchedReflectanceOnlyInSpectralMode) {
   const std::string text = R"(
     LookAt 0 3 0.001  0 0 0  0 1 0
@@ -165,7 +167,7 @@ TEST(PathIntegrator, SodiumLampBlackensANotchedReflectanceOnlyInSpectralMode) {
     LightSource "point" "spectrum I" "lamp-sodium-lp" "point3 from" [0 10 0] "float scale" 100
     Material "diffuse" "float reflectance" 0.9
     Shape "trianglemesh" "integer indices" [0 1 2 0 2 3] "point3 P" [-9 0 -9  -9 0 9  9 0 9  9 0 -9]
-    Material "diffuse" "spectrum reflectance" [360 0.9 574 0.9 575 0 605 0 606 0.9 830 0.9]
+    Material "diffuse" "spectrum reflectance" [360 0.9 565 0.9 566 0 618 0 619 0.9 830 0.9]
     Translate 0 0.5 0
     Shape "sphere" "float radius" 0.5
   )";

@@ -111,6 +111,9 @@ Errors render_with(const std::string& scene_name, const std::string& integrator,
   return errors_against(render_photon_scene(scene_name, integrator, passes), photon_reference(scene_name));
 }
 
+// Errors at 4 and 32 passes. The block error includes the blocks where the camera sees the light,
+// whose edge the camera samples: at 16 passes their error still swings from 0.13 to 0.32 with the
+// seed (independent sampling; 0.10 to 0.19 with Sobol points), at 32 it is below 0.1.
 class PhotonIntegrators : public ::testing::TestWithParam<std::tuple<Case, std::string, std::string>> {};
 
 TEST_P(PhotonIntegrators, ConvergeToThePathTracer) {
@@ -118,7 +121,7 @@ TEST_P(PhotonIntegrators, ConvergeToThePathTracer) {
   // Light by photons alone (the paper's setting): the photon transport is what is tested.
   const std::string spec = integrator + " \"string wavelengths\" \"" + model + "\" \"bool directlighting\" false";
   const Errors coarse = render_with(c.scene, spec, 4);
-  const Errors fine = render_with(c.scene, spec, 16);
+  const Errors fine = render_with(c.scene, spec, 32);
   EXPECT_LT(std::abs(fine.mean), 0.05) << c.scene << " " << spec;
   EXPECT_LT(fine.block_rms, c.block_rms_bound) << c.scene << " " << spec;
   EXPECT_LT(fine.block_rms, 0.7 * coarse.block_rms) << c.scene << " " << spec << ": the error must fall";
@@ -145,7 +148,7 @@ TEST_P(DirectLighting, ConvergesToThePathTracer) {
   const auto& [c, model] = GetParam();
   const std::string spec = "\"sppm\" \"string wavelengths\" \"" + model + "\"";
   const Errors coarse = render_with(c.scene, spec, 4);
-  const Errors fine = render_with(c.scene, spec, 16);
+  const Errors fine = render_with(c.scene, spec, 32);
   EXPECT_LT(std::abs(fine.mean), 0.05) << c.scene << " " << spec;
   EXPECT_LT(fine.block_rms, c.block_rms_bound) << c.scene << " " << spec;
   EXPECT_LT(fine.block_rms, 0.7 * coarse.block_rms) << c.scene << " " << spec << ": the error must fall";
@@ -209,9 +212,10 @@ INSTANTIATE_TEST_SUITE_P(Scenes, PhotonMapIntegrator,
                          ::testing::Values(Case{"diffuse", 0.2}, Case{"glass", 0.07}, Case{"dispersion", 0.2}),
                          [](const auto& test_param) { return test_param.param.scene; });
 
+// (At 16 samples per pixel: at 4 the image's mean still swings by ±0.1 with the seed.)
 TEST(PhotonMapIntegrator, FinalGatherAgreesWithTheDirectEstimate) {
   const Errors e = render_photon_map_with(
-      "diffuse", "\"integer photons\" 50000 \"integer causticphotons\" 20000 \"integer finalgathersamples\" 4", 4);
+      "diffuse", "\"integer photons\" 50000 \"integer causticphotons\" 20000 \"integer finalgathersamples\" 4", 16);
   EXPECT_LT(std::abs(e.mean), 0.07);
   EXPECT_LT(e.block_rms, 0.35);
 }

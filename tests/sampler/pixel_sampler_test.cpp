@@ -52,7 +52,7 @@ TEST(PixelSampler, SobolPairsAreZeroTwoNetsAfterScrambling) {
 TEST(PixelSampler, StratifiedVisitsEveryStratumOncePerPixel) {
   PixelSampler::Settings s;
   s.type = SamplerType::stratified, s.strata_x = 3, s.strata_y = 2;
-  PixelSampler sampler(s);
+  PixelSampler sampler(s, 0, 16);
   std::set<int> strata_1d, strata_2d;
   for (int i = 0; i < 6; ++i) {
     sampler.start(5, 9, std::uint64_t(i));
@@ -69,7 +69,7 @@ TEST(PixelSampler, ValuesAreDeterministicAndInRange) {
   for (const SamplerType type : {SamplerType::independent, SamplerType::stratified, SamplerType::sobol}) {
     PixelSampler::Settings s;
     s.type = type, s.seed = 3;
-    PixelSampler a(s), b(s);
+    PixelSampler a(s, 1, 64), b(s, 1, 64);
     for (int i = 0; i < 64; ++i) {
       a.start(1, 2, std::uint64_t(i));
       b.start(1, 2, std::uint64_t(i));
@@ -95,7 +95,7 @@ TEST(PixelSampler, StratifiedPointsIntegrateBetter) {
   const auto rms_error = [&](SamplerType type) {
     PixelSampler::Settings s;
     s.type = type;
-    PixelSampler sampler(s);
+    PixelSampler sampler(s, 0, 16);
     double sum2 = 0.0;
     constexpr int pixels = 400, spp = 16;
     for (int px = 0; px < pixels; ++px) {

@@ -247,3 +247,36 @@ TEST(SceneBuilder, RelativePathsResolveAgainstTheMainFileFolderFirst) {
 
 }  // namespace
 }  // namespace prism
+
+namespace prism {
+namespace {
+
+// pbrt-v4's Sampler types: the Sobol family and independent and stratified are built, halton and
+// pmj02bn fall back to Sobol points with one warning, others are an error; stratified's sample
+// count is xsamples × ysamples, as in pbrt-v4.
+TEST(SceneBuilder, SamplersAsPbrtV4NamesThem) {
+  const auto build = [](const std::string& sampler, std::vector<std::string>* warnings = nullptr) {
+    const SceneDescription d = parse_scene_string("LookAt 0 0 5  0 0 0  0 1 0 Camera \"perspective\" " + sampler +
+                                                      " WorldBegin LightSource \"point\" Shape \"sphere\"",
+                                                  "sampler.pbrt");
+    return build_render_scene(d, [&](const std::string& w) { if (warnings) warnings->push_back(w); });
+  };
+  EXPECT_EQ(build("")->sampler.type, SamplerType::sobol);  // zsobol, pbrt-v4's default
+  EXPECT_EQ(build("Sampler \"independent\"")->sampler.type, SamplerType::independent);
+  const auto stratified = build("Sampler \"stratified\" \"integer xsamples\" 3 \"integer ysamples\" 5 \"bool jitter\" false");
+  EXPECT_EQ(stratified->sampler.type, SamplerType::stratified);
+  EXPECT_EQ(stratified->sampler.strata_x * stratified->sampler.strata_y, 15);
+  EXPECT_FALSE(stratified->sampler.jitter);
+  EXPECT_EQ(sampler_pixel_samples(parse_scene_string("Sampler \"stratified\" \"integer xsamples\" 3 \"integer ysamples\" 5",
+                                                     "s.pbrt"), 16), 15);
+  std::vector<std::string> warnings;
+  EXPECT_EQ(build("Sampler \"halton\"", &warnings)->sampler.type, SamplerType::sobol);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("\"halton\" is not in prism"), std::string::npos) << warnings[0];
+  EXPECT_EQ(error_of("Sampler \"lowdiscrepancy\" " + kCamera, kSphere).find("bad.pbrt:3:7: unsupported sampler"), 0u)
+      << error_of("Sampler \"lowdiscrepancy\" " + kCamera, kSphere);
+  EXPECT_NE(error_of("Sampler \"stratified\" \"integer xsamples\" 0 " + kCamera, kSphere).find("xsamples"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace prism
