@@ -405,6 +405,9 @@ class Parser {
       active_ = which.text == "StartTime" ? ActiveTransform::start : which.text == "EndTime" ? ActiveTransform::end : ActiveTransform::all;
       if (active_ == ActiveTransform::end)
         warn(where, "ActiveTransform EndTime: motion blur is not supported; end-time transforms are ignored");
+      else if (active_ == ActiveTransform::start)
+        warn(where, "ActiveTransform StartTime: motion blur is not supported; what moves is rendered where it is at the "
+                    "start time");
     } else if (d == "TransformTimes") {
       read_number(tok, "start time");
       read_number(tok, "end time");

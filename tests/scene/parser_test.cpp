@@ -264,7 +264,8 @@ TEST(Parser, IgnoredDirectivesWarn) {
     ActiveTransform EndTime Translate 1 0 0 ActiveTransform All
     TransformTimes 0 1
     Shape "a"
-    WorldEnd)");
+    WorldEnd
+    ActiveTransform StartTime)");
   // PixelFilter and ColorSpace are read (the builder uses them); ColorSpace says inputs stay sRGB.
   EXPECT_FALSE(has_warning(s, "/scenes/s.pbrt:1:"));
   EXPECT_EQ(s.pixel_filter.type, "gaussian");
@@ -277,6 +278,7 @@ TEST(Parser, IgnoredDirectivesWarn) {
   EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:8: ActiveTransform EndTime"));
   EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:9: TransformTimes ignored"));
   EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:11: WorldEnd (pbrt-v3) ignored"));
+  EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:12: ActiveTransform StartTime: motion blur is not supported"));
   ASSERT_EQ(s.textures.size(), 1u);
   EXPECT_EQ(s.textures[0].name, "checks");
   EXPECT_EQ(s.textures[0].value_type, "spectrum");
