@@ -99,7 +99,7 @@ void EyeWalk<W>::add_emission(const std::optional<SurfaceHit>& hit) {
   const int light_index = scene.area_light_of_geometry[hit->geometry];
   if (light_index < 0) return;
   const auto& area = std::get<DiffuseAreaLight>(scene.lights[std::size_t(light_index)]);
-  const Spectrum Le = emitted_radiance(area, hit->ng, -normalize(ray_.direction), wavelengths_);
+  const Spectrum Le = emitted_radiance(area, hit->ng, hit->uv, -normalize(ray_.direction), wavelengths_);
   if (Le.is_black()) return;
   float weight = 1.0f;
   if (mis) {

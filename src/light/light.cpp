@@ -99,7 +99,12 @@ AreaPoint sample_area(const DiffuseAreaLight& light, std::array<float, 2> u, flo
                        b2 * m.normals[m.indices[3 * t + 2]];
     if (dot(ns, ns) > 0.0f) n = face_forward(n, to_vector(ns));
   }
-  return {p, n, 1.0f / light.area};
+  // (u, v) as EmbreeScene::intersect reports them: pbrt-v4's (0, 0), (1, 0), (1, 1) without uvs.
+  const Point2 uv0 = m.uvs.empty() ? Point2{0, 0} : m.uvs[m.indices[3 * t]],
+               uv1 = m.uvs.empty() ? Point2{1, 0} : m.uvs[m.indices[3 * t + 1]],
+               uv2 = m.uvs.empty() ? Point2{1, 1} : m.uvs[m.indices[3 * t + 2]];
+  const Point2 uv{b0 * uv0.x + b1 * uv1.x + b2 * uv2.x, b0 * uv0.y + b1 * uv1.y + b2 * uv2.y};
+  return {p, n, 1.0f / light.area, uv};
 }
 
 const Spectrum& light_spectrum(const Light& light) {
@@ -241,7 +246,7 @@ LightEmission sample_le(const Light& light, std::array<float, 2> u_position, std
   // Offset from the surface as spawn_ray does for hits: a few ulps along the normal.
   const float offset = 1e-6f * (std::abs(a.p.x) + std::abs(a.p.y) + std::abs(a.p.z) + 1.0f);
   ray.origin = a.p + offset * n;
-  return {ray, pi / (a.pdf_area * side_pdf)};
+  return {ray, pi / (a.pdf_area * side_pdf), a.uv};
 }
 
 LightSampler::LightSampler(const std::vector<Light>& lights, bool rgb_mode) {

@@ -16,6 +16,7 @@
 #include "light/projection_image.h"
 #include "spectrum/sampled_spectrum.h"
 #include "spectrum/spectrum.h"
+#include "texture/image_texture.h"
 #include "texture/rgb_texel.h"
 
 namespace prism {
@@ -140,6 +141,12 @@ struct DiffuseAreaLight {
   const BilinearMesh* bilinear = nullptr;
   std::vector<float> triangle_cdf;  // cumulative area fractions of the triangles or patches, meshes only
   float area = 0.0f;
+  // pbrt-v4's "filename": an RGB image over the surface's (u, v) (bilinear, clamped, t not
+  // flipped, as pbrt-v4 looks it up), each texel an illuminant spectrum × image_scale; then
+  // `radiance` is the spectrum of the image's mean (for the light's power and wavelengths).
+  // Triangle meshes only.
+  std::shared_ptr<const TextureImage> image;
+  float image_scale = 1.0f;
 };
 
 using Light = std::variant<PointLight, SpotLight, GoniometricLight, ProjectionLight, DistantLight, UniformInfiniteLight,
@@ -174,13 +181,21 @@ struct AreaPoint {
   Point3 p;
   Normal3 n;
   float pdf_area = 0.0f;
+  Point2 uv;  // the surface parameters at p (triangle meshes; what an emission image is read at)
 };
 AreaPoint sample_area(const DiffuseAreaLight& light, std::array<float, 2> u, float u_triangle);
 
 // Radiance leaving an area light's surface point with normal n in direction w.
 template <typename W>
-SpectrumOf<W> emitted_radiance(const DiffuseAreaLight& light, const Normal3& n, const Vector3& w, const W& wavelengths) {
+SpectrumOf<W> emitted_radiance(const DiffuseAreaLight& light, const Normal3& n, Point2 uv, const Vector3& w,
+                               const W& wavelengths) {
   if (!light.two_sided && dot(n, w) <= 0.0f) return SpectrumOf<W>();
+  if (light.image) {
+    float rgb[3];
+    light.image->bilerp_channels(uv, WrapMode::clamp, rgb);
+    const Rgb c{std::max(rgb[0], 0.0f), std::max(rgb[1], 0.0f), std::max(rgb[2], 0.0f)};
+    return rgb_texel_spectrum(c, SpectrumKind::illuminant, wavelengths) * light.image_scale;
+  }
   return light.radiance.sample_emission(wavelengths);
 }
 
@@ -267,7 +282,7 @@ std::optional<LightSample<W>> sample_li(const Light& light, const Point3& ref, s
   const Vector3 wi = d / std::sqrt(dist2);
   const float pdf = area_light_pdf(area, ref, s.p, s.n);
   if (!(pdf > 0.0f)) return std::nullopt;
-  const SpectrumOf<W> L = emitted_radiance(area, s.n, -wi, wavelengths);
+  const SpectrumOf<W> L = emitted_radiance(area, s.n, s.uv, -wi, wavelengths);
   if (L.is_black()) return std::nullopt;
   return LightSample<W>{L, wi, pdf, s.p, false};
 }
@@ -296,6 +311,7 @@ struct LightEmission {
   Ray ray;
   float weight = 0.0f;  // |cos θ| / (pdf_pos · pdf_dir); zero means failure
   // Spot lights: the falloff in the emitted direction is folded into weight.
+  Point2 uv;  // area lights: the surface parameters of the point it leaves (after weight: {ray, weight} stays valid)
 };
 LightEmission sample_le(const Light& light, std::array<float, 2> u_position, std::array<float, 2> u_direction,
                         float u_extra);
@@ -307,6 +323,12 @@ SpectrumOf<W> emitted_spectrum(const Light& light, const LightEmission& e, const
   if (const auto* gonio = std::get_if<GoniometricLight>(&light))
     return gonio->intensity.sample_emission(wavelengths) * gonio->factor(e.ray.direction);
   if (const auto* projection = std::get_if<ProjectionLight>(&light)) return projection->intensity(e.ray.direction, wavelengths);
+  if (const auto* area = std::get_if<DiffuseAreaLight>(&light); area && area->image) {
+    float rgb[3];
+    area->image->bilerp_channels(e.uv, WrapMode::clamp, rgb);
+    const Rgb c{std::max(rgb[0], 0.0f), std::max(rgb[1], 0.0f), std::max(rgb[2], 0.0f)};
+    return rgb_texel_spectrum(c, SpectrumKind::illuminant, wavelengths) * area->image_scale;
+  }
   return light_spectrum(light).sample_emission(wavelengths);
 }
 

@@ -347,6 +347,41 @@ std::shared_ptr<TriangleMesh> make_mesh(const ShapeEntity& shape, const Transfor
 
 // Materials as built: references as RenderScene::material_of_geometry, or −1 for "interface" (a
 // boundary between media, which prism does not have: such shapes are not added at all).
+// pbrt-v4's emission image on an area light ("string filename"): RGB texels over the shape's
+// (u, v), linear (8-bit files decoded from sRGB); "scale", and "power" by the image's mean
+// luminance. Triangle meshes only (their sampled points know their (u, v)).
+void add_emission_image(DiffuseAreaLight& light, const AreaLightEntity& a, const ShapeEntity& shape, float k_e, bool rgb) {
+  const FileLocation where = where_of(a, "filename");
+  if (a.params.has("L")) throw InputError(where_of(a, "L"), "diffuse area light: give \"L\" or \"filename\", not both");
+  if (!light.mesh)
+    throw InputError(where, fmt::format("diffuse area light \"filename\": emission images are supported on triangle meshes, "
+                                        "not on a {} yet", shape.type));
+  const TextureImage image = read_image(a.params.get_filename("filename"), ColorEncoding{ColorEncoding::Kind::srgb});
+  std::vector<float> texels;
+  texels.reserve(std::size_t(image.width()) * std::size_t(image.height()) * 3);
+  double mean_r = 0.0, mean_g = 0.0, mean_b = 0.0;
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x) {
+      float c[3];
+      for (int k = 0; k < 3; ++k) c[k] = std::max(0.0f, image.texel(x, y, image.channels() >= 3 ? k : 0, WrapMode::clamp));
+      if (!std::isfinite(c[0] + c[1] + c[2]))
+        throw InputError(where, fmt::format("diffuse area light \"filename\": texel ({}, {}) is not finite", x, y));
+      texels.insert(texels.end(), c, c + 3);
+      mean_r += c[0], mean_g += c[1], mean_b += c[2];
+    }
+  const double n = double(image.width()) * double(image.height());
+  const Rgb mean{float(mean_r / n), float(mean_g / n), float(mean_b / n)};
+  light.image = std::make_shared<const TextureImage>(image.width(), image.height(), 3, std::move(texels));
+  light.image_scale = a.params.get_float("scale", 1.0f);
+  if (const float phi_v = a.params.get_float("power", -1.0f); phi_v > 0.0f) {
+    const float y = RgbColorSpace::srgb().xyz_from_rgb(mean).y;
+    if (!(y > 0.0f)) throw InputError(where_of(a, "power"), "diffuse area light \"power\": the emission image is black");
+    light.image_scale *= phi_v / (k_e * y);
+  }
+  const float s = light.image_scale;
+  light.radiance = spectrum_for_transport(rgb_illuminant_spectrum({mean.r * s, mean.g * s, mean.b * s}), SpectrumUsage::emission, rgb);
+}
+
 void add_shape(RenderScene& scene, const SceneDescription& d, const ShapeEntity& shape, const Transform& render_from_object,
                const std::vector<int>& material_index, int prototype, TextureBuilder& textures, const Warn& warn) {
   const int material = material_index[std::size_t(std::max(shape.material, 0))];
@@ -446,7 +481,11 @@ void add_shape(RenderScene& scene, const SceneDescription& d, const ShapeEntity&
     // k_e = π·area (·2 when two-sided) needs the area: build the light, then scale it.
     DiffuseAreaLight light = make_area_light(Spectrum::constant(0.0f), two_sided, geometry, scene.geometry);
     const float k_e = float(std::numbers::pi) * light.area * (two_sided ? 2.0f : 1.0f);
-    light.radiance = spectrum_for_transport(emission(a, "L", "power", k_e), SpectrumUsage::emission, scene.rgb());
+    if (a.params.has("filename")) {
+      add_emission_image(light, a, shape, k_e, scene.rgb());
+    } else {
+      light.radiance = spectrum_for_transport(emission(a, "L", "power", k_e), SpectrumUsage::emission, scene.rgb());
+    }
     report_unused(a, warn);
     scene.area_light_of_geometry.back() = int(scene.lights.size());
     scene.lights.push_back(std::move(light));

@@ -372,3 +372,68 @@ TEST(ProjectionLight, SlideAndEmission) {
 
 }  // namespace
 }  // namespace prism
+
+namespace prism {
+namespace {
+
+// pbrt-v4's emission image on an area light: seen directly it shows the image over the shape's
+// (u, v) with t not flipped (row 0 of the file at v = 0), and the light it casts — by light
+// samples at their own (u, v) and by photons leaving from theirs — agrees.
+TEST(AreaLightImage, ShowsTheImageAndLightsTheScene) {
+  // 8 × 8 in quadrants: top rows red | green, bottom rows blue | white.
+  std::vector<Rgb> quadrants(64);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x)
+      quadrants[std::size_t(y * 8 + x)] = y < 4 ? (x < 4 ? Rgb{4, 0, 0} : Rgb{0, 4, 0}) : (x < 4 ? Rgb{0, 0, 4} : Rgb{4, 4, 4});
+  const auto path = write_map("panel.exr", 8, 8, quadrants);
+  const std::string panel = "AttributeBegin AreaLightSource \"diffuse\" \"string filename\" \"" + path.string() + "\" "
+                            "Shape \"trianglemesh\" \"point3 P\" [-1 -1 0  1 -1 0  1 1 0  -1 1 0] \"point2 uv\" [0 0 1 0 1 1 0 1] "
+                            "\"integer indices\" [0 1 2 0 2 3] AttributeEnd ";
+  {
+    // The camera looks at the panel from +z with +y up: u grows to the right, v upwards.
+    const auto seen = build(R"("path" "integer maxdepth" 1)", panel, 4, "", "LookAt 0 0 6  0 0 0  0 1 0");
+    RenderStats stats;
+    const Image image = seen.render(stats).to_image(RgbColorSpace::srgb());
+    // pbrt-v4's LookAt frames are left-handed: seen from +z, world +x (growing u) is the image's left.
+    const Rgb low_left = image.pixel(4, 11), low_right = image.pixel(11, 11), up_left = image.pixel(4, 4), up_right = image.pixel(11, 4);
+    EXPECT_GT(low_right.r, 3 * (low_right.g + low_right.b)) << "u = 0, v = 0: the file's top-left texel (red)";
+    EXPECT_GT(low_left.g, 3 * (low_left.r + low_left.b)) << "u = 1, v = 0: green";
+    EXPECT_GT(up_right.b, 3 * (up_right.r + up_right.g)) << "u = 0, v = 1: blue";
+    EXPECT_GT(std::min({up_left.r, up_left.g, up_left.b}), 1.0f) << "u = 1, v = 1: white";
+  }
+  // The panel turned to face down, 1 above a floor seen from the side, under the panel.
+  const std::string lit = "AttributeBegin Translate 0 1 0 Rotate 90 1 0 0 " + panel +
+                          " AttributeEnd Material \"diffuse\" \"rgb reflectance\" [0.5 0.5 0.5] "
+                          "Shape \"trianglemesh\" \"point3 P\" [-3 0 -3  3 0 -3  3 0 3  -3 0 3] \"integer indices\" [0 2 1 0 3 2]";
+  const std::string beside = "LookAt 2.5 0.6 2.5  0 0 0  0 1 0";
+  RenderStats stats;
+  const Rgb path_traced = centre_pixels(build(R"("path" "integer maxdepth" 1)", lit, 256, "", beside).render(stats));
+  const Rgb photons = centre_pixels(build(R"("sppm" "integer maxdepth" 1 "integer photonsperiteration" 100000 "bool directlighting" false)",
+                                          lit, 32, "", beside)
+                                        .render(stats));
+  EXPECT_GT(path_traced.g, 0.01f);
+  for (const auto& [a, b] : {std::pair{path_traced.r, photons.r}, std::pair{path_traced.g, photons.g}, std::pair{path_traced.b, photons.b}})
+    EXPECT_NEAR(b, a, 0.06 * a);
+}
+
+TEST(AreaLightImage, OnlyOnMeshesAndNotWithL) {
+  const auto path = write_map("panel2.exr", 2, 2, std::vector<Rgb>(4, Rgb{1, 1, 1}));
+  const auto attempt = [&](const std::string& shape, const std::string& extra) {
+    try {
+      build_render_scene(parse_scene_string("LookAt 0 0 4  0 0 0  0 1 0 Camera \"perspective\" WorldBegin AreaLightSource \"diffuse\" "
+                                            "\"string filename\" \"" + path.string() + "\" " + extra + " " + shape,
+                                            "area.pbrt"),
+                         [](const std::string&) {});
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(attempt("Shape \"sphere\"", "").find("triangle meshes"), std::string::npos);
+  EXPECT_NE(attempt("Shape \"trianglemesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0] \"integer indices\" [0 1 2]", "\"rgb L\" [1 1 1]")
+                .find("not both"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace prism
