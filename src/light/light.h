@@ -6,6 +6,7 @@
 // point on the light, the direction wi towards it, and pdf, the solid-angle density of wi (for
 // delta lights, 1 and delta = true); L/pdf is the estimate. A zero pdf means failure.
 #include <array>
+#include <numbers>
 #include <optional>
 #include <variant>
 #include <vector>
@@ -199,8 +200,30 @@ SpectrumOf<W> emitted_radiance(const DiffuseAreaLight& light, const Normal3& n, 
   return light.radiance.sample_emission(wavelengths);
 }
 
+// A full sphere seen from outside is sampled by the cone of directions it subtends (uniform in
+// solid angle; pbrt-v4 does the same): uniform area sampling would put half its points on the
+// far side, which ref cannot see. 1 − cos θ_max = sin²θ_max / (1 + cos θ_max), without the
+// cancellation of the direct form for small cones.
+struct SphereCone {
+  Vector3 axis;        // unit, from ref to the centre
+  float distance = 0;  // from ref to the centre
+  float cos_max = 1, one_minus_cos_max = 0;
+};
+inline std::optional<SphereCone> sphere_cone(const Sphere& sphere, const Point3& ref) {
+  const Vector3 to_centre = sphere.centre - ref;
+  const float d2 = length_squared(to_centre), r2 = sphere.radius * sphere.radius;
+  if (!(d2 > 1.0001f * r2)) return std::nullopt;  // inside (or on) the sphere: area sampling
+  const float sin2 = r2 / d2, cos_max = std::sqrt(std::max(0.0f, 1.0f - sin2));
+  const float d = std::sqrt(d2);
+  return SphereCone{to_centre / d, d, cos_max, sin2 / (1.0f + cos_max)};
+}
+
 // Solid-angle pdf with which sample_li would pick the point p (normal n) on the light, seen from ref.
 inline float area_light_pdf(const DiffuseAreaLight& light, const Point3& ref, const Point3& p, const Normal3& n) {
+  if (light.sphere) {
+    if (const auto cone = sphere_cone(*light.sphere, ref))
+      return 1.0f / (2.0f * std::numbers::pi_v<float> * cone->one_minus_cos_max);
+  }
   const Vector3 d = p - ref;
   const float dist2 = length_squared(d);
   const float cos_light = abs_dot(n, d) / std::sqrt(dist2);
@@ -275,6 +298,26 @@ std::optional<LightSample<W>> sample_li(const Light& light, const Point3& ref, s
     return LightSample<W>{L, wi, s.pdf, ref + (2.0f * image->scene_radius) * wi, false};
   }
   const auto& area = std::get<DiffuseAreaLight>(light);
+  if (area.sphere) {
+    if (const auto cone = sphere_cone(*area.sphere, ref)) {
+      // A direction in the cone, then the near point of the sphere along it.
+      const float cos_theta = 1.0f - u[0] * cone->one_minus_cos_max;
+      const float sin2 = std::max(0.0f, (1.0f - cos_theta) * (1.0f + cos_theta));
+      const float phi = 2.0f * std::numbers::pi_v<float> * u[1];
+      Vector3 s_axis, t_axis;
+      coordinate_system(cone->axis, s_axis, t_axis);
+      const float sin_theta = std::sqrt(sin2);
+      const Vector3 wi = normalize(sin_theta * std::cos(phi) * s_axis + sin_theta * std::sin(phi) * t_axis + cos_theta * cone->axis);
+      const float r = area.sphere->radius, d = cone->distance;
+      const float t = d * cos_theta - std::sqrt(std::max(0.0f, r * r - d * d * sin2));
+      const Point3 p = ref + t * wi;
+      const Vector3 outward = normalize(p - area.sphere->centre);
+      const Normal3 n = area.sphere->inward_normals ? -Normal3(outward) : Normal3(outward);
+      const SpectrumOf<W> L = emitted_radiance(area, n, Point2{}, -wi, wavelengths);
+      if (L.is_black()) return std::nullopt;
+      return LightSample<W>{L, wi, 1.0f / (2.0f * std::numbers::pi_v<float> * cone->one_minus_cos_max), p, false};
+    }
+  }
   const AreaPoint s = sample_area(area, u, u_extra);
   const Vector3 d = s.p - ref;
   const float dist2 = length_squared(d);
