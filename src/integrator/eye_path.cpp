@@ -7,7 +7,8 @@
 namespace prism {
 namespace {
 
-float power_heuristic(float a, float b) { return a * a / (a * a + b * b); }
+// Zero when both densities are (a compensated environment density can be 0 where the BSDF's is).
+float power_heuristic(float a, float b) { return a > 0.0f ? a * a / (a * a + b * b) : 0.0f; }
 
 }  // namespace
 

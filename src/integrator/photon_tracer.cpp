@@ -275,6 +275,13 @@ void emit(const RenderScene& scene, const PhotonWavelengths& wavelengths, std::s
   const std::array<float, 2> u_pos{rng.uniform(), rng.uniform()}, u_dir{rng.uniform(), rng.uniform()};
   const LightEmission e = sample_le(l, u_pos, u_dir, rng.uniform());
   if (!(e.weight > 0.0f)) return;
+  // A photon from a portal stands for light arriving from infinity through it: what it leaves
+  // against must be open sky (a photon heading out of the room, or one with something outside
+  // between the portal and the sky, is dropped), as an eye ray's escape test requires.
+  if (const auto* image = std::get_if<ImageInfiniteLight>(&l); image && image->portal) {
+    const Ray back{e.ray.origin, -e.ray.direction};
+    if (scene.geometry.occluded(back, INFINITY)) return;
+  }
   photon.ray = e.ray;
   photon.power = emitted_spectrum(l, e, photon.wavelengths) * (e.weight / light_probability);
   photon.power_at_light = photon.power;

@@ -217,8 +217,8 @@ LightEmission sample_le(const Light& light, std::array<float, 2> u_position, std
     if (!(s.pdf > 0.0f)) return {};
     const Vector3 w = normalize(image->render_from_light(s.w));  // towards the light
     if (image->portal) {
-      // From a point on the portal, by area: |cos θ| / (1/A · pdf_dir). Directions that leave
-      // the scene through the portal are wasted, not wrong (the portal is two-sided).
+      // From a point on the portal, by area: |cos θ| / (1/A · pdf_dir). The photon tracer drops
+      // those whose way back to the sky is blocked (pointing out of the room, or shaded outside).
       const LightPortal& portal = *image->portal;
       const Point3 o = portal.corner + u_position[0] * portal.edge_u + u_position[1] * portal.edge_v;
       return {{o, -w}, portal.area * std::abs(dot(w, to_vector(portal.n))) / s.pdf};

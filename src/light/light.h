@@ -142,8 +142,8 @@ struct DiffuseAreaLight {
   const BilinearMesh* bilinear = nullptr;
   std::vector<float> triangle_cdf;  // cumulative area fractions of the triangles or patches, meshes only
   float area = 0.0f;
-  // pbrt-v4's "filename": an RGB image over the surface's (u, v) (bilinear, clamped, t not
-  // flipped, as pbrt-v4 looks it up), each texel an illuminant spectrum × image_scale; then
+  // pbrt-v4's "filename": an RGB image over the surface's (u, v) (bilinear, clamped, at
+  // (u, 1 − v) as pbrt-v4 looks it up), each texel an illuminant spectrum × image_scale; then
   // `radiance` is the spectrum of the image's mean (for the light's power and wavelengths).
   // Triangle meshes only.
   std::shared_ptr<const TextureImage> image;
@@ -193,7 +193,7 @@ SpectrumOf<W> emitted_radiance(const DiffuseAreaLight& light, const Normal3& n, 
   if (!light.two_sided && dot(n, w) <= 0.0f) return SpectrumOf<W>();
   if (light.image) {
     float rgb[3];
-    light.image->bilerp_channels(uv, WrapMode::clamp, rgb);
+    light.image->bilerp_channels({uv.x, 1.0f - uv.y}, WrapMode::clamp, rgb);
     const Rgb c{std::max(rgb[0], 0.0f), std::max(rgb[1], 0.0f), std::max(rgb[2], 0.0f)};
     return rgb_texel_spectrum(c, SpectrumKind::illuminant, wavelengths) * light.image_scale;
   }
@@ -368,7 +368,7 @@ SpectrumOf<W> emitted_spectrum(const Light& light, const LightEmission& e, const
   if (const auto* projection = std::get_if<ProjectionLight>(&light)) return projection->intensity(e.ray.direction, wavelengths);
   if (const auto* area = std::get_if<DiffuseAreaLight>(&light); area && area->image) {
     float rgb[3];
-    area->image->bilerp_channels(e.uv, WrapMode::clamp, rgb);
+    area->image->bilerp_channels({e.uv.x, 1.0f - e.uv.y}, WrapMode::clamp, rgb);
     const Rgb c{std::max(rgb[0], 0.0f), std::max(rgb[1], 0.0f), std::max(rgb[2], 0.0f)};
     return rgb_texel_spectrum(c, SpectrumKind::illuminant, wavelengths) * area->image_scale;
   }

@@ -377,7 +377,7 @@ namespace prism {
 namespace {
 
 // pbrt-v4's emission image on an area light: seen directly it shows the image over the shape's
-// (u, v) with t not flipped (row 0 of the file at v = 0), and the light it casts — by light
+// (u, v) read at (u, 1 − v) (row 0 of the file at v = 1), and the light it casts — by light
 // samples at their own (u, v) and by photons leaving from theirs — agrees.
 TEST(AreaLightImage, ShowsTheImageAndLightsTheScene) {
   // 8 × 8 in quadrants: top rows red | green, bottom rows blue | white.
@@ -396,10 +396,10 @@ TEST(AreaLightImage, ShowsTheImageAndLightsTheScene) {
     const Image image = seen.render(stats).to_image(RgbColorSpace::srgb());
     // pbrt-v4's LookAt frames are left-handed: seen from +z, world +x (growing u) is the image's left.
     const Rgb low_left = image.pixel(4, 11), low_right = image.pixel(11, 11), up_left = image.pixel(4, 4), up_right = image.pixel(11, 4);
-    EXPECT_GT(low_right.r, 3 * (low_right.g + low_right.b)) << "u = 0, v = 0: the file's top-left texel (red)";
-    EXPECT_GT(low_left.g, 3 * (low_left.r + low_left.b)) << "u = 1, v = 0: green";
-    EXPECT_GT(up_right.b, 3 * (up_right.r + up_right.g)) << "u = 0, v = 1: blue";
-    EXPECT_GT(std::min({up_left.r, up_left.g, up_left.b}), 1.0f) << "u = 1, v = 1: white";
+    EXPECT_GT(up_right.r, 3 * (up_right.g + up_right.b)) << "u = 0, v = 1: the file's top-left texel (red)";
+    EXPECT_GT(up_left.g, 3 * (up_left.r + up_left.b)) << "u = 1, v = 1: green";
+    EXPECT_GT(low_right.b, 3 * (low_right.r + low_right.g)) << "u = 0, v = 0: blue";
+    EXPECT_GT(std::min({low_left.r, low_left.g, low_left.b}), 1.0f) << "u = 1, v = 0: white";
   }
   // The panel turned to face down, 1 above a floor seen from the side, under the panel.
   const std::string lit = "AttributeBegin Translate 0 1 0 Rotate 90 1 0 0 " + panel +
@@ -433,6 +433,43 @@ TEST(AreaLightImage, OnlyOnMeshesAndNotWithL) {
   EXPECT_NE(attempt("Shape \"trianglemesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0] \"integer indices\" [0 1 2]", "\"rgb L\" [1 1 1]")
                 .find("not both"),
             std::string::npos);
+}
+
+}  // namespace
+}  // namespace prism
+
+namespace prism {
+namespace {
+
+// A room lit only through a portal in its ceiling, half of whose sky a slab outside shades: the
+// floor under it gets the same light from light samples through the portal (path) and from
+// photons leaving the portal (sppm). Photons whose way back to the sky is blocked (by the slab,
+// or heading up, out of the room) are dropped: eye rays that hit the slab see no sky either.
+TEST(ImageInfiniteLight, PortalLightsARoomTheSameForPhotonsAndPaths) {
+  std::vector<Rgb> sky(16 * 16);
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 16; ++x) sky[std::size_t(y * 16 + x)] = {1.0f + float(x % 4), 2.0f, 1.0f + float(y % 3)};
+  const auto path = write_map("portal-sky.exr", 16, 16, sky);
+  // Floor y = 0, ceiling y = 2 with a 1 × 1 hole at its centre (four slabs), walls all round.
+  const std::string room = R"(
+    AttributeBegin Rotate -90 1 0 0 LightSource "infinite" "string filename" ")" + path.string() + R"(" "point3 portal" [-0.5 2 -0.5  0.5 2 -0.5  0.5 2 0.5  -0.5 2 0.5] AttributeEnd
+    Material "diffuse" "rgb reflectance" [0.5 0.5 0.5]
+    Shape "trianglemesh" "point3 P" [-3 0 -3  3 0 -3  3 0 3  -3 0 3] "integer indices" [0 2 1 0 3 2]
+    Shape "trianglemesh" "point3 P" [-3 2 -3  3 2 -3  3 2 -0.5  -3 2 -0.5   -3 2 0.5  3 2 0.5  3 2 3  -3 2 3
+                                     -3 2 -0.5  -0.5 2 -0.5  -0.5 2 0.5  -3 2 0.5   0.5 2 -0.5  3 2 -0.5  3 2 0.5  0.5 2 0.5]
+          "integer indices" [0 1 2 0 2 3  4 5 6 4 6 7  8 9 10 8 10 11  12 13 14 12 14 15]
+    Shape "trianglemesh" "point3 P" [-3 0 -3  3 0 -3  3 2 -3  -3 2 -3   -3 0 3  3 0 3  3 2 3  -3 2 3]
+          "integer indices" [0 1 2 0 2 3  4 5 6 4 6 7  0 3 7 0 7 4  1 2 6 1 6 5]
+    Shape "trianglemesh" "point3 P" [-1.5 2.6 -1.5  0 2.6 -1.5  0 2.6 1.5  -1.5 2.6 1.5] "integer indices" [0 1 2 0 2 3])";
+  const std::string camera = "LookAt 1.5 1.5 1.5  0 0 0  0 1 0";
+  RenderStats stats;
+  const Rgb paths = centre_pixels(build(R"("path" "integer maxdepth" 1)", room, 512, "", camera).render(stats));
+  const Rgb photons = centre_pixels(build(R"("sppm" "integer maxdepth" 1 "integer photonsperiteration" 200000 "bool directlighting" false)",
+                                          room, 32, "", camera)
+                                        .render(stats));
+  EXPECT_GT(paths.g, 0.01f);
+  for (const auto& [a, b] : {std::pair{paths.r, photons.r}, std::pair{paths.g, photons.g}, std::pair{paths.b, photons.b}})
+    EXPECT_NEAR(b, a, 0.08 * a);
 }
 
 }  // namespace
