@@ -186,18 +186,21 @@ struct AreaPoint {
 };
 AreaPoint sample_area(const DiffuseAreaLight& light, std::array<float, 2> u, float u_triangle);
 
+// An emission image's radiance at surface parameters uv.
+template <typename W>
+SpectrumOf<W> emission_image_radiance(const DiffuseAreaLight& light, Point2 uv, const W& wavelengths) {
+  float rgb[3];
+  light.image->bilerp_channels({uv.x, 1.0f - uv.y}, WrapMode::clamp, rgb);
+  const Rgb c{std::max(rgb[0], 0.0f), std::max(rgb[1], 0.0f), std::max(rgb[2], 0.0f)};
+  return rgb_texel_spectrum(c, SpectrumKind::illuminant, wavelengths) * light.image_scale;
+}
+
 // Radiance leaving an area light's surface point with normal n in direction w.
 template <typename W>
 SpectrumOf<W> emitted_radiance(const DiffuseAreaLight& light, const Normal3& n, Point2 uv, const Vector3& w,
                                const W& wavelengths) {
   if (!light.two_sided && dot(n, w) <= 0.0f) return SpectrumOf<W>();
-  if (light.image) {
-    float rgb[3];
-    light.image->bilerp_channels({uv.x, 1.0f - uv.y}, WrapMode::clamp, rgb);
-    const Rgb c{std::max(rgb[0], 0.0f), std::max(rgb[1], 0.0f), std::max(rgb[2], 0.0f)};
-    return rgb_texel_spectrum(c, SpectrumKind::illuminant, wavelengths) * light.image_scale;
-  }
-  return light.radiance.sample_emission(wavelengths);
+  return light.image ? emission_image_radiance(light, uv, wavelengths) : light.radiance.sample_emission(wavelengths);
 }
 
 // A full sphere seen from outside is sampled by the cone of directions it subtends (uniform in
@@ -366,12 +369,8 @@ SpectrumOf<W> emitted_spectrum(const Light& light, const LightEmission& e, const
   if (const auto* gonio = std::get_if<GoniometricLight>(&light))
     return gonio->intensity.sample_emission(wavelengths) * gonio->factor(e.ray.direction);
   if (const auto* projection = std::get_if<ProjectionLight>(&light)) return projection->intensity(e.ray.direction, wavelengths);
-  if (const auto* area = std::get_if<DiffuseAreaLight>(&light); area && area->image) {
-    float rgb[3];
-    area->image->bilerp_channels({e.uv.x, 1.0f - e.uv.y}, WrapMode::clamp, rgb);
-    const Rgb c{std::max(rgb[0], 0.0f), std::max(rgb[1], 0.0f), std::max(rgb[2], 0.0f)};
-    return rgb_texel_spectrum(c, SpectrumKind::illuminant, wavelengths) * area->image_scale;
-  }
+  if (const auto* area = std::get_if<DiffuseAreaLight>(&light); area && area->image)
+    return emission_image_radiance(*area, e.uv, wavelengths);
   return light_spectrum(light).sample_emission(wavelengths);
 }
 
