@@ -172,7 +172,8 @@ float escaped_light_pdf(const Light& light, const Point3& origin, const Vector3&
     const float t = dot(portal.corner - origin, to_vector(portal.n)) / dot(w, to_vector(portal.n));
     return t * t / (cos_portal * portal.area);
   }
-  return image->map->pdf(image->to_light(w), mis_compensated);
+  const Vector3 w_light = image->to_light(w);
+  return render_direction_pdf(image->render_from_light, w_light, image->map->pdf(w_light, mis_compensated));
 }
 
 LightEmission sample_le(const Light& light, std::array<float, 2> u_position, std::array<float, 2> u_direction,
@@ -193,12 +194,14 @@ LightEmission sample_le(const Light& light, std::array<float, 2> u_position, std
     // By the image: the intensity's factor is in emitted_spectrum, 1/pdf_dir here.
     const EnvironmentMap::DirectionSample s = gonio->image->sample(u_direction, false);
     if (!(s.pdf > 0.0f)) return {};
-    return {{gonio->position, normalize(gonio->render_from_light(s.w))}, 1.0f / s.pdf};
+    return {{gonio->position, normalize(gonio->render_from_light(s.w))},
+            1.0f / render_direction_pdf(gonio->render_from_light, s.w, s.pdf)};
   }
   if (const auto* projection = std::get_if<ProjectionLight>(&light)) {
     const ProjectionImage::DirectionSample s = projection->image->sample(u_direction);
     if (!(s.pdf > 0.0f)) return {};
-    return {{projection->position, normalize(projection->render_from_light(s.w))}, 1.0f / s.pdf};
+    return {{projection->position, normalize(projection->render_from_light(s.w))},
+            1.0f / render_direction_pdf(projection->render_from_light, s.w, s.pdf)};
   }
   if (const auto* distant = std::get_if<DistantLight>(&light)) {
     // From a disk covering the scene, perpendicular to the light's direction.
@@ -216,16 +219,17 @@ LightEmission sample_le(const Light& light, std::array<float, 2> u_position, std
     const EnvironmentMap::DirectionSample s = image->map->sample(u_direction, false);
     if (!(s.pdf > 0.0f)) return {};
     const Vector3 w = normalize(image->render_from_light(s.w));  // towards the light
+    const float pdf_dir = render_direction_pdf(image->render_from_light, s.w, s.pdf);
     if (image->portal) {
       // From a point on the portal, by area: |cos θ| / (1/A · pdf_dir). The photon tracer drops
       // those whose way back to the sky is blocked (pointing out of the room, or shaded outside).
       const LightPortal& portal = *image->portal;
       const Point3 o = portal.corner + u_position[0] * portal.edge_u + u_position[1] * portal.edge_v;
-      return {{o, -w}, portal.area * std::abs(dot(w, to_vector(portal.n))) / s.pdf};
+      return {{o, -w}, portal.area * std::abs(dot(w, to_vector(portal.n))) / pdf_dir};
     }
     const float r = image->scene_radius;
     const Point3 o = disk_point(image->scene_centre, w, r, u_position) + r * w;
-    return {{o, -w}, pi * r * r / s.pdf};  // 1 / (1/(πr²) · pdf_dir)
+    return {{o, -w}, pi * r * r / pdf_dir};  // 1 / (1/(πr²) · pdf_dir)
   }
   const auto& area = std::get<DiffuseAreaLight>(light);
   const AreaPoint a = sample_area(area, u_position, u_extra);

@@ -42,6 +42,17 @@ struct SpotLight {
   }
 };
 
+// A light-space direction density as a render-space one. Directions map by w ↦ Mw/|Mw| (M the
+// linear part of render_from_light), whose Jacobian dω_render/dω_light is |det M| / |Mw|³: 1 for
+// rotations; a scaled or sheared light transform would otherwise bias the light's sampling.
+inline float render_direction_pdf(const Transform& render_from_light, const Vector3& w_light, float pdf_light) {
+  const auto& m = render_from_light.matrix().m;
+  const double det = m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+                     m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+  const double stretch = length(render_from_light(w_light));
+  return float(double(pdf_light) * stretch * stretch * stretch / std::abs(det));
+}
+
 // pbrt-v4's "goniometric" light: a point light whose intensity I is modulated over directions
 // by a grey equal-area image (its light space has pbrt-v4's y and z swapped, folded into
 // render_from_light).
@@ -298,7 +309,8 @@ std::optional<LightSample<W>> sample_li(const Light& light, const Point3& ref, s
     const Vector3 wi = normalize(image->render_from_light(s.w));
     const SpectrumOf<W> L = rgb_texel_spectrum(s.rgb, SpectrumKind::illuminant, wavelengths) * image->scale;
     if (L.is_black()) return std::nullopt;
-    return LightSample<W>{L, wi, s.pdf, ref + (2.0f * image->scene_radius) * wi, false};
+    const float pdf = render_direction_pdf(image->render_from_light, s.w, s.pdf);
+    return LightSample<W>{L, wi, pdf, ref + (2.0f * image->scene_radius) * wi, false};
   }
   const auto& area = std::get<DiffuseAreaLight>(light);
   if (area.sphere) {

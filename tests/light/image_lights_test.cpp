@@ -474,3 +474,56 @@ TEST(ImageInfiniteLight, PortalLightsARoomTheSameForPhotonsAndPaths) {
 
 }  // namespace
 }  // namespace prism
+
+namespace prism {
+namespace {
+
+// A map under a scaled and sheared light transform: directions still map one to one, and the
+// light's render-space density (light samples, escaping rays' MIS and photons alike) carries
+// the Jacobian of that map, so it still integrates to 1 and matches what sample_li reports.
+TEST(ImageInfiniteLight, DensityUnderANonRotationTransform) {
+  // Bright around the light's +z (the square's centre), which the transform squeezes (z × 0.5):
+  // there the Jacobian is far from 1.
+  std::vector<Rgb> texels(16 * 16, Rgb{0.1f, 0.1f, 0.1f});
+  for (int y = 6; y < 10; ++y)
+    for (int x = 6; x < 10; ++x) texels[std::size_t(y * 16 + x)] = {20.0f, 15.0f, 10.0f};
+  const auto path = write_map("sheared.exr", 16, 16, texels);
+  const auto scene = scene_with_light("AttributeBegin Scale 1 3 0.5 ConcatTransform [1 0.4 0 0  0 1 0 0  0 0 1 0  0 0 0 1] "
+                                      "LightSource \"infinite\" \"string filename\" \"" + path.string() + "\" AttributeEnd");
+  const Light& light = scene->lights.at(0);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  const SampledWavelengths<4> w = flat_wavelengths();
+  for (const bool compensated : {false, true}) {
+    double integral = 0.0;
+    constexpr int n = 400000;
+    for (int i = 0; i < n; ++i)
+      integral += escaped_light_pdf(light, Point3(0, 0, 0), sample_uniform_sphere({u(rng), u(rng)}), compensated) / kUniformSpherePdf;
+    EXPECT_NEAR(integral / n, 1.0, 0.02) << compensated;
+    // sample_li reports the density escaped_light_pdf gives its direction (but on texel borders,
+    // where the direction mapped back may land on the neighbour).
+    int sampled = 0, agree = 0;
+    for (int i = 0; i < 2000; ++i) {
+      const auto s = sample_li(light, Point3(0, 0, 0), {u(rng), u(rng)}, 0.5f, w, compensated);
+      if (!s) continue;
+      ++sampled;
+      agree += std::abs(escaped_light_pdf(light, Point3(0, 0, 0), s->wi, compensated) - s->pdf) <= 1e-3f * s->pdf;
+    }
+    EXPECT_GT(agree, 0.98 * sampled) << compensated;
+  }
+  // Photon emission's weights integrate the map's radiance over directions as uniform
+  // directions do.
+  const auto& image = std::get<ImageInfiniteLight>(light);
+  double by_emission = 0.0, by_sphere = 0.0;
+  constexpr int n = 200000;
+  for (int i = 0; i < n; ++i) {
+    const LightEmission e = sample_le(light, {u(rng), u(rng)}, {u(rng), u(rng)}, u(rng));
+    // weight = πr²/pdf_dir: ∫ L dω = mean of weight·L / (πr²).
+    if (e.weight > 0.0f) by_emission += double(e.weight) * emitted_spectrum(light, e, w)[1] / (kPi * image.scene_radius * image.scene_radius);
+    by_sphere += image.radiance(sample_uniform_sphere({u(rng), u(rng)}), w)[1] / kUniformSpherePdf;
+  }
+  EXPECT_NEAR(by_emission / n, by_sphere / n, 0.03 * by_sphere / n);
+}
+
+}  // namespace
+}  // namespace prism
