@@ -261,17 +261,20 @@ TEST(ImageInfiniteLight, ScaleAndIlluminance) {
   EXPECT_NEAR(light.scale, 10.0 / (0.5 * map.upper_hemisphere_illuminance()), 1e-4);
 }
 
+// The error building a scene whose world is `world` gives, or "" when it builds.
+std::string build_error(const std::string& world) {
+  try {
+    build_render_scene(parse_scene_string("LookAt 0 0 4  0 0 0  0 1 0 Camera \"perspective\" WorldBegin " + world, "bad.pbrt"),
+                       [](const std::string&) {});
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 TEST(ImageInfiniteLight, BadMapsAreErrors) {
   const auto oblong = write_map("oblong.exr", 12, 5, std::vector<Rgb>(60, Rgb{1, 1, 1}));
-  const auto attempt = [](const std::string& light) {
-    const std::string text = "LookAt 0 0 4  0 0 0  0 1 0 Camera \"perspective\" WorldBegin " + light;
-    try {
-      build_render_scene(parse_scene_string(text, "bad.pbrt"), [](const std::string&) {});
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  const auto attempt = [](const std::string& light) { return build_error(light); };
   EXPECT_NE(attempt("LightSource \"infinite\" \"string filename\" \"" + oblong.string() + "\"").find("twice as wide"), std::string::npos);
   EXPECT_NE(attempt("LightSource \"infinite\" \"string filename\" \"missing.exr\"").find("missing.exr"), std::string::npos);
   EXPECT_NE(attempt("LightSource \"infinite\" \"string filename\" \"" + oblong.string() + "\" \"rgb L\" [1 1 1]").find("not both"),
@@ -419,15 +422,7 @@ TEST(AreaLightImage, ShowsTheImageAndLightsTheScene) {
 TEST(AreaLightImage, OnlyOnMeshesAndNotWithL) {
   const auto path = write_map("panel2.exr", 2, 2, std::vector<Rgb>(4, Rgb{1, 1, 1}));
   const auto attempt = [&](const std::string& shape, const std::string& extra) {
-    try {
-      build_render_scene(parse_scene_string("LookAt 0 0 4  0 0 0  0 1 0 Camera \"perspective\" WorldBegin AreaLightSource \"diffuse\" "
-                                            "\"string filename\" \"" + path.string() + "\" " + extra + " " + shape,
-                                            "area.pbrt"),
-                         [](const std::string&) {});
-    } catch (const InputError& e) {
-      return std::string(e.what());
-    }
-    return std::string();
+    return build_error("AreaLightSource \"diffuse\" \"string filename\" \"" + path.string() + "\" " + extra + " " + shape);
   };
   EXPECT_NE(attempt("Shape \"sphere\"", "").find("triangle meshes"), std::string::npos);
   EXPECT_NE(attempt("Shape \"trianglemesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0] \"integer indices\" [0 1 2]", "\"rgb L\" [1 1 1]")
