@@ -144,10 +144,10 @@ void EyeWalk<W>::record_gbuffer() {
 }
 
 template <typename W>
-bool EyeWalk<W>::next_vertex(PixelSampler& sampler, RenderStats& stats) {
+bool EyeWalk<W>::next_vertex(PixelSampler& sampler, std::uint64_t& rays) {
   const RenderScene& scene = *scene_;
   for (;;) {
-    stats.rays.fetch_add(1, std::memory_order_relaxed);
+    ++rays;
     const bool camera_ray = !hit_;  // (a walk ends at its first miss)
     hit_ = scene.geometry.intersect(ray_);
     add_emission(hit_);
@@ -188,9 +188,12 @@ bool EyeWalk<W>::take(const BsdfSample<W>& bs, PixelSampler& sampler) {
   previous_pdf_ = bs.specular || bsdf_->exact_pdf() ? bs.pdf : bsdf_->mis_pdf(wo_, bs.wi);
   previous_p_ = hit_->p;
   ray_ = spawn_ray(*hit_, bs.wi);
-  // Russian roulette (unbiased: survivors are divided by the survival probability).
+  // Russian roulette (unbiased: survivors are divided by the survival probability) on the
+  // throughput without the 1/η² of the interfaces crossed (pbrt-v4's etaScale): a path inside
+  // glass carries 1/η² of its radiance weight only until it leaves, and must not be culled for it.
+  eta_scale_ *= bs.eta * bs.eta;
   if (options_.roulette_depth >= 0 && depth_ >= options_.roulette_depth) {
-    const float survive = std::min(0.95f, beta_.max_value());
+    const float survive = std::min(1.0f, beta_.max_value() * eta_scale_);
     if (sampler.uniform() >= survive) return false;
     beta_ /= survive;
   }
@@ -199,7 +202,7 @@ bool EyeWalk<W>::take(const BsdfSample<W>& bs, PixelSampler& sampler) {
 }
 
 template <typename W>
-SpectrumOf<W> EyeWalk<W>::direct_light(PixelSampler& sampler, RenderStats& stats, bool mis) const {
+SpectrumOf<W> EyeWalk<W>::direct_light(PixelSampler& sampler, std::uint64_t& rays, bool mis) const {
   const RenderScene& scene = *scene_;
   const float u_light = sampler.uniform();
   const std::array<float, 2> u_point = sampler.uniform2();
@@ -213,7 +216,7 @@ SpectrumOf<W> EyeWalk<W>::direct_light(PixelSampler& sampler, RenderStats& stats
   if (f.is_black()) return Spectrum(0.0f);
   float t_max = 0.0f;
   const Ray shadow = spawn_ray_to(*hit_, ls->p_light, &t_max);
-  stats.rays.fetch_add(1, std::memory_order_relaxed);
+  ++rays;
   if (scene.geometry.occluded(shadow, t_max)) return Spectrum(0.0f);
   const float light_pdf = probability * ls->pdf;
   const float weight = mis && !ls->delta ? power_heuristic(light_pdf, bsdf_->mis_pdf(wo_, ls->wi)) : 1.0f;

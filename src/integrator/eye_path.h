@@ -17,6 +17,9 @@
 // (u, v) and then the roulette — so a walk is reproducible from (pixel, sample index) whatever
 // the thread, and pairs that are sampled together get the sampler's 2D stratification; which
 // calls an integrator makes, and so how many dimensions it uses, is its own.
+//
+// Rays traced are counted into the caller's `rays` (a worker's own count, added to RenderStats
+// once per tile: an atomic add per ray made the workers contend for one cache line).
 #include <cstdint>
 #include <optional>
 
@@ -108,14 +111,14 @@ class EyeWalk {
   // Traces the current ray and follows specular surfaces to the next non-specular vertex,
   // adding the emission seen. False when the path escapes, is absorbed, or ends at max_depth
   // on a specular surface.
-  bool next_vertex(PixelSampler& sampler, RenderStats& stats);
+  bool next_vertex(PixelSampler& sampler, std::uint64_t& rays);
   // Samples the BSDF at the current (non-specular) vertex and continues from it. False when the
   // path is absorbed (or the chain is full).
   bool scatter(PixelSampler& sampler);
   // Direct light at the current vertex at the walk's wavelengths, by next-event estimation (one
   // light chosen by power, one point on it), times the throughput; MIS-weighted against BSDF
   // sampling when mis is set (the walk's emission must then be EmissionAfterScatter::mis).
-  Spectrum direct_light(PixelSampler& sampler, RenderStats& stats, bool mis) const;
+  Spectrum direct_light(PixelSampler& sampler, std::uint64_t& rays, bool mis) const;
 
   const SurfaceHit& hit() const { return *hit_; }
   const RenderScene& scene() const { return *scene_; }
@@ -152,6 +155,7 @@ class EyeWalk {
   int depth_ = 0;
   bool specular_bounce_ = true;  // the last bounce was specular (or there was none)
   float previous_pdf_ = 1.0f;
+  float eta_scale_ = 1.0f;  // Π η² of the refractions taken (BsdfSample::eta)
   Point3 previous_p_;
   EyeChain chain_;
   GBufferSample gbuffer_;

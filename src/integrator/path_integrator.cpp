@@ -17,20 +17,22 @@ void PathIntegrator::render_pass(Film& film, RenderStats& stats, const RenderCon
   tbb::parallel_for(tbb::blocked_range2d<int>(0, height, 8, 0, width, 8), [&](const tbb::blocked_range2d<int>& tile) {
     if (control.stop_requested()) return;
     PixelSampler sampler(scene_.sampler, settings_.seed, settings_.samples_per_pixel);
+    std::uint64_t rays = 0;
     for (int y = tile.rows().begin(); y < tile.rows().end(); ++y)
       for (int x = tile.cols().begin(); x < tile.cols().end(); ++x) {
         sampler.start(x, y, std::uint64_t(s));
         const CameraSample<W> camera = sample_camera<W>(scene_, x, y, sampler);
         EyeWalk<W> walk(scene_, camera, options);
-        stats.camera_rays.fetch_add(1, std::memory_order_relaxed);
-        while (walk.next_vertex(sampler, stats)) {
+        while (walk.next_vertex(sampler, rays)) {
           if (walk.depth() == settings_.max_depth) break;
-          walk.radiance() += walk.direct_light(sampler, stats, true);
+          walk.radiance() += walk.direct_light(sampler, rays, true);
           if (!walk.scatter(sampler)) break;
         }
         film.add_sample(x, y, walk.radiance(), walk.wavelengths(), camera.filter_weight);
         film.add_gbuffer(x, y, walk.gbuffer(), camera.filter_weight);
       }
+    stats.rays.fetch_add(rays, std::memory_order_relaxed);
+    stats.camera_rays.fetch_add(std::uint64_t(tile.rows().size()) * std::uint64_t(tile.cols().size()), std::memory_order_relaxed);
   });
 }
 

@@ -3,7 +3,10 @@
 #include <nanoflann.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_sort.h>
 
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <fmt/format.h>
 #include <limits>
@@ -12,6 +15,7 @@
 
 #include "integrator/eye_path.h"
 #include "integrator/photon_tracer.h"
+#include "spectrum/wavelength_range.h"
 #include "util/error.h"
 #include "util/json.h"
 #include "util/memory.h"
@@ -43,9 +47,53 @@ struct PhotonMap {
 
   using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, PhotonMap>, PhotonMap, 3, std::uint32_t>;
   std::unique_ptr<Tree> tree;
+  // Sorts the photons along a Morton curve (pools with them), then builds the kd-tree: its leaves
+  // then hold photons that are neighbours in memory too, so that a search reads a few cache lines
+  // instead of missing the cache at every photon (which made the estimates memory-bound).
   void build() {
+    reorder_along_morton_curve();
     tree = std::make_unique<Tree>(3, *this, nanoflann::KDTreeSingleIndexAdaptorParams(16));
     tree->buildIndex();
+  }
+  void reorder_along_morton_curve() {
+    if (photons.size() < 2) return;
+    Bounds3 bounds;
+    for (const StoredPhoton& photon : photons) bounds.extend(photon.p);
+    const Vector3 extent = bounds.diagonal();
+    const auto cell = [&](float v, float lo, float size) {
+      return size > 0.0f ? std::uint32_t(std::clamp((v - lo) / size, 0.0f, 1.0f) * 1023.0f) : 0u;
+    };
+    // Interleaves the low 10 bits of v with two zero bits between each.
+    const auto spread = [](std::uint64_t v) {
+      v &= 0x3ff;
+      v = (v | (v << 16)) & 0x30000ff;
+      v = (v | (v << 8)) & 0x300f00f;
+      v = (v | (v << 4)) & 0x30c30c3;
+      v = (v | (v << 2)) & 0x9249249;
+      return v;
+    };
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> order(photons.size());
+    tbb::parallel_for(std::size_t(0), photons.size(), [&](std::size_t i) {
+      const Point3& p = photons[i].p;
+      const std::uint64_t code = spread(cell(p.x, bounds.min.x, extent.x)) | (spread(cell(p.y, bounds.min.y, extent.y)) << 1) |
+                                 (spread(cell(p.z, bounds.min.z, extent.z)) << 2);
+      order[i] = {code, std::uint32_t(i)};  // (the index breaks ties: the order is deterministic)
+    });
+    tbb::parallel_sort(order.begin(), order.end());
+    PhotonMap sorted;
+    sorted.photons.reserve(photons.size());
+    sorted.lambda.reserve(lambda.size()), sorted.weight.reserve(weight.size()), sorted.line.reserve(line.size());
+    for (const auto& [code, i] : order) {
+      StoredPhoton photon = photons[i];
+      const std::uint32_t first = photon.first;
+      photon.first = std::uint32_t(sorted.lambda.size());
+      sorted.photons.push_back(photon);
+      sorted.lambda.insert(sorted.lambda.end(), lambda.begin() + first, lambda.begin() + first + photon.count);
+      sorted.weight.insert(sorted.weight.end(), weight.begin() + first, weight.begin() + first + photon.count);
+      sorted.line.insert(sorted.line.end(), line.begin() + first, line.begin() + first + photon.count);
+    }
+    photons = std::move(sorted.photons), lambda = std::move(sorted.lambda), weight = std::move(sorted.weight),
+    line = std::move(sorted.line);
   }
   void add(const PhotonHit& h) {
     const PhotonRecord& r = h.photon;
@@ -67,30 +115,78 @@ struct PhotonMap {
   }
 };
 
+// nanoflann's result-set interface over a max-heap of the k nearest so far: each closer point
+// replaces the farthest in O(log k) (nanoflann's own KNNResultSet keeps them sorted, O(k) per
+// insertion, which dominated the estimates at k = 100). Searches farther than r2_max are pruned.
+class NearestHeap {
+ public:
+  NearestHeap(std::uint32_t* index, float* dist2, std::size_t capacity, float r2_max)
+      : index_(index), dist2_(dist2), capacity_(capacity), r2_max_(r2_max) {}
+  float worstDist() const { return full() ? dist2_[0] : r2_max_; }
+  bool full() const { return count_ == capacity_; }
+  bool addPoint(float dist2, std::uint32_t index) {
+    if (!full()) {  // sift up
+      std::size_t i = count_++;
+      while (i > 0 && dist2_[(i - 1) / 2] < dist2) dist2_[i] = dist2_[(i - 1) / 2], index_[i] = index_[(i - 1) / 2], i = (i - 1) / 2;
+      dist2_[i] = dist2, index_[i] = index;
+      return true;
+    }
+    std::size_t i = 0;  // replace the root, sift down
+    for (;;) {
+      std::size_t c = 2 * i + 1;
+      if (c >= count_) break;
+      if (c + 1 < count_ && dist2_[c + 1] > dist2_[c]) ++c;
+      if (!(dist2_[c] > dist2)) break;
+      dist2_[i] = dist2_[c], index_[i] = index_[c], i = c;
+    }
+    dist2_[i] = dist2, index_[i] = index;
+    return true;
+  }
+  std::size_t size() const { return count_; }
+
+ private:
+  std::uint32_t* index_;
+  float* dist2_;
+  std::size_t capacity_, count_ = 0;
+  float r2_max_;
+};
+
+// The k = capacity nearest photons to p within max_distance, in no particular order, found into
+// per-thread buffers (no allocation per query); r2 is the estimate's squared radius: the k-th
+// distance, or max_distance when fewer were found.
+struct Neighbours {
+  const std::uint32_t* index = nullptr;
+  const float* dist2 = nullptr;
+  std::size_t found = 0;
+  float r2 = 0.0f;
+};
+Neighbours nearest_photons(const PhotonMap& map, const Point3& p, int capacity, float max_distance) {
+  thread_local std::vector<std::uint32_t> index;
+  thread_local std::vector<float> dist2;
+  if (!map.tree || map.photons.empty()) return {};
+  const auto k = static_cast<std::size_t>(capacity);
+  if (index.size() < k) index.resize(k), dist2.resize(k);
+  const float r2_max = max_distance * max_distance;
+  NearestHeap result(index.data(), dist2.data(), k, r2_max);
+  const float query[3] = {p.x, p.y, p.z};
+  map.tree->findNeighbors(result, query, nanoflann::SearchParams());
+  const std::size_t found = result.size();
+  if (found == 0) return {};
+  return {index.data(), dist2.data(), found, found < k ? r2_max : std::min(dist2[0], r2_max)};
+}
+
 // Σ over the k nearest photons of the photon kernel at vp, divided by π r² N_emitted, r the k-th
 // distance (bounded by max_distance); spectral values (for Film "spectral") scaled alike.
 Xyz estimate(const RenderScene& scene, const PhotonMap& map, const VisiblePoint& vp, const PhotonMapSettings& settings,
              float max_distance, SpectralValues* spectral, float scale = 1.0f) {
-  if (!map.tree || map.photons.empty()) return {};
-  const auto capacity = static_cast<std::size_t>(settings.nearest);
-  std::vector<std::uint32_t> index(capacity);
-  std::vector<float> dist2(capacity);
-  nanoflann::KNNResultSet<float, std::uint32_t> result(capacity);
-  result.init(index.data(), dist2.data());
-  const float query[3] = {vp.p.x, vp.p.y, vp.p.z};
-  map.tree->findNeighbors(result, query, nanoflann::SearchParams());
-  const std::size_t found = result.size();
-  if (found == 0) return {};
-  float r2 = dist2[found - 1];
-  if (found < capacity) r2 = max_distance * max_distance;  // too few: the search radius is the bound
-  r2 = std::min(r2, max_distance * max_distance);
-  if (!(r2 > 0.0f)) return {};
-  const float norm = float(scale / (std::numbers::pi * double(r2) * map.emitted));
+  const Neighbours near = nearest_photons(map, vp.p, settings.nearest, max_distance);
+  if (near.found == 0 || !(near.r2 > 0.0f)) return {};
+  const float norm = float(scale / (std::numbers::pi * double(near.r2) * map.emitted));
   const std::size_t first_value = spectral ? spectral->size() : 0;
   Xyz sum;
-  for (std::size_t i = 0; i < found; ++i) {
-    if (dist2[i] > r2) continue;
-    const PhotonRecord photon = map.record(index[i]);
+  for (std::size_t i = 0; i < near.found; ++i) {
+    if (near.dist2[i] > near.r2) continue;
+    const PhotonRecord photon = map.record(near.index[i]);
     with_photon_contribution(scene, photon, settings.normal_threshold, [&](auto& contribution) {
       if (const std::optional<Xyz> xyz = contribution.at(vp, settings.spectral_bandwidth, spectral)) sum = sum + *xyz;
     });
@@ -98,6 +194,158 @@ Xyz estimate(const RenderScene& scene, const PhotonMap& map, const VisiblePoint&
   if (spectral)
     for (std::size_t i = first_value; i < spectral->size(); ++i) (*spectral)[i].value *= norm;
   return norm * sum;
+}
+
+// Christensen 1999's precomputed irradiance, spectral: at every kCacheStride-th stored photon
+// (of all three maps), the irradiance there from the three maps' density estimates, kept so that
+// a final-gather ray that ends on a Lambertian surface y makes one nearest-point lookup instead
+// of three k-nearest-photon estimates. A Lambertian y reflects L(λ) = f_y(λ) E(λ) whatever the
+// direction, so the gather's XYZ is ∫ W(λ) f_y(λ) E(λ) CMF(λ) dλ, W the gather path's eye chain.
+// The cache keeps E·CMF integrated over kCacheBins wavelength bins (three numbers a bin): W·f_y,
+// smooth in λ, is evaluated at the bins' centres, while the photons' own wavelengths keep their
+// place under the CMF (their lines stay sharp). RGB transport keeps the three channels of E.
+// Behind dispersion a gather is valid at its λₑ alone: scenes with a dispersive material also
+// keep, per point, the density over λ of E from continuous photons in bins of the kernel's width
+// 2h, read at λₑ's bin (a histogram in place of the box kernel about λₑ; line photons meet a
+// visible point only at their own line, so a λₑ drawn from a line is estimated from the maps).
+// Not used (the full estimate is) where it would not be exact enough: at y without a cache point
+// within max_distance whose normal agrees, at a glossy or diffusely transmitting y, at a λₑ of a
+// spectral line, and for Film "spectral".
+constexpr int kCacheStride = 16;
+constexpr int kCacheBins = 16;
+constexpr float kCacheNormalAgreement = 0.9f;  // cos of the largest angle between y's and the point's normals
+using CacheWavelengths = SampledWavelengths<kCacheBins>;
+
+struct IrradianceCache {
+  struct Point {
+    Point3 p;
+    Normal3 n;  // the photon's: facing the side its light arrived on
+  };
+  std::vector<Point> points;
+  int values_per_point = 0;
+  // Per point: spectral, XYZ per bin, then (dispersion_bins > 0) the density of E per nm in each
+  // dispersion bin; RGB, E per channel.
+  std::vector<float> values;
+  CacheWavelengths centres;  // the bins' centres, pdf 1
+  int dispersion_bins = 0;
+  float dispersion_bin_width = 1.0f;
+
+  std::size_t kdtree_get_point_count() const { return points.size(); }
+  float kdtree_get_pt(std::size_t i, std::size_t dim) const { return points[i].p[int(dim)]; }
+  template <class B>
+  bool kdtree_get_bbox(B&) const { return false; }
+  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, IrradianceCache>, IrradianceCache, 3,
+                                                   std::uint32_t>;
+  std::unique_ptr<Tree> tree;
+
+  int dispersion_bin(float lambda) const {
+    return std::clamp(int((lambda - wavelength_range().min_nm) / dispersion_bin_width), 0, dispersion_bins - 1);
+  }
+  // The values of the nearest point to p within max_distance whose normal agrees with n, or null.
+  const float* find(const Point3& p, const Normal3& n, float max_distance) const {
+    if (!tree) return nullptr;
+    constexpr std::size_t k = 4;
+    std::uint32_t index[k];
+    float dist2[k];
+    nanoflann::KNNResultSet<float, std::uint32_t> result(k);
+    result.init(index, dist2);
+    dist2[k - 1] = max_distance * max_distance;
+    const float query[3] = {p.x, p.y, p.z};
+    tree->findNeighbors(result, query, nanoflann::SearchParams());
+    for (std::size_t i = 0; i < result.size(); ++i)
+      if (dot(points[index[i]].n, n) >= kCacheNormalAgreement) return &values[std::size_t(index[i]) * std::size_t(values_per_point)];
+    return nullptr;
+  }
+};
+
+// Fills `cache` in place (its kd-tree refers to it).
+void build_irradiance_cache(IrradianceCache& cache, const RenderScene& scene, const std::array<const PhotonMap*, 3>& maps,
+                            const PhotonMapSettings& settings, float max_distance, const RenderControl& control) {
+  const bool rgb = scene.rgb();
+  const WavelengthRange& range = wavelength_range();
+  const bool dispersive = std::any_of(scene.materials.begin(), scene.materials.end(), [](const Material& m) { return is_dispersive(m); });
+  if (!rgb && dispersive) {
+    cache.dispersion_bins = std::max(1, int(std::ceil(range.width() / (2.0f * settings.spectral_bandwidth))));
+    cache.dispersion_bin_width = range.width() / float(cache.dispersion_bins);
+  }
+  cache.values_per_point = rgb ? 3 : 3 * kCacheBins + cache.dispersion_bins;
+  const float bin_width = range.width() / float(kCacheBins);
+  for (int b = 0; b < kCacheBins; ++b)
+    cache.centres.lambda[b] = range.min_nm + (float(b) + 0.5f) * bin_width, cache.centres.pdf[b] = 1.0f;
+  for (const PhotonMap* m : maps)
+    for (std::size_t i = 0; i < m->photons.size(); i += kCacheStride)
+      cache.points.push_back({m->photons[i].p, m->photons[i].ng});
+  cache.values.assign(cache.points.size() * std::size_t(cache.values_per_point), 0.0f);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cache.points.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
+    if (control.stop_requested()) return;
+    for (std::size_t i = r.begin(); i < r.end(); ++i) {
+      const IrradianceCache::Point& point = cache.points[i];
+      float* out = &cache.values[i * std::size_t(cache.values_per_point)];
+      for (const PhotonMap* m : maps) {
+        const Neighbours near = nearest_photons(*m, point.p, settings.nearest, max_distance);
+        if (near.found == 0 || !(near.r2 > 0.0f)) continue;
+        const double norm = 1.0 / (std::numbers::pi * double(near.r2) * m->emitted);
+        for (std::size_t j = 0; j < near.found; ++j) {
+          if (near.dist2[j] > near.r2) continue;
+          const PhotonRecord photon = m->record(near.index[j]);
+          if (!(dot(point.n, photon.ng) >= settings.normal_threshold)) continue;
+          for (int k = 0; k < photon.count; ++k) {
+            const float w = float(double(photon.weight[k]) * norm);
+            if (w == 0.0f) continue;
+            if (rgb) {
+              out[k] += w;
+              continue;
+            }
+            const int b = std::clamp(int((photon.lambda[k] - range.min_nm) / bin_width), 0, kCacheBins - 1);
+            const Xyz c = cie_cmf(photon.lambda[k]);
+            out[3 * b] += w * c.x, out[3 * b + 1] += w * c.y, out[3 * b + 2] += w * c.z;
+            if (cache.dispersion_bins > 0 && photon.is_line[k] == 0)
+              out[3 * kCacheBins + cache.dispersion_bin(photon.lambda[k])] += w / cache.dispersion_bin_width;
+          }
+        }
+      }
+    }
+  });
+  cache.tree = std::make_unique<IrradianceCache::Tree>(3, cache, nanoflann::KDTreeSingleIndexAdaptorParams(16));
+  cache.tree->buildIndex();
+}
+
+// The light a final-gather ray brings from its end point gp (see IrradianceCache), or nullopt
+// where the cache does not apply there.
+template <typename W>
+std::optional<Xyz> cached_gather(const RenderScene& scene, const IrradianceCache& cache, const VisiblePoint& gp,
+                                 float max_distance) {
+  if (gp.transmits || (gp.behind_dispersion() && (gp.line_e || cache.dispersion_bins == 0))) return std::nullopt;
+  const Material& material = scene.materials[std::size_t(gp.material)];
+  const float* values = cache.find(gp.p, gp.ng, max_distance);
+  if (!values) return std::nullopt;
+  if (gp.behind_dispersion()) {  // as PhotonContribution::behind_dispersion, with the bin's density
+    SampledWavelengths<1> we;
+    we.lambda[0] = gp.lambda_e, we.pdf[0] = 1.0f;
+    const Bsdf<SampledWavelengths<1>> bsdf = make_bsdf(material, gp.texture(), gp.frame, we);
+    if (!bsdf.is_direction_independent()) return std::nullopt;
+    float f = bsdf.f(gp.wo, gp.wo, TransportMode::radiance)[0];
+    if (!(f > 0.0f)) return Xyz{};
+    if (gp.chain.length > 0) f *= gp.chain.weight(scene, we)[0];
+    const float density = values[3 * kCacheBins + cache.dispersion_bin(gp.lambda_e)];
+    return (f * density / gp.pdf_e) * cie_cmf(gp.lambda_e);
+  }
+  if constexpr (!is_spectral_v<W>) {
+    const Bsdf<RgbChannels> bsdf = make_bsdf(material, gp.texture(), gp.frame, RgbChannels{});
+    if (!bsdf.is_direction_independent()) return std::nullopt;
+    SpectrumOf<RgbChannels> value = bsdf.f(gp.wo, gp.wo, TransportMode::radiance);
+    if (gp.chain.length > 0) value *= gp.chain.weight(scene, RgbChannels{});
+    return RgbColorSpace::srgb().xyz_from_rgb({value[0] * values[0], value[1] * values[1], value[2] * values[2]});
+  } else {
+    const Bsdf<CacheWavelengths> bsdf = make_bsdf(material, gp.texture(), gp.frame, cache.centres);
+    if (!bsdf.is_direction_independent()) return std::nullopt;
+    SpectrumOf<CacheWavelengths> value = bsdf.f(gp.wo, gp.wo, TransportMode::radiance);
+    if (gp.chain.length > 0) value *= gp.chain.weight(scene, cache.centres);
+    Xyz sum;
+    for (int b = 0; b < kCacheBins; ++b)
+      sum = sum + Xyz{value[b] * values[3 * b], value[b] * values[3 * b + 1], value[b] * values[3 * b + 2]};
+    return sum;
+  }
 }
 
 }  // namespace
@@ -167,12 +415,28 @@ void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const Rend
 
   const Bounds3 b = scene.geometry.bounds();
   const float max_distance = settings.max_distance > 0.0f ? settings.max_distance : 0.05f * 0.5f * length(b.diagonal());
+  const auto seconds_since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
+  stats_.map_seconds = seconds_since(start);
+  // Film "spectral" needs each gather's spectral values, which the cache does not keep.
+  const bool use_cache = settings.final_gather && settings.irradiance_cache && !film.has_buckets();
+  IrradianceCache cache;
+  if (use_cache) {
+    const auto cache_start = std::chrono::steady_clock::now();
+    build_irradiance_cache(cache, scene, {&direct_map, &indirect_map, &caustic_map}, settings, max_distance, control);
+    if (control.stop_requested()) return control.stop_within_pass(0, stats);
+    stats_.cache_points = cache.points.size();
+    stats_.cache_seconds = seconds_since(cache_start);
+  }
   const EyeWalkOptions eye_options{settings.photons.max_depth, EmissionAfterScatter::none, -1, true, film.has_gbuffer()};
 
   // Pass 2: the eye pass, one sample per pixel per pass.
+  std::atomic<std::uint64_t> cached_gathers{0}, estimated_gathers{0};
   for (int s = 0; s < settings.samples_per_pixel; ++s) {
     tbb::parallel_for(tbb::blocked_range<int>(0, width * height, 16), [&](const tbb::blocked_range<int>& range) {
       if (control.stop_requested()) return;
+      std::uint64_t cached = 0, estimated = 0, rays = 0;  // added once per range
       SpectralValues spectral;
       PixelSampler sampler(scene.sampler, settings.seed, settings.samples_per_pixel);
       for (int i = range.begin(); i < range.end(); ++i) {
@@ -183,8 +447,8 @@ void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const Rend
         Xyz photon_light;
         spectral.clear();
         SpectralValues* sv = film.has_buckets() ? &spectral : nullptr;
-        if (walk.next_vertex(sampler, stats) && walk.depth() < settings.photons.max_depth) {
-          walk.radiance() += walk.direct_light(sampler, stats, false);
+        if (walk.next_vertex(sampler, rays) && walk.depth() < settings.photons.max_depth) {
+          walk.radiance() += walk.direct_light(sampler, rays, false);
           const VisiblePoint vp = make_visible_point(walk);
           photon_light = photon_light + estimate(scene, caustic_map, vp, settings, max_distance, sv);
           if (!settings.final_gather) {
@@ -194,9 +458,17 @@ void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const Rend
             const float share = 1.0f / float(n);
             for (int g = 0; g < n; ++g) {
               EyeWalk<W> gather = walk;  // x's chain and wavelengths, continued by a BSDF ray to y
-              if (!gather.scatter(sampler) || !gather.next_vertex(sampler, stats) || gather.depth() >= settings.photons.max_depth)
+              if (!gather.scatter(sampler) || !gather.next_vertex(sampler, rays) || gather.depth() >= settings.photons.max_depth)
                 continue;
               const VisiblePoint gp = make_visible_point(gather);
+              if (use_cache) {
+                if (const std::optional<Xyz> xyz = cached_gather<W>(scene, cache, gp, max_distance)) {
+                  photon_light = photon_light + share * *xyz;
+                  ++cached;
+                  continue;
+                }
+              }
+              ++estimated;
               photon_light = photon_light + estimate(scene, direct_map, gp, settings, max_distance, sv, share) +
                              estimate(scene, indirect_map, gp, settings, max_distance, sv, share) +
                              estimate(scene, caustic_map, gp, settings, max_distance, sv, share);
@@ -212,7 +484,10 @@ void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const Rend
           for (const auto& [lambda, value] : spectral) film.add_spectral(x, y, film.bucket_of(lambda), scale * value);
         }
       }
+      cached_gathers += cached, estimated_gathers += estimated;
+      stats.rays += rays;
     });
+    stats_.cached_gathers = cached_gathers.load(), stats_.estimated_gathers = estimated_gathers.load();
     stats.camera_rays += std::uint64_t(width) * std::uint64_t(height);
     if (control.stop_requested()) {
       control.stop_within_pass(s, stats);
@@ -233,18 +508,21 @@ std::string PhotonMapIntegrator::settings_json() const {
   const PhotonMapSettings& s = settings_;
   return fmt::format(
       "\"pixelsamples\": {}, \"photons\": {}, \"causticphotons\": {}, \"nearest\": {}, \"maxdist\": {}, "
-      "\"finalgather\": {}, \"finalgathersamples\": {}, \"normalthreshold\": {}, \"spectralbandwidth\": {}, "
+      "\"finalgather\": {}, \"finalgathersamples\": {}, \"irradiancecache\": {}, \"normalthreshold\": {}, \"spectralbandwidth\": {}, "
       "\"seed\": {}, {}",
       s.samples_per_pixel, s.photons_global, s.photons_caustic, s.nearest, json_number(s.max_distance), s.final_gather,
-      s.final_gather_samples, json_number(s.normal_threshold), json_number(s.spectral_bandwidth), s.seed,
+      s.final_gather_samples, s.irradiance_cache, json_number(s.normal_threshold), json_number(s.spectral_bandwidth), s.seed,
       to_json(s.photons));
 }
 
 std::string PhotonMapIntegrator::stats_json() const {
   return fmt::format("\"photons\": {}, \"photon_bounces\": {}, \"stored_photons\": {}, \"stored_caustic_photons\": {}, "
-                     "\"photon_bytes\": {}",
+                     "\"photon_bytes\": {}, \"irradiance_cache_points\": {}, \"map_seconds\": {}, \"cache_seconds\": {}, "
+                     "\"cached_gathers\": {}, \"estimated_gathers\": {}",
                      std::uint64_t(settings_.photons_global) + std::uint64_t(settings_.photons_caustic),
-                     stats_.photon_bounces, stats_.stored_photons, stats_.stored_caustic_photons, stats_.photon_bytes);
+                     stats_.photon_bounces, stats_.stored_photons, stats_.stored_caustic_photons, stats_.photon_bytes,
+                     stats_.cache_points, json_number(stats_.map_seconds), json_number(stats_.cache_seconds),
+                     stats_.cached_gathers, stats_.estimated_gathers);
 }
 
 std::unique_ptr<Integrator> create_photon_map_integrator(const SceneDescription& d, const RenderScene& scene,
@@ -262,6 +540,7 @@ std::unique_ptr<Integrator> create_photon_map_integrator(const SceneDescription&
   s.max_distance = ip.get_float("maxdist", s.max_distance);
   s.final_gather = ip.get_bool("finalgather", s.final_gather);
   s.final_gather_samples = ip.get_int("finalgathersamples", s.final_gather_samples);
+  s.irradiance_cache = ip.get_bool("irradiancecache", s.irradiance_cache);
   s.normal_threshold = ip.get_float("normalthreshold", s.normal_threshold);
   s.spectral_bandwidth = ip.get_float("spectralbandwidth", s.spectral_bandwidth);
   s.seed = overrides.seed;

@@ -9,7 +9,9 @@
 // point x, direct light by next-event estimation, caustics from the caustic map, and indirect
 // light either from the indirect map at x, or — with "bool finalgather" — by gathering:
 // "integer finalgathersamples" BSDF rays from x, through specular surfaces, to points y whose
-// light (direct, caustic and indirect maps there) is estimated from photons. Density estimates
+// light (direct, caustic and indirect maps there) is estimated from photons — on Lambertian
+// surfaces read from an irradiance cache precomputed at a subset of the photons (Christensen
+// 1999), elsewhere by the three maps' estimates. Density estimates
 // use the k = "nearest" nearest photons within "maxdist" (a radius from the scene size when not
 // given), through the photon kernel (photon_kernel.h) shared with sppm.
 //
@@ -30,6 +32,7 @@ struct PhotonMapSettings {
   float max_distance = 0.0f;     // "maxdist"; 0: 5% of the scene's bounding radius
   bool final_gather = true;
   int final_gather_samples = 16;
+  bool irradiance_cache = true;  // "irradiancecache": final gathers read the precomputed irradiance
   float normal_threshold = kDefaultNormalThreshold;
   float spectral_bandwidth = 10.0f;  // h (nm) behind dispersion
   std::uint64_t seed = 0;
@@ -38,6 +41,9 @@ struct PhotonMapSettings {
 struct PhotonMapStats {
   std::uint64_t stored_photons = 0, stored_caustic_photons = 0, photon_bounces = 0;
   std::size_t photon_bytes = 0;
+  std::size_t cache_points = 0;  // the final gather's irradiance cache
+  std::uint64_t cached_gathers = 0, estimated_gathers = 0;  // gathers read from it, or estimated from the maps
+  double map_seconds = 0.0, cache_seconds = 0.0;  // tracing and building the maps; the cache
 };
 
 class PhotonMapIntegrator : public Integrator {

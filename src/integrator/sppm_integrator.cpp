@@ -115,15 +115,16 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
       if (control.stop_requested()) return;
       SpectralValues spectral;
       PixelSampler sampler(scene.sampler, settings.seed, settings.iterations);
+      std::uint64_t rays = 0;
       for (int i = r.begin(); i < r.end(); ++i) {
         sampler.start(i % width, i / width, std::uint64_t(pass));
         const CameraSample<W> camera = sample_camera<W>(scene, i % width, i / width, sampler);
         filter_weight[std::size_t(i)] = camera.filter_weight;
         EyeWalk<W> walk(scene, camera, eye_options);
         bool has = false;
-        while (walk.next_vertex(sampler, stats)) {
+        while (walk.next_vertex(sampler, rays)) {
           if (walk.depth() >= settings.photons.max_depth) break;  // as the path tracer: no light from here on
-          if (settings.direct_lighting) walk.radiance() += walk.direct_light(sampler, stats, false);
+          if (settings.direct_lighting) walk.radiance() += walk.direct_light(sampler, rays, false);
           // With direct lighting, visible points pass through glossy surfaces up to the last vertex,
           // as pbrt-v4's; without it (light by photons alone) they stay on the first non-specular one.
           if (settings.direct_lighting && walk.bsdf().is_glossy() && walk.depth() + 1 < settings.photons.max_depth) {
@@ -148,6 +149,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
         }
         if (film.has_gbuffer()) film.add_gbuffer(i % width, i / width, walk.gbuffer(), w);
       }
+      stats.rays.fetch_add(rays, std::memory_order_relaxed);
     });
     if (control.stop_requested()) {  // an incomplete eye pass: this pass is dropped
       control.stop_within_pass(pass, stats);
@@ -211,7 +213,8 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
         chunk_done[std::size_t(c)] = 1;
         std::vector<Deposit>& out = chunk_deposits[std::size_t(c)];
         SpectralValues spectral;
-        const auto deposit = [&](const PhotonHit& hit) {
+        // (One std::function per chunk: built per photon, it allocated for every photon.)
+        const std::function<void(const PhotonHit&)> deposit = [&](const PhotonHit& hit) {
           if (settings.direct_lighting && hit.depth == 0) return;  // direct light is estimated at the visible points
           with_photon_contribution(scene, hit.photon, settings.normal_threshold, [&](auto& contribution) {
             grid.for_each_within(hit.hit->p, [&](int i) {

@@ -41,6 +41,9 @@ struct BsdfSample {
   SpectrumOf<W> f;
   float pdf = 0.0f;
   bool specular = false;
+  // A refraction's relative index η_t/η_i at the hero wavelength (1 for anything else): the
+  // eye path's Russian roulette undoes the 1/η² that radiance gains through an interface.
+  float eta = 1.0f;
 };
 
 namespace bxdf {

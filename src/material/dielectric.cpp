@@ -116,7 +116,8 @@ std::optional<BsdfSample<W>> DielectricBxdf<W>::sample(const Vector3& wo, float 
     }
     const auto wi = refract(wo, Vector3{0.0f, 0.0f, 1.0f}, eta[0], nullptr);  // λ0's direction
     if (!wi || wi->z == 0.0f) return std::nullopt;
-    return BsdfSample<W>{*wi, specular_f_cos(wo, *wi, mode) / abs_cos_theta(*wi), 1.0f - p_reflect, true};
+    return BsdfSample<W>{*wi, specular_f_cos(wo, *wi, mode) / abs_cos_theta(*wi), 1.0f - p_reflect, true,
+                         wo.z > 0.0f ? eta[0] : 1.0f / eta[0]};
   }
   const bool flip = wo.z < 0.0f;
   const Vector3 o = flip_z(wo, flip);
@@ -144,7 +145,7 @@ std::optional<BsdfSample<W>> DielectricBxdf<W>::sample(const Vector3& wo, float 
   } else {
     f = SpectrumOf<W>(rough_f(d, o, i, *wm, e, mode));
   }
-  return BsdfSample<W>{wi, f, pdf, false};
+  return BsdfSample<W>{wi, f, pdf, false, i.z < 0.0f ? e : 1.0f};
 }
 
 template <typename W>

@@ -62,7 +62,8 @@ std::string read_text(const std::filesystem::path& p) {
   return s.str();
 }
 
-Errors render_photon_map_with(const std::string& scene_name, const std::string& parameters, int spp) {
+Errors render_photon_map_with(const std::string& scene_name, const std::string& parameters, int spp,
+                              PhotonMapStats* map_stats = nullptr) {
   const std::filesystem::path data = PRISM_TEST_DATA_DIR;
   std::string text = read_text(data / ("photon-" + scene_name + ".pbrt"));
   const std::string path_line = "Integrator \"path\" \"integer maxdepth\" [ 8 ]";
@@ -72,6 +73,7 @@ Errors render_photon_map_with(const std::string& scene_name, const std::string& 
   RenderStats stats;
   const Film film = built.render(stats);
   EXPECT_GT(built.as<PhotonMapIntegrator>().map_stats().stored_photons, 0u);
+  if (map_stats) *map_stats = built.as<PhotonMapIntegrator>().map_stats();
   return errors_against(film, read_exr(data / ("photon-" + scene_name + "-reference.exr")));
 }
 
@@ -219,6 +221,28 @@ TEST(PhotonMapIntegrator, FinalGatherAgreesWithTheDirectEstimate) {
   EXPECT_LT(std::abs(e.mean), 0.07);
   EXPECT_LT(e.block_rms, 0.35);
 }
+
+// Final gathers that end on a Lambertian surface read the irradiance precomputed at a subset of
+// the photons (Christensen 1999; behind dispersion its histogram over λ) instead of estimating it
+// from the three maps: with the same photons and eye paths, the two images must agree.
+// Measured (mean, block RMS against the path-traced reference; cached | estimated): diffuse
+// −0.9%, 0.110 | −1.0%, 0.110; glass +0.6%, 0.026 | +0.4%, 0.025; dispersion +2.2%, 0.066 |
+// +1.6%, 0.061 (there the cache's 20 nm bins stand in for the ±10 nm kernel about λₑ); about
+// one gather in 50 falls back to the maps.
+class FinalGatherCache : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(FinalGatherCache, AgreesWithTheMapsOwnEstimate) {
+  const std::string parameters = "\"integer photons\" 50000 \"integer causticphotons\" 20000 \"integer finalgathersamples\" 4";
+  PhotonMapStats cached_stats, estimated_stats;
+  const Errors cached = render_photon_map_with(GetParam(), parameters, 16, &cached_stats);
+  const Errors estimated = render_photon_map_with(GetParam(), parameters + " \"bool irradiancecache\" false", 16, &estimated_stats);
+  EXPECT_GT(cached_stats.cached_gathers, 10 * cached_stats.estimated_gathers);
+  EXPECT_EQ(estimated_stats.cached_gathers, 0u);
+  EXPECT_NEAR(cached.mean, estimated.mean, 0.02);
+  EXPECT_LT(cached.block_rms, 1.1 * estimated.block_rms + 0.01);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenes, FinalGatherCache, ::testing::Values("diffuse", "glass", "dispersion"));
 
 // Film "spectral" from the photon integrators: in the furnace (equal-energy emitter normalised
 // to Y = 1 lining a sphere of albedo ½) every bucket holds 2/∫ȳ.
