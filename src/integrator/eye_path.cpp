@@ -23,9 +23,10 @@ W sample_camera_wavelengths(const RenderScene& scene, float u) {
 }
 
 template <typename W>
-CameraSample<W> sample_camera(const RenderScene& scene, int x, int y, PixelSampler& sampler) {
+CameraSample<W> sample_camera(const RenderScene& scene, int x, int y, PixelSampler& sampler, std::optional<float> wavelength_u) {
   CameraSample<W> c;
-  c.wavelengths = sample_camera_wavelengths<W>(scene, sampler.uniform());
+  const float u = sampler.uniform();
+  c.wavelengths = sample_camera_wavelengths<W>(scene, wavelength_u.value_or(u));
   const FilterSample fs = scene.film.filter.sample(sampler.uniform2());
   // (For the box of radius ½, dx = u − ½ exactly: (x + ½) + dx rounds x + u once, as the jitter
   // x + u before filters did.)
@@ -242,7 +243,7 @@ VisiblePoint make_visible_point(const EyeWalk<W>& walk) {
 
 #define PRISM_EYE_PATH_INSTANTIATE(W)                                                       \
   template W sample_camera_wavelengths<W>(const RenderScene&, float);                       \
-  template CameraSample<W> sample_camera<W>(const RenderScene&, int, int, PixelSampler&);   \
+  template CameraSample<W> sample_camera<W>(const RenderScene&, int, int, PixelSampler&, std::optional<float>); \
   template Xyz radiance_to_xyz<W>(const SpectrumOf<W>&, const W&);                          \
   template void append_spectral_values<W>(const SpectrumOf<W>&, const W&, SpectralValues&); \
   template SpectrumOf<W> EyeChain::weight<W>(const RenderScene&, const W&) const;           \

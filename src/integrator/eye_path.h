@@ -48,9 +48,12 @@ struct CameraSample {
   float filter_weight = 1.0f;  // the pixel filter's f/pdf, normalised so that its mean is 1
 };
 // A camera ray through film pixel (x, y) (offset by the film's pixel bounds into the full
-// image), its position drawn from the pixel filter about the pixel's centre, and a lens point.
+// image), its position drawn from the pixel filter about the pixel's centre, and a lens point;
+// the wavelengths from `wavelength_u` when it is given (sppm's pass wavelength) instead of the
+// sampler's number (which is drawn all the same, so that the other dimensions stay in place).
 template <typename W>
-CameraSample<W> sample_camera(const RenderScene& scene, int x, int y, PixelSampler& sampler);
+CameraSample<W> sample_camera(const RenderScene& scene, int x, int y, PixelSampler& sampler,
+                              std::optional<float> wavelength_u = std::nullopt);
 
 // Radiance at W's wavelengths as XYZ (RGB: the channels are linear sRGB), and as spectral
 // values (λ, L/pdf/N) for Film "spectral" (nothing for RGB).

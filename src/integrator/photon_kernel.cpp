@@ -37,10 +37,7 @@ SpectrumOf<W> PhotonContribution<W>::bsdf(const VisiblePoint& vp) {
 
 template <typename W>
 std::optional<Xyz> PhotonContribution<W>::at(const VisiblePoint& vp, float bandwidth, SpectralValues* spectral) {
-  // A photon counts where it arrived on the visible point's side (both sides for a surface that
-  // transmits diffusely, whose f then says how much crosses).
-  const float alignment = dot(vp.ng, photon_.ng);
-  if (!((vp.transmits ? std::abs(alignment) : alignment) >= normal_threshold_)) return std::nullopt;
+  if (!passes_normal_test(vp)) return std::nullopt;
   if constexpr (is_spectral_v<W>) {
     if (vp.behind_dispersion()) return behind_dispersion(vp, bandwidth, spectral);
   }
@@ -63,6 +60,23 @@ std::optional<Xyz> PhotonContribution<W>::at(const VisiblePoint& vp, float bandw
 }
 
 template <typename W>
+bool PhotonContribution<W>::passes_normal_test(const VisiblePoint& vp) const {
+  // A photon counts where it arrived on the visible point's side (both sides for a surface that
+  // transmits diffusely, whose f then says how much crosses).
+  const float alignment = dot(vp.ng, photon_.ng);
+  return (vp.transmits ? std::abs(alignment) : alignment) >= normal_threshold_;
+}
+
+template <typename W>
+std::optional<Xyz> PhotonContribution<W>::at_own_wavelength(const VisiblePoint& vp, SpectralValues* spectral) const {
+  if (!passes_normal_test(vp) || photon_.count != 1 || photon_.lambda[0] != vp.lambda_e ||
+      (photon_.is_line[0] != 0) != vp.line_e)
+    return std::nullopt;
+  if (photon_.weight[0] == 0.0f) return Xyz{};
+  return dispersed_value(vp, photon_.weight[0], spectral);
+}
+
+template <typename W>
 std::optional<Xyz> PhotonContribution<W>::behind_dispersion(const VisiblePoint& vp, float bandwidth,
                                                             SpectralValues* spectral) const {
   double flux = 0.0;
@@ -78,6 +92,11 @@ std::optional<Xyz> PhotonContribution<W>::behind_dispersion(const VisiblePoint& 
   }
   if (!inside) return std::nullopt;
   if (flux == 0.0) return Xyz{};
+  return dispersed_value(vp, flux, spectral);
+}
+
+template <typename W>
+Xyz PhotonContribution<W>::dispersed_value(const VisiblePoint& vp, double flux, SpectralValues* spectral) const {
   SampledWavelengths<1> we;
   we.lambda[0] = vp.lambda_e, we.pdf[0] = 1.0f;
   const Bsdf<SampledWavelengths<1>> bsdf =

@@ -55,11 +55,18 @@ class PhotonContribution {
   // dispersion; spectral, when not null, receives the contribution per wavelength (for Film
   // "spectral").
   std::optional<Xyz> at(const VisiblePoint& vp, float bandwidth, SpectralValues* spectral);
+  // A photon traced at exactly the λₑ of a visible point behind dispersion (FixedWavelength, as
+  // sppm traces a share of each pass's photons): no spectral kernel, its weight counts whole.
+  // nullopt outside the normal test or at another wavelength.
+  std::optional<Xyz> at_own_wavelength(const VisiblePoint& vp, SpectralValues* spectral) const;
 
  private:
   void prepare();
   SpectrumOf<W> bsdf(const VisiblePoint& vp);
   std::optional<Xyz> behind_dispersion(const VisiblePoint& vp, float bandwidth, SpectralValues* spectral) const;
+  bool passes_normal_test(const VisiblePoint& vp) const;
+  // What flux (per nm, or a line's power) at vp's λₑ adds to it.
+  Xyz dispersed_value(const VisiblePoint& vp, double flux, SpectralValues* spectral) const;
 
   const RenderScene& scene_;
   const PhotonRecord& photon_;

@@ -267,11 +267,17 @@ void sample_photon_wavelengths(const PhotonWavelengths& wavelengths, std::size_t
 
 template <typename W>
 void emit(const RenderScene& scene, const PhotonWavelengths& wavelengths, std::size_t light, float light_probability,
-          Context& c) {
+          Context& c, const FixedWavelength* fixed = nullptr) {
   const Light& l = scene.lights[light];
   Rng& rng = c.rng;
   Photon<W> photon;
-  if constexpr (is_spectral_v<W>) sample_photon_wavelengths(wavelengths, light, photon, c);
+  if constexpr (is_spectral_v<W>) {
+    if (fixed) {
+      photon.wavelengths.lambda[0] = fixed->lambda, photon.wavelengths.pdf[0] = 1.0f, photon.wavelengths.is_line[0] = fixed->is_line;
+    } else {
+      sample_photon_wavelengths(wavelengths, light, photon, c);
+    }
+  }
   const std::array<float, 2> u_pos{rng.uniform(), rng.uniform()}, u_dir{rng.uniform(), rng.uniform()};
   const LightEmission e = sample_le(l, u_pos, u_dir, rng.uniform());
   if (!(e.weight > 0.0f)) return;
@@ -293,13 +299,15 @@ void emit(const RenderScene& scene, const PhotonWavelengths& wavelengths, std::s
 
 void trace_photon(const RenderScene& scene, const PhotonSettings& settings, const PhotonWavelengths& wavelengths,
                   std::uint64_t seed, std::uint64_t pass, std::uint64_t index,
-                  const std::function<void(const PhotonHit&)>& deposit, PhotonTraceStats& stats) {
+                  const std::function<void(const PhotonHit&)>& deposit, PhotonTraceStats& stats,
+                  const FixedWavelength* fixed) {
   Rng rng(hash_indices(seed ^ 0x70686f746f6eULL, pass, index));
   Context c{scene, settings, deposit, stats, rng};
   const auto chosen = scene.light_sampler->sample(rng.uniform());
   if (!chosen) return;
   const auto [light, probability] = *chosen;
   if (scene.rgb()) return emit<RgbChannels>(scene, wavelengths, light, probability, c);
+  if (fixed) return emit<SampledWavelengths<1>>(scene, wavelengths, light, probability, c, fixed);
   if (settings.model == WavelengthModel::single) return emit<SampledWavelengths<1>>(scene, wavelengths, light, probability, c);
   switch (settings.effective_wavelength_count()) {
     case 4: return emit<SampledWavelengths<4>>(scene, wavelengths, light, probability, c);

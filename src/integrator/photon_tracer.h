@@ -75,11 +75,20 @@ struct PhotonTraceStats {
   std::vector<Ray>* recorded_rays = nullptr;  // benchmarks: every ray traced, when set
 };
 
+// A wavelength that a photon is traced at instead of one its model samples (spectral transport):
+// the photon estimates the spectral quantity at λ itself (pdf 1), its weight Φ(λ) a density per
+// nm, or, for a wavelength of a spectral line, the line's power.
+struct FixedWavelength {
+  float lambda;
+  bool is_line = false;
+};
+
 // Traces photon `index` of a pass (its random stream hashed from seed, pass and index) and calls
-// deposit for every non-specular surface it reaches.
+// deposit for every non-specular surface it reaches; at `fixed`'s wavelength when it is given.
 void trace_photon(const RenderScene& scene, const PhotonSettings& settings, const PhotonWavelengths& wavelengths,
                   std::uint64_t seed, std::uint64_t pass, std::uint64_t index,
-                  const std::function<void(const PhotonHit&)>& deposit, PhotonTraceStats& stats);
+                  const std::function<void(const PhotonHit&)>& deposit, PhotonTraceStats& stats,
+                  const FixedWavelength* fixed = nullptr);
 
 // One Russian-roulette decision on a photon with per-wavelength BSDF weights rho, powers phi and
 // powers at emission phi_light (each `count` long): the continuation probability (≤ 1).

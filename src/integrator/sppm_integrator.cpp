@@ -30,6 +30,25 @@ struct SpectralDeposit {
   float value;
 };
 
+// The pass wavelength's number for pass i: the base-2 radical inverse of i (stratified over any
+// run of passes), shifted by the seed's own offset (Cranley–Patterson rotation).
+float pass_wavelength_u(int pass, std::uint64_t seed) {
+  std::uint32_t v = std::uint32_t(pass);
+  v = (v << 16) | (v >> 16);
+  v = ((v & 0x00ff00ffu) << 8) | ((v & 0xff00ff00u) >> 8);
+  v = ((v & 0x0f0f0f0fu) << 4) | ((v & 0xf0f0f0f0u) >> 4);
+  v = ((v & 0x33333333u) << 2) | ((v & 0xccccccccu) >> 2);
+  v = ((v & 0x55555555u) << 1) | ((v & 0xaaaaaaaau) >> 1);
+  const double shift = double(hash_indices(seed, 0x7061737377ULL) >> 11) * 0x1p-53;
+  const double u = double(v) * 0x1p-32 + shift;
+  return float(std::min(u - std::floor(u), 0x1.fffffep-1));
+}
+
+// Of a pass's n photons, `fixed` are traced at the pass wavelength, spread evenly over the
+// indices, so that a pass cut short still has both kinds in proportion: photon k is one when
+// ⌊(k+1)·fixed/n⌋ > ⌊k·fixed/n⌋, and ⌊k·fixed/n⌋ of them come before it.
+std::int64_t fixed_photons_before(std::int64_t k, std::int64_t fixed, std::int64_t n) { return n > 0 ? k * fixed / n : 0; }
+
 }  // namespace
 
 KernelSize global_kernel(float r1, float h1, float alpha, int pass, bool behind_dispersion) {
@@ -100,6 +119,13 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
   std::vector<double> flux_buckets;
   const EyeWalkOptions eye_options{settings.photons.max_depth, EmissionAfterScatter::none, -1, true, film.has_gbuffer()};
   std::vector<float> filter_weight(pixel_count, 1.0f);  // this pass's camera samples'
+  // The pass wavelength (global radius, spectral, a dispersive material in the scene;
+  // docs/integrators.md, "Visible points behind dispersion"): every camera sample of a pass takes
+  // its wavelengths from one number, stratified over passes, so that every visible point behind
+  // dispersion is valid at the same λ_pass; a share of the pass's photons is traced at exactly
+  // λ_pass for them, and they see no other photons (nor the others these).
+  const bool pass_wavelength = is_spectral_v<W> && !local &&
+                               std::any_of(scene.materials.begin(), scene.materials.end(), [](const Material& m) { return is_dispersive(m); });
 
   double phase_start = 0.0;
   const auto phase_seconds = [&] {
@@ -109,6 +135,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
   };
   for (int pass = 0; pass < settings.iterations; ++pass) {
     phase_seconds();
+    const std::optional<float> pass_u = pass_wavelength ? std::optional<float>(pass_wavelength_u(pass, settings.seed)) : std::nullopt;
     // Eye pass: a new camera sample per pixel every pass, so that every term of a pixel's
     // estimate averages over the pixel and the wavelengths alike.
     tbb::parallel_for(tbb::blocked_range<int>(0, pixels, 64), [&](const tbb::blocked_range<int>& r) {
@@ -118,7 +145,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
       std::uint64_t rays = 0;
       for (int i = r.begin(); i < r.end(); ++i) {
         sampler.start(i % width, i / width, std::uint64_t(pass));
-        const CameraSample<W> camera = sample_camera<W>(scene, i % width, i / width, sampler);
+        const CameraSample<W> camera = sample_camera<W>(scene, i % width, i / width, sampler, pass_u);
         filter_weight[std::size_t(i)] = camera.filter_weight;
         EyeWalk<W> walk(scene, camera, eye_options);
         bool has = false;
@@ -190,12 +217,27 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
     const float dispersive_radius = global_kernel(r1, h1, settings.alpha, pass, true).radius;
     const auto radius_of = [&](int i) {
       if (local) return float(stat_radius[std::size_t(i)]);
-      return points[std::size_t(i)].behind_dispersion() ? dispersive_radius : radius;
+      return points[std::size_t(i)].behind_dispersion() && !pass_wavelength ? dispersive_radius : radius;
     };
     const auto bandwidth_of = [&](int i) { return h1 * radius_of(i) / r1; };
     sppm_stats.eye_seconds += phase_seconds();
     grid.build(points, alive, radius_of);
     sppm_stats.grid_seconds += phase_seconds();
+    // The pass-wavelength photons: the visible points' share behind dispersion (at least one
+    // photon for each kind that has points).
+    const std::int64_t photon_total = settings.photons_per_iteration;
+    std::int64_t fixed_total = 0;
+    std::optional<FixedWavelength> fixed_wavelength;  // none: no photon at the pass wavelength
+    if (pass_u) {
+      const std::size_t behind = std::size_t(std::count_if(alive.begin(), alive.end(), [&](int i) { return points[std::size_t(i)].behind_dispersion(); }));
+      if (behind > 0) {
+        fixed_total = std::llround(double(photon_total) * double(behind) / double(alive.size()));
+        fixed_total = std::clamp<std::int64_t>(fixed_total, 1, behind == alive.size() ? photon_total : photon_total - 1);
+        // (From the eye pass's number: the visible points' λₑ to the bit.)
+        const CameraWavelengths w = sample_camera_wavelengths<CameraWavelengths>(scene, *pass_u);
+        fixed_wavelength = FixedWavelength{w.lambda[0], w.is_line[0]};
+      }
+    }
 
     // Photon pass, in fixed chunks merged in order.
     constexpr int kChunk = 1024;
@@ -213,13 +255,17 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
         chunk_done[std::size_t(c)] = 1;
         std::vector<Deposit>& out = chunk_deposits[std::size_t(c)];
         SpectralValues spectral;
+        bool fixed_photon = false;  // the photon being traced is at the pass wavelength
         // (One std::function per chunk: built per photon, it allocated for every photon.)
         const std::function<void(const PhotonHit&)> deposit = [&](const PhotonHit& hit) {
           if (settings.direct_lighting && hit.depth == 0) return;  // direct light is estimated at the visible points
           with_photon_contribution(scene, hit.photon, settings.normal_threshold, [&](auto& contribution) {
             grid.for_each_within(hit.hit->p, [&](int i) {
+              const VisiblePoint& vp = points[std::size_t(i)];
+              if (fixed_wavelength && vp.behind_dispersion() != fixed_photon) return;  // each kind meets its own points
               spectral.clear();
-              const std::optional<Xyz> xyz = contribution.at(points[std::size_t(i)], bandwidth_of(i), buckets ? &spectral : nullptr);
+              SpectralValues* sv = buckets ? &spectral : nullptr;
+              const std::optional<Xyz> xyz = fixed_photon ? contribution.at_own_wavelength(vp, sv) : contribution.at(vp, bandwidth_of(i), sv);
               if (!xyz) return;  // outside the point's kernel
               if (!is_finite(*xyz)) {  // one bad photon would spoil the point's flux for good
                 ++chunk_stats[std::size_t(c)].nonfinite;
@@ -233,20 +279,26 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
           });
         };
         const std::int64_t end = std::min<std::int64_t>(settings.photons_per_iteration, std::int64_t(c + 1) * kChunk);
-        for (std::int64_t k = std::int64_t(c) * kChunk; k < end; ++k)
+        for (std::int64_t k = std::int64_t(c) * kChunk; k < end; ++k) {
+          fixed_photon = fixed_photons_before(k + 1, fixed_total, photon_total) > fixed_photons_before(k, fixed_total, photon_total);
           trace_photon(scene, settings.photons, photon_wavelengths, settings.seed, std::uint64_t(pass), std::uint64_t(k),
-                       deposit, chunk_stats[std::size_t(c)]);
+                       deposit, chunk_stats[std::size_t(c)], fixed_photon ? &*fixed_wavelength : nullptr);
+        }
       }
     });
     sppm_stats.photon_seconds += phase_seconds();
     // Interrupted within the photon pass: the pass is estimated from the chunks traced whole.
     const bool stopped = control.stop_requested();
     int photon_count = settings.photons_per_iteration;
+    std::int64_t fixed_count = fixed_total;  // of them, at the pass wavelength
     if (stopped) {
-      photon_count = 0;
+      photon_count = 0, fixed_count = 0;
       for (int c = 0; c < chunks; ++c)
-        if (chunk_done[std::size_t(c)])
-          photon_count += int(std::min<std::int64_t>(kChunk, settings.photons_per_iteration - std::int64_t(c) * kChunk));
+        if (chunk_done[std::size_t(c)]) {
+          const std::int64_t a = std::int64_t(c) * kChunk, b = std::min<std::int64_t>(photon_total, a + kChunk);
+          photon_count += int(b - a);
+          fixed_count += fixed_photons_before(b, fixed_total, photon_total) - fixed_photons_before(a, fixed_total, photon_total);
+        }
       if (photon_count == 0) {
         control.stop_within_pass(pass, stats);
         break;
@@ -276,13 +328,16 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
       for (int b = 0; b < buckets; ++b) flux_buckets[i * std::size_t(buckets) + std::size_t(b)] *= w;
     }
     sppm_stats.photons += std::uint64_t(photon_count);
+    sppm_stats.pass_wavelength_photons += std::uint64_t(fixed_count);
     emitted_total += std::uint64_t(photon_count);
 
     // The pass's estimate.
     if (!local) {
       for (int i = 0; i < pixels; ++i) {
         const double r = has_point[std::size_t(i)] ? radius_of(i) : radius;
-        const double norm = 1.0 / (std::numbers::pi * r * r * double(photon_count));
+        // Each kind of visible point is estimated from its own photons (none: no photon light).
+        const std::int64_t n = fixed_wavelength && points[std::size_t(i)].behind_dispersion() ? fixed_count : photon_count - fixed_count;
+        const double norm = n > 0 ? 1.0 / (std::numbers::pi * r * r * double(n)) : 0.0;
         const Xyz& d = direct[std::size_t(i)];
         const auto& f = flux[std::size_t(i)];
         film.add_xyz(i % width, i / width, {float(d.x + f[0] * norm), float(d.y + f[1] * norm), float(d.z + f[2] * norm)});
@@ -356,10 +411,11 @@ std::string SppmIntegrator::settings_json() const {
 std::string SppmIntegrator::stats_json() const {
   const SppmStats& s = stats_;
   return fmt::format(
-      "\"photons\": {}, \"photon_bounces\": {}, \"deposits\": {}, \"visible_points\": {}, \"bytes_per_visible_point\": {}, "
-      "\"initial_radius\": {}, \"final_radius\": {}, "
+      "\"photons\": {}, \"pass_wavelength_photons\": {}, \"photon_bounces\": {}, \"deposits\": {}, \"visible_points\": {}, "
+      "\"bytes_per_visible_point\": {}, \"initial_radius\": {}, \"final_radius\": {}, "
       "\"phase_seconds\": {{\"eye\": {:.6f}, \"grid\": {:.6f}, \"photons\": {:.6f}, \"estimate\": {:.6f}}}",
-      s.photons, s.photon_bounces, s.deposits, s.visible_points, s.bytes_per_visible_point, json_number(s.initial_radius),
+      s.photons, s.pass_wavelength_photons, s.photon_bounces, s.deposits, s.visible_points, s.bytes_per_visible_point,
+      json_number(s.initial_radius),
       json_number(s.final_radius), s.eye_seconds, s.grid_seconds, s.photon_seconds, s.estimate_seconds);
 }
 

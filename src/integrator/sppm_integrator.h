@@ -49,6 +49,7 @@ struct SppmSettings {
 
 struct SppmStats {
   std::uint64_t photons = 0, photon_bounces = 0, deposits = 0, visible_points = 0;
+  std::uint64_t pass_wavelength_photons = 0;  // of the photons, those traced at the pass wavelength
   std::size_t bytes_per_visible_point = 0;
   float initial_radius = 0.0f, final_radius = 0.0f;
   // Wall time of each phase, summed over passes: eye pass, visible-point grid, photon tracing with

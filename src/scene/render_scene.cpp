@@ -48,9 +48,12 @@ void RenderScene::finalize() {
   light_sampler = std::make_unique<LightSampler>(lights, rgb());
 
   // Camera wavelengths: lines get the share of the lights' emission (weighted by the CMFs' sum)
-  // that lies in lines; each line in proportion to its own share.
+  // that lies in lines; each line in proportion to its own share; the continuous part follows
+  // the visual pdf and, half of the time, the lights' continuous emission so weighted.
   std::vector<CameraWavelengthSampler::WeightedLine> weighted;
   double line_share = 0.0, continuous_share = 0.0;
+  const WavelengthRange& range = wavelength_range();
+  std::vector<float> light_importance(std::size_t(std::ceil(range.width())) + 1, 0.0f);  // at 1 nm
   if (!rgb()) {
     const auto cmf_sum = [](float l) { const Xyz c = cie_cmf(l); return c.x + c.y + c.z; };
     for (const Light& light : lights) {
@@ -62,11 +65,16 @@ void RenderScene::finalize() {
         line_share += w;
       }
       for (const IntegrationNode& n : cmf_integration_nodes()) continuous_share += g * n.weight * s(n.lambda_nm) * cmf_sum(n.lambda_nm);
+      for (std::size_t i = 0; i < light_importance.size(); ++i) {
+        const float l = std::min(range.min_nm + float(i), range.max_nm);
+        light_importance[i] += g * std::max(0.0f, s(l)) * cmf_sum(l);
+      }
     }
   }
   const double total = line_share + continuous_share;
+  const Spectrum importance = Spectrum::tabulated(range.min_nm, 1.0f, std::move(light_importance));
   camera_wavelengths = CameraWavelengthSampler(std::move(weighted), total > 0.0 ? float(line_share / total) : 0.0f,
-                                               wavelength_range());
+                                               range, rgb() ? nullptr : &importance);
 }
 
 }  // namespace prism

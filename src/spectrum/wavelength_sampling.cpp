@@ -139,8 +139,20 @@ float SpectrumWavelengthSampler::pdf(float lambda_nm) const {
 }
 
 CameraWavelengthSampler::CameraWavelengthSampler(std::vector<WeightedLine> lines, float line_probability,
-                                                 const WavelengthRange& range)
+                                                 const WavelengthRange& range, const Spectrum* light_importance)
     : range_(range) {
+  if (light_importance) {
+    try {
+      const SpectrumWavelengthSampler light(*light_importance, range);
+      std::vector<float> density;  // ½p_visual + ½p_light at 1 nm
+      for (float l = range.min_nm; l < range.max_nm + 0.5f; l += 1.0f) {
+        const float lambda = std::min(l, range.max_nm);
+        density.push_back(0.5f * (visible_wavelength_pdf(lambda, range) + light.pdf(lambda)));
+      }
+      mixture_ = std::make_shared<SpectrumWavelengthSampler>(Spectrum::tabulated(range.min_nm, 1.0f, std::move(density)), range);
+    } catch (const InputError&) {  // nothing continuous in the range: the visual pdf alone
+    }
+  }
   std::sort(lines.begin(), lines.end(), [](const WeightedLine& a, const WeightedLine& b) { return a.lambda_nm < b.lambda_nm; });
   std::vector<WeightedLine> merged;
   for (const WeightedLine& l : lines) {
@@ -156,7 +168,8 @@ WavelengthSample CameraWavelengthSampler::sample(float u) const {
   u = std::min(u, 0x1.fffffep-1f);
   const float q = line_probability_;
   if (u < q) return lines_.sample(double(u) / q, q);
-  WavelengthSample s = sample_visible_wavelength(q > 0.0f ? (u - q) / (1.0f - q) : u, range_);
+  const float v = std::min(q > 0.0f ? (u - q) / (1.0f - q) : u, 0x1.fffffep-1f);
+  WavelengthSample s = mixture_ ? mixture_->sample(v) : sample_visible_wavelength(v, range_);
   s.pdf *= 1.0f - q;
   return s;
 }

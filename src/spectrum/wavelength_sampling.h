@@ -4,6 +4,7 @@
 // what the integrators use to choose photon and camera wavelengths (the paper's Eq. 1:
 // p(λ) = I(λ) / ∫ I(λ) dλ).
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "spectrum/sampled_spectrum.h"
@@ -79,10 +80,16 @@ class SpectrumWavelengthSampler {
   float line_probability_ = 0.0f;
 };
 
-// Camera-path wavelengths: the visual-importance pdf mixed with the emission lines of the
-// scene's lights. Spectral lines have zero width, so wavelengths drawn from a continuous pdf never
-// meet them; with probability line_probability a wavelength is one of the lines instead (chosen
-// by weight) and carries that probability mass as its pdf. Without lines it is the visual pdf.
+// Camera-path wavelengths: a continuous pdf mixed with the emission lines of the scene's lights.
+// Spectral lines have zero width, so wavelengths drawn from a continuous pdf never meet them;
+// with probability line_probability a wavelength is one of the lines instead (chosen by weight)
+// and carries that probability mass as its pdf. The continuous part is the visual-importance pdf
+// or, given the lights' continuous emission weighted by the CMFs (light_importance), the even
+// mixture of the two, ½p_visual + ½p_light, sampled by inverting the mixture's own CDF (so that
+// stratified numbers stay stratified over the whole band; choosing a component by u would not):
+// light reaches the camera as the lights' spectra times smooth reflectances, so sampling where
+// the lights emit visibly takes the spikes of a fluorescent lamp out of the colour noise, while
+// the visual half keeps every wavelength the CMFs see well sampled.
 class CameraWavelengthSampler {
  public:
   struct WeightedLine {
@@ -90,7 +97,8 @@ class CameraWavelengthSampler {
     float weight;
   };
   CameraWavelengthSampler() = default;
-  CameraWavelengthSampler(std::vector<WeightedLine> lines, float line_probability, const WavelengthRange& range);
+  CameraWavelengthSampler(std::vector<WeightedLine> lines, float line_probability, const WavelengthRange& range,
+                          const Spectrum* light_importance = nullptr);
 
   // u ∈ [0, line_probability) picks a line, the rest the continuous part.
   WavelengthSample sample(float u) const;
@@ -113,6 +121,7 @@ class CameraWavelengthSampler {
   WavelengthRange range_;
   LineChoice lines_;  // sorted, equal wavelengths merged
   float line_probability_ = 0.0f;
+  std::shared_ptr<const SpectrumWavelengthSampler> mixture_;  // null: the visual pdf alone
 };
 
 }  // namespace prism

@@ -161,6 +161,18 @@ TEST(WavelengthSampling, MixedLinesAndContinuum) {
   EXPECT_NEAR(c.pdf, 1.0f / 940.0f, 1e-6f);
 }
 
+// Camera wavelengths given the lights' emission: the even mixture of the visual pdf and the
+// emission's (F11, spiky), sampled through the mixture's own CDF with the mixture's pdf.
+TEST(WavelengthSampling, CameraMixesVisualAndLightImportance) {
+  const Spectrum f11 = named_spectrum("stdillum-F11");
+  const CameraWavelengthSampler sampler({}, 0.0f, kVisible, &f11);
+  const SpectrumWavelengthSampler light(f11, kVisible);
+  int dof = 0;
+  const double statistic = chi2([&](float u) { return sampler.sample(u); },
+                                [&](float l) { return 0.5 * (visible_wavelength_pdf(l, kVisible) + light.pdf(l)); }, kVisible, dof);
+  EXPECT_LT(statistic, chi2_threshold(dof));
+}
+
 TEST(WavelengthSampling, RejectsNegativeOrEmptySpectra) {
   EXPECT_ANY_THROW(SpectrumWavelengthSampler(Spectrum::constant(-1.0f), kVisible));
   EXPECT_ANY_THROW(SpectrumWavelengthSampler(Spectrum::constant(0.0f), kVisible));
