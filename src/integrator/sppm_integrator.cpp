@@ -232,7 +232,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
       const std::size_t behind = std::size_t(std::count_if(alive.begin(), alive.end(), [&](int i) { return points[std::size_t(i)].behind_dispersion(); }));
       if (behind > 0) {
         fixed_total = std::llround(double(photon_total) * double(behind) / double(alive.size()));
-        fixed_total = std::clamp<std::int64_t>(fixed_total, 1, behind == alive.size() ? photon_total : photon_total - 1);
+        fixed_total = std::clamp<std::int64_t>(fixed_total, 1, behind == alive.size() ? photon_total : std::max<std::int64_t>(1, photon_total - 1));
         // (From the eye pass's number: the visible points' λₑ to the bit.)
         const CameraWavelengths w = sample_camera_wavelengths<CameraWavelengths>(scene, *pass_u);
         fixed_wavelength = FixedWavelength{w.lambda[0], w.is_line[0]};

@@ -175,7 +175,8 @@ TEST(PhotonIntegrators, VisiblePointsPassThroughGlossySurfaces) {
 // is valid at its own hero wavelength. ppm used to keep its first pass's visible points (their
 // sub-pixel positions and hero wavelengths) while the light seen directly was re-sampled: its
 // pixels behind the SF11 sphere froze at one wavelength's colour (per-pixel relative MSE 0.23 at
-// 4 passes, 0.20 at 32). Measured now: 0.080 at 4 passes, 0.017 at 32, for each mode.
+// 4 passes, 0.20 at 32). Measured with the spectral kernel: 0.080 at 4 passes, 0.017 at 32, for
+// each mode; sppm's pass wavelength, below, has since replaced the kernel for sppm.
 class PerPixelConvergence : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(PerPixelConvergence, BehindDispersiveGlass) {
@@ -193,6 +194,26 @@ INSTANTIATE_TEST_SUITE_P(Integrators, PerPixelConvergence,
                            return p.param == "\"ppm\"" ? std::string("ppm")
                                   : p.param == "\"sppm\"" ? std::string("sppm") : std::string("sppmlocal");
                          });
+
+// sppm (global radius) behind dispersion: a share of every pass's photons is traced at the pass
+// wavelength that all visible points behind the glass share, and those points meet no spectral
+// kernel. Per-pixel relative MSE at 32 passes of 20000 photons without direct lighting: 0.0101,
+// against 0.0130 with the spectral kernel it replaced (and 0.036 against 0.053 at 4 passes).
+TEST(PhotonIntegrators, SppmTracesPhotonsAtThePassWavelengthBehindDispersion) {
+  const std::filesystem::path data = PRISM_TEST_DATA_DIR;
+  std::string text = read_text(data / "photon-dispersion.pbrt");
+  const std::string path_line = "Integrator \"path\" \"integer maxdepth\" [ 8 ]";
+  text.replace(text.find(path_line), path_line.size(),
+               "Integrator \"sppm\" \"integer maxdepth\" 8 \"integer photonsperiteration\" 20000 \"integer iterations\" 32 "
+               "\"bool directlighting\" false");
+  const auto built = build_with_integrator(parse_scene_string(text, data / "photon-test.pbrt"));
+  RenderStats stats;
+  const Film film = built.render(stats);
+  const SppmStats& s = built.as<SppmIntegrator>().sppm_stats();
+  EXPECT_GT(s.pass_wavelength_photons, s.photons / 10);  // the points behind the SF11 sphere's share
+  EXPECT_LT(s.pass_wavelength_photons, s.photons);
+  EXPECT_LT(per_pixel_relative_mse(film, photon_reference("dispersion")), 0.0115);
+}
 
 // Jensen's photon map: biased, but its error falls as the photon counts grow. Measured with
 // 200000 photons, 16 spp: means −0.4%, −0.1%, +4.8% (dispersion: eye paths behind SF11 use a
