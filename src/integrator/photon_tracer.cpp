@@ -110,13 +110,15 @@ struct Context {
   Rng& rng;
 };
 
+// Follows the photon from its ray; `first_hit`, when given, is where that ray is already known to
+// land (a photon separated at a dispersive hit goes on from the same hit, not re-traced).
 template <typename W>
-void trace(Photon<W> photon, Context& c);
+void trace(Photon<W> photon, Context& c, const SurfaceHit* first_hit = nullptr);
 
-// The dispersive event of a multi-wavelength photon: split or collapse into single-wavelength
-// photons whose estimates add up to the original's.
+// The dispersive event of a multi-wavelength photon at `hit`: split or collapse into
+// single-wavelength photons whose estimates add up to the original's.
 template <int N>
-void separate(const Photon<SampledWavelengths<N>>& photon, Context& c) {
+void separate(const Photon<SampledWavelengths<N>>& photon, const SurfaceHit& hit, Context& c) {
   const auto& w = photon.wavelengths;
   auto single = [&](int k, float pdf) {
     Photon<SampledWavelengths<1>> p;
@@ -128,7 +130,7 @@ void separate(const Photon<SampledWavelengths<N>>& photon, Context& c) {
     p.wavelengths.lambda[0] = w.lambda[k];
     p.wavelengths.pdf[0] = pdf;
     p.wavelengths.is_line[0] = w.is_line[k];
-    trace(p, c);
+    trace(p, c, &hit);
   };
   if (c.settings.model == WavelengthModel::hero) {
     // The hero alone, with its own pdf: f(λ₀)/p(λ₀) is an unbiased estimate by itself.
@@ -155,17 +157,22 @@ void separate(const Photon<SampledWavelengths<N>>& photon, Context& c) {
 }
 
 template <typename W>
-void trace(Photon<W> photon, Context& c) {
+void trace(Photon<W> photon, Context& c, const SurfaceHit* first_hit) {
   constexpr int N = W::size;
   const RenderScene& scene = c.scene;
   for (;;) {
     // maxdepth bounds the photon's bounces as pbrt-v4's does: deposits at depths 0 … maxdepth − 1.
     if (photon.depth >= c.settings.max_depth) return;
-    ++c.stats.rays;
-    if (c.stats.recorded_rays) c.stats.recorded_rays->push_back(photon.ray);
-    const std::optional<SurfaceHit> hit = scene.geometry.intersect(photon.ray);
-    if (!hit) return;
-    ++c.stats.bounces;
+    std::optional<SurfaceHit> hit;
+    if (first_hit) {
+      hit = *first_hit, first_hit = nullptr;
+    } else {
+      ++c.stats.rays;
+      if (c.stats.recorded_rays) c.stats.recorded_rays->push_back(photon.ray);
+      hit = scene.geometry.intersect(photon.ray);
+      if (!hit) return;
+      ++c.stats.bounces;
+    }
     const Vector3 wi_world = -normalize(photon.ray.direction);
     const int material_index = scene.material_at(*hit, wi_world);
     const Material& material = scene.materials[std::size_t(material_index)];
@@ -173,7 +180,7 @@ void trace(Photon<W> photon, Context& c) {
     // wavelengths, before the material is sampled at all of them.
     if constexpr (is_spectral_v<W> && N > 1) {
       if (is_dispersive(material)) {
-        if (photon.depth + 1 < c.settings.max_depth) separate(photon, c);
+        if (photon.depth + 1 < c.settings.max_depth) separate(photon, *hit, c);
         return;
       }
     }
