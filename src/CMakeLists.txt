@@ -88,6 +88,8 @@ add_library(prism_core STATIC
   integrator/path_integrator.cpp
   integrator/sppm_integrator.cpp
   integrator/photon_map_integrator.cpp
+  integrator/checkpoint.cpp
+  film/film_output.cpp
 )
 target_include_directories(prism_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(prism_core
@@ -102,6 +104,7 @@ target_link_libraries(prism_image_reader PRIVATE prism_options PkgConfig::OpenIm
 set_target_properties(prism_image_reader PROPERTIES PREFIX "lib" LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 add_dependencies(prism_core prism_image_reader)
 target_compile_definitions(prism_core PRIVATE
+  PRISM_VERSION="${PROJECT_VERSION}"
   PRISM_IMAGE_READER_NAME="$<TARGET_FILE_NAME:prism_image_reader>"
   PRISM_IMAGE_READER_BUILD_PATH="$<TARGET_FILE:prism_image_reader>")
 
@@ -111,6 +114,7 @@ add_executable(prism
   cli/demo_command.cpp
   cli/render_command.cpp
   cli/compare_command.cpp
+  cli/merge_command.cpp
 )
 target_link_libraries(prism PRIVATE prism_core CLI11::CLI11)
 # The binary lands at build/prism, where scripts/demo and the CLI tests look for it.

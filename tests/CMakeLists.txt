@@ -32,6 +32,8 @@ prism_test(texture_test unit texture/texture_test.cpp texture/texture_scene_test
 target_link_libraries(texture_test PRIVATE OpenEXR::OpenEXR)  # writes malformed spectral files
 prism_test(cli_test unit cli/cli_test.cpp)
 add_dependencies(cli_test prism)
+prism_test(checkpoint_test render cli/checkpoint_test.cpp)
+add_dependencies(checkpoint_test prism)
 prism_test(geometry_test unit geometry/embree_scene_test.cpp geometry/quadric_test.cpp geometry/loop_subdivision_test.cpp
   geometry/bilinear_patch_test.cpp)
 prism_test(fuzz_regressions_test unit fuzz/regressions_test.cpp)

@@ -13,5 +13,6 @@ Command add_color_command(CLI::App& app);
 Command add_demo_command(CLI::App& app);
 Command add_render_command(CLI::App& app);
 Command add_compare_command(CLI::App& app);
+Command add_merge_command(CLI::App& app);
 
 }  // namespace prism::cli

@@ -20,7 +20,8 @@ int main(int argc, char** argv) {
       ->expected(2)
       ->type_name("MIN MAX");
   const prism::cli::Command commands[] = {prism::cli::add_color_command(app), prism::cli::add_demo_command(app),
-                                             prism::cli::add_render_command(app), prism::cli::add_compare_command(app)};
+                                             prism::cli::add_render_command(app), prism::cli::add_compare_command(app),
+                                             prism::cli::add_merge_command(app)};
   try {
     app.parse(argc, argv);
     if (!range.empty()) prism::set_wavelength_range({range[0], range[1]});

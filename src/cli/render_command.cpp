@@ -3,7 +3,12 @@
 // unit of work (a tile or a chunk of photons) and write the image of what is complete; a second
 // signal exits at once, leaving the last image file as it was. --time stops at a wall-clock
 // budget. Progress goes to stderr: a bar with elapsed time and ETA on a terminal, otherwise a
-// plain line every few seconds.
+// plain line every few seconds; --progress json prints one JSON object per pass instead.
+//
+// Checkpoints (docs/checkpoints.md): --checkpoint FILE keeps the render's state at the last pass
+// boundary in FILE (every --checkpoint-every seconds, at the end and when stopped), --resume FILE
+// continues from one, and --pass-range A B renders passes [A, B) alone into FILE, a partial
+// result for `prism merge`.
 #include <sys/resource.h>
 #include <tbb/global_control.h>
 #include <unistd.h>
@@ -17,10 +22,13 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "film/film_output.h"
 #include "film/image_io.h"
+#include "integrator/checkpoint.h"
 #include "integrator/integrator.h"
 #include "scene/parser.h"
 #include "scene/scene_builder.h"
+#include "spectrum/wavelength_range.h"
 #include "util/atomic_file.h"
 #include "util/error.h"
 #include "util/json.h"
@@ -62,7 +70,14 @@ std::string format_seconds(double s) {
                        : fmt::format("{}:{:02}", total / 60, total % 60);
 }
 
-std::function<void(int, int, double)> progress_printer(bool quiet) {
+std::function<void(int, int, double)> progress_printer(bool quiet, bool json) {
+  if (json)  // one line per pass, for schedulers and dashboards (even with --quiet)
+    return [](int done, int total, double elapsed) {
+      const double eta = done > 0 ? elapsed * (total - done) / done : 0.0;
+      fmt::print(stderr, "{{\"passes_done\": {}, \"passes_planned\": {}, \"elapsed_seconds\": {:.3f}, \"eta_seconds\": {:.3f}}}\n",
+                 done, total, elapsed, eta);
+      std::fflush(stderr);
+    };
   if (quiet) return {};
   const bool terminal = isatty(STDERR_FILENO);
   auto last_print = std::make_shared<double>(-1e9);
@@ -87,10 +102,13 @@ std::function<void(int, int, double)> progress_printer(bool quiet) {
 Command add_render_command(CLI::App& app) {
   struct Options {
     std::string scene, stats, mode, wavelengths, wavelength_sampling, roulette;
+    std::string checkpoint, resume, progress = "bar";
+    double checkpoint_every = 60.0;
+    std::vector<int> pass_range;
     std::vector<std::string> outputs;
     std::vector<int> resolution;
     int photons_per_pass = 0, wavelength_count = 0;
-    int threads = 0, spp = 0, passes = 0;
+    int threads = 0, spp = 0, passes = 0, stop_after = 0;
     double time = 0.0;
     std::uint64_t seed = 0;
     bool quiet = false;
@@ -106,6 +124,8 @@ Command add_render_command(CLI::App& app) {
   cmd->add_option("--passes", o->passes, "Photon-mapping iterations (overrides the Integrator's iterations)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--time", o->time, "Stop after about this many wall-clock seconds")->check(CLI::PositiveNumber);
+  cmd->add_option("--stop-after", o->stop_after, "Stop after this many passes of this run (the budget stays: --resume continues)")
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--mode", o->mode, "Transport in spectral or rgb components (overrides the Integrator's mode)")
       ->check(CLI::IsMember({"spectral", "rgb"}));
   cmd->add_option("--stats", o->stats, "Write statistics as JSON to this file");
@@ -118,6 +138,17 @@ Command add_render_command(CLI::App& app) {
   cmd->add_option("--photons", o->photons_per_pass, "Photons per pass (sppm, ppm) or in the global map (photonmap)")
       ->check(CLI::PositiveNumber);
   cmd->add_flag("--quiet", o->quiet, "Print no warnings or progress");
+  cmd->add_option("--progress", o->progress, "Progress on stderr: bar (a bar on a terminal, lines otherwise) or json")
+      ->check(CLI::IsMember({"bar", "json"}));
+  cmd->add_option("--checkpoint", o->checkpoint,
+                  "Keep the render's state at the last complete pass in this file (see --checkpoint-every), to --resume from");
+  cmd->add_option("--checkpoint-every", o->checkpoint_every, "Seconds between checkpoints (default 60; 0: every pass)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--resume", o->resume, "Continue the render saved in this checkpoint");
+  cmd->add_option("--pass-range", o->pass_range,
+                  "Render passes (path: samples) [A, B) alone into the --checkpoint file, for prism merge")
+      ->expected(2)
+      ->type_name("A B");
   return {cmd, [o] {
             const auto start = std::chrono::steady_clock::now();
             std::unique_ptr<tbb::global_control> threads;
@@ -140,29 +171,105 @@ Command add_render_command(CLI::App& app) {
             overrides.wavelengths = o->wavelengths, overrides.wavelength_sampling = o->wavelength_sampling;
             overrides.roulette = o->roulette, overrides.wavelength_count = o->wavelength_count;
             const std::unique_ptr<Integrator> integrator = create_integrator(description, *scene, warn, overrides);
+            const bool partial = !o->pass_range.empty();
             std::vector<std::filesystem::path> outputs(o->outputs.begin(), o->outputs.end());
-            if (outputs.empty()) {
+            if (outputs.empty() && !partial) {  // (a pass range writes images only when asked to)
               outputs.emplace_back(scene->film.filename);
               if (outputs[0].is_relative()) outputs[0] = description.base_folder / outputs[0];
             }
-            for (const std::filesystem::path& output : outputs) {
-              const std::string ext = output.extension().string();
-              if (ext != ".exr" && ext != ".png")
-                throw InputError(fmt::format("{}: unknown image format \"{}\": expected .exr or .png", output.string(), ext));
-            }
-            const std::filesystem::path& output = outputs[0];
+            check_output_formats(outputs);
+            const std::filesystem::path output = outputs.empty() ? std::filesystem::path(o->checkpoint) : outputs[0];
 
             const bool spectral_film = scene->film.spectral && !scene->rgb();
             Film film = make_film(*scene);
             RenderStats stats;
             RenderControl control;
             control.time_budget_seconds = o->time;
+            control.stop_after_passes = o->stop_after;
             control.interrupted = &g_interrupted;
-            control.progress = progress_printer(o->quiet);
+            control.progress = progress_printer(o->quiet, o->progress == "json");
+            const FilmSettings& fs = scene->film;
+            const FilmOutput film_output{fs.output_from_xyz(), fs.color_space->xyz_to_rgb_matrix(), fs.imaging_ratio(),
+                                         fs.x0, fs.y0, fs.width, fs.height, fs.save_fp16, spectral_film};
+
+            // Checkpoints: which render this is, where it starts and ends.
+            CheckpointHeader render_header;
+            render_header.scene_hash = scene_hash(description, o->scene);
+            render_header.settings_hash = text_hash(fmt::format(
+                "{}\n{}\n{}\n{}x{}\n{}\n{}-{}", integrator->name(), integrator->settings_json(), film_settings_json(fs),
+                film.width(), film.height(), scene->rgb() ? "rgb" : "spectral", wavelength_range().min_nm,
+                wavelength_range().max_nm));
+            render_header.integrator = integrator->name();
+            render_header.pass_kind = integrator->pass_kind();
+            render_header.passes_planned = integrator->planned_passes();
+            const int planned = integrator->planned_passes();
+            if ((!o->checkpoint.empty() || !o->resume.empty() || partial) && integrator->pass_kind() == PassKind::none)
+              throw InputError(fmt::format("{}: {} builds its photon maps once, before its samples, and keeps them in memory "
+                                           "only: it has no checkpoints (--checkpoint, --resume, --pass-range); sppm and ppm do",
+                                           o->scene, integrator->name()));
+            if (o->checkpoint.empty() && o->checkpoint_every != 60.0)
+              throw InputError("--checkpoint-every: expected --checkpoint FILE as well");
+            int range_begin = 0, range_end = planned;
+            if (partial) {
+              if (integrator->pass_kind() != PassKind::independent)
+                throw InputError(fmt::format("--pass-range: {} with the local radius carries per-pixel statistics from pass "
+                                             "to pass, so its passes cannot be rendered apart (sppm's global radius can)",
+                                             integrator->name()));
+              range_begin = o->pass_range[0], range_end = o->pass_range[1];
+              if (!(0 <= range_begin && range_begin < range_end && range_end <= planned))
+                throw InputError(fmt::format("--pass-range {} {}: expected 0 ≤ A < B ≤ {}, the passes planned", range_begin,
+                                             range_end, planned));
+              if (o->checkpoint.empty()) throw InputError("--pass-range: expected --checkpoint FILE for the partial result");
+            }
+            control.first_pass = range_begin, control.end_pass = range_end;
+            Checkpoint resumed;
+            // A state that does not fit this render names the checkpoint it came from.
+            const auto in_resumed = [&](const auto& action) {
+              try {
+                action();
+              } catch (const InputError& e) {
+                const std::string what = e.what();
+                if (o->resume.empty() || what.rfind("checkpoint:", 0) != 0) throw;
+                throw InputError(o->resume + ": a checkpoint that does not fit this render:" + what.substr(11));
+              }
+            };
+            if (!o->resume.empty()) {
+              resumed = read_checkpoint(o->resume);
+              check_same_render(o->resume, resumed.header, render_header, o->scene);
+              const CheckpointHeader& h = resumed.header;
+              if (h.pass_begin != range_begin || h.pass_end > range_end)
+                throw InputError(fmt::format("{}: holds passes {}–{}; this run renders {}–{} (resume a pass range with the "
+                                             "same --pass-range)", o->resume, h.pass_begin, h.pass_end, range_begin, range_end));
+              in_resumed([&] { film.restore_state(resumed.state); });
+              control.first_pass = h.pass_end;
+              control.resume = &resumed.state;
+              stats.passes = h.pass_end;
+            }
+            std::optional<PeriodicCheckpoint> checkpoint;
+            if (!o->checkpoint.empty()) {
+              CheckpointHeader header = render_header;
+              header.pass_begin = range_begin;
+              checkpoint.emplace(o->checkpoint, header, o->checkpoint_every,
+                                 [&](RenderState& state) {
+                                   film.save_state(state);
+                                   film_output.save_state(state);
+                                 },
+                                 warn);
+              if (!o->resume.empty())
+                checkpoint->start_from(resumed, std::filesystem::weakly_canonical(o->resume) ==
+                                                    std::filesystem::weakly_canonical(o->checkpoint));
+              control.pass_complete = [&](int done, const RenderControl::SaveState& save) {
+                checkpoint->pass_complete(done, save);
+              };
+            }
             {
               const StopSignals stop_signals;
-              integrator->render(film, stats, control);
+              in_resumed([&] { integrator->render(film, stats, control); });
             }
+            // The checkpoint first: it is what the next run continues from.
+            if (checkpoint && checkpoint->finish() && !o->quiet)
+              fmt::print(stderr, "prism: checkpoint {} holds passes {}–{}\n", o->checkpoint, range_begin,
+                         checkpoint->passes_written());
             if (film.empty())
               throw InterruptedError(fmt::format("{}: stopped before any work was complete; nothing written", output.string()));
             const std::uint64_t nonfinite = film.nonfinite_samples() + stats.nonfinite.load();
@@ -173,23 +280,7 @@ Command add_render_command(CLI::App& app) {
             if (film.clamped_samples() > 0)
               warn(fmt::format("{} samples were scaled down to the film's \"maxcomponentvalue\" {}", film.clamped_samples(),
                                scene->film.max_component_value));
-            const float scale = scene->film.imaging_ratio();
-            Image image = film.to_image(scene->film.output_from_xyz(), scale);
-            image.set_display_window(scene->film.x0, scene->film.y0, scene->film.width, scene->film.height);
-            const ImageChannels gbuffer = film.gbuffer_channels(scene->film.color_space->xyz_to_rgb_matrix());
-            const ExrPixelType pixel_type = scene->film.save_fp16 ? ExrPixelType::half : ExrPixelType::float32;
-            std::uint64_t half_clamped = 0;  // of the first file written (every file holds the same image)
-            for (std::size_t k = 0; k < outputs.size(); ++k) {
-              const std::filesystem::path& file = outputs[k];
-              std::uint64_t clamped = 0;
-              if (spectral_film && file.extension() == ".exr") clamped = write_spectral_exr(file, film.to_spectral_image(scale), &image);
-              else clamped = write_image(file, image, pixel_type, film.has_gbuffer() ? &gbuffer : nullptr);
-              if (clamped > 0 && half_clamped == 0) {
-                half_clamped = clamped;
-                warn(fmt::format("{}: {} values above the half-float range were clamped to 65504 (Film \"bool savefp16\" "
-                                 "false writes 32-bit floats)", file.string(), clamped));
-              }
-            }
+            const std::uint64_t half_clamped = write_film_outputs(outputs, film, film_output, warn);
             const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             if (!o->quiet)
               for (const std::filesystem::path& file : outputs)
@@ -201,11 +292,11 @@ Command add_render_command(CLI::App& app) {
               const std::string own = integrator->stats_json();
               const std::string json = fmt::format(
                   "{{\"integrator\": \"{}\", \"mode\": \"{}\", \"resolution\": [{}, {}], \"samples_per_pixel\": {}, "
-                  "\"stopped_early\": {}, \"seed\": {}, \"camera_rays\": {}, \"rays\": {}, \"wall_seconds\": {}, "
+                  "\"stopped_early\": {}, \"resumed_passes\": {}, \"seed\": {}, \"camera_rays\": {}, \"rays\": {}, \"wall_seconds\": {}, "
                   "\"peak_memory_bytes\": {}, \"nonfinite_samples\": {}, \"clamped_samples\": {}, \"half_clamped_values\": {}, "
                   "\"film\": {{{}}}, \"settings\": {{{}}}{}{}}}\n",
                   integrator->name(), scene->rgb() ? "rgb" : "spectral", film.width(), film.height(), stats.passes,
-                  stats.stopped_early, o->seed, stats.camera_rays.load(), stats.rays.load(), json_number(seconds),
+                  stats.stopped_early, resumed.header.pass_end, o->seed, stats.camera_rays.load(), stats.rays.load(), json_number(seconds),
                   std::int64_t(usage.ru_maxrss) * 1024, nonfinite, film.clamped_samples(), half_clamped,
                   film_settings_json(scene->film), integrator->settings_json(), own.empty() ? "" : ", ",
                   own);

@@ -174,4 +174,108 @@ SpectralImage Film::to_spectral_image(float scale) const {
   return out;
 }
 
+namespace {
+
+// What must match for a film's state to be restored into (or added to) another film. No
+// padding: its bytes go to checkpoint files.
+struct FilmConfig {
+  std::int32_t width = 0, height = 0, bucket_count = 0, gbuffer = 0;
+  float bucket_min = 0.0f, bucket_width = 1.0f, max_component = 0.0f;
+  std::int32_t reserved = 0;
+  Matrix3 variance_from_xyz;
+  bool operator==(const FilmConfig& o) const {
+    return width == o.width && height == o.height && bucket_count == o.bucket_count && gbuffer == o.gbuffer &&
+           bucket_min == o.bucket_min && bucket_width == o.bucket_width && max_component == o.max_component &&
+           variance_from_xyz.m == o.variance_from_xyz.m;
+  }
+};
+static_assert(sizeof(FilmConfig) == 32 + sizeof(Matrix3));
+
+}  // namespace
+
+void Film::save_state(RenderState& state) const {
+  const FilmConfig config{width_,       height_,        bucket_count_, has_gbuffer() ? 1 : 0, bucket_min_,
+                          bucket_width_, max_component_, 0,             variance_from_xyz_};
+  state.save("film.config", config);
+  state.save("film.pixels", pixels_);
+  state.save("film.buckets", buckets_);
+  state.save("film.gbuffer", aux_);
+  const std::uint64_t counters[2] = {nonfinite_.load(), clamped_.load()};
+  state.save("film.counters", counters);
+}
+
+void Film::restore_state(const RenderState& state) {
+  FilmConfig config;
+  state.restore("film.config", config);
+  const FilmConfig own{width_,       height_,        bucket_count_, has_gbuffer() ? 1 : 0, bucket_min_,
+                       bucket_width_, max_component_, 0,             variance_from_xyz_};
+  if (!(config == own))
+    throw InputError(fmt::format("checkpoint: a {}×{} film with {} spectral buckets{}; this render's is {}×{} with {}{}",
+                                 config.width, config.height, config.bucket_count, config.gbuffer ? " and a gbuffer" : "",
+                                 width_, height_, bucket_count_, has_gbuffer() ? " and a gbuffer" : ""));
+  state.restore("film.pixels", pixels_);
+  state.restore("film.buckets", buckets_);
+  state.restore("film.gbuffer", aux_);
+  std::uint64_t counters[2] = {};
+  state.restore("film.counters", counters);
+  nonfinite_.n.store(counters[0]);
+  clamped_.n.store(counters[1]);
+}
+
+Film Film::from_state(const RenderState& state) {
+  FilmConfig config;
+  state.restore("film.config", config);
+  std::optional<SpectralBuckets> buckets;
+  if (config.bucket_count > 0)
+    buckets = SpectralBuckets{config.bucket_count, config.bucket_min,
+                              config.bucket_min + config.bucket_width * float(config.bucket_count)};
+  Film film(config.width, config.height, buckets);
+  // (The band's end is recomputed; keep the stored width exactly.)
+  film.bucket_width_ = config.bucket_width;
+  film.max_component_ = config.max_component;
+  if (config.gbuffer) film.enable_gbuffer(config.variance_from_xyz);
+  film.restore_state(state);
+  return film;
+}
+
+void Film::add(const Film& other) {
+  if (other.width_ != width_ || other.height_ != height_ || other.bucket_count_ != bucket_count_ ||
+      other.has_gbuffer() != has_gbuffer())
+    throw InputError("films of different configurations cannot be added");
+  for (std::size_t i = 0; i < pixels_.size(); ++i) {
+    Pixel& p = pixels_[i];
+    const Pixel& q = other.pixels_[i];
+    p.x += q.x, p.y += q.y, p.z += q.z, p.weight += q.weight;
+  }
+  for (std::size_t i = 0; i < buckets_.size(); ++i) buckets_[i] += other.buckets_[i];
+  for (std::size_t i = 0; i < aux_.size(); ++i) {
+    Aux& a = aux_[i];
+    const Aux& b = other.aux_[i];
+    const auto add = [](double* s, const double* t, int n) {
+      for (int k = 0; k < n; ++k) s[k] += t[k];
+    };
+    add(a.albedo, b.albedo, 3), add(a.p, b.p, 3), add(a.n, b.n, 3), add(a.ns, b.ns, 3), add(a.uv, b.uv, 2);
+    a.weight += b.weight;
+    // Chan, Golub & LeVeque 1979: the mean and squared deviations of the union of two samples.
+    const double n = a.count + b.count;
+    if (b.count == 0.0) continue;
+    for (int k = 0; k < 3; ++k) {
+      const double delta = b.mean[k] - a.mean[k];
+      a.m2[k] += b.m2[k] + delta * delta * a.count * b.count / n;
+      a.mean[k] += delta * b.count / n;
+    }
+    a.count = n;
+  }
+  nonfinite_.n.fetch_add(other.nonfinite_.load());
+  clamped_.n.fetch_add(other.clamped_.load());
+}
+
+void Film::clear() {
+  std::fill(pixels_.begin(), pixels_.end(), Pixel{});
+  std::fill(buckets_.begin(), buckets_.end(), 0.0f);
+  std::fill(aux_.begin(), aux_.end(), Aux{});
+  nonfinite_.n.store(0);
+  clamped_.n.store(0);
+}
+
 }  // namespace prism

@@ -15,6 +15,7 @@
 #include "geometry/vector.h"
 #include "spectrum/cie.h"
 #include "spectrum/color_space.h"
+#include "util/render_state.h"
 
 namespace prism {
 
@@ -97,6 +98,18 @@ class Film {
   void add_spectral(int x, int y, int b, float value);
   // Mean spectral radiance per bucket (per nm), multiplied by scale, at the buckets' centres.
   SpectralImage to_spectral_image(float scale = 1.0f) const;
+
+  // Checkpoints: the film's sums, weights, buckets, gbuffer channels and counters, bit for bit,
+  // with its configuration (size, buckets, gbuffer, clamp). restore_state() needs a film of the
+  // same configuration (an InputError otherwise); from_state() makes one.
+  void save_state(RenderState& state) const;
+  void restore_state(const RenderState& state);
+  static Film from_state(const RenderState& state);
+  // Merging independent runs of one film: adds other's sums and weights to this film's (the
+  // gbuffer's running variances combined by Chan et al.'s formula). Same configuration required.
+  void add(const Film& other);
+  // Back to no samples, keeping the configuration.
+  void clear();
 
  private:
   struct Pixel {

@@ -32,6 +32,12 @@ struct IntegratorOverrides {
   int wavelength_count = 0;
 };
 
+// What a render's passes allow (docs/checkpoints.md): independent passes (each an estimate of its
+// own, so pass ranges render anywhere and merge by summing films), sequential ones (a pass
+// depends on the statistics of those before it: checkpoints and resume only), or none to resume
+// from (the photon map is built once before its samples).
+enum class PassKind { independent, sequential, none };
+
 class Integrator {
  public:
   virtual ~Integrator() = default;
@@ -43,6 +49,10 @@ class Integrator {
   // figures from the last render.
   virtual std::string settings_json() const = 0;
   virtual std::string stats_json() const = 0;
+  // The passes the settings plan (samples per pixel, or photon-mapping iterations), and what
+  // they allow.
+  virtual int planned_passes() const = 0;
+  virtual PassKind pass_kind() const = 0;
 };
 
 // The transport the scene's Integrator asks for ("string mode": spectral, the default, or rgb),

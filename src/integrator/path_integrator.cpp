@@ -37,14 +37,16 @@ void PathIntegrator::render_pass(Film& film, RenderStats& stats, const RenderCon
 void PathIntegrator::render(Film& film, RenderStats& stats, const RenderControl& control) {
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-  for (int s = 0; s < settings_.samples_per_pixel; ++s) {
+  // Sample s depends on (seed, pixel, s) alone, so a run may start and end at any sample.
+  const int end = control.last_pass(settings_.samples_per_pixel);
+  for (int s = control.first_pass; s < end; ++s) {
     if (scene_.rgb()) render_pass<RgbChannels>(film, stats, control, s);
     else render_pass<CameraWavelengths>(film, stats, control, s);
     if (control.stop_requested()) {
       control.stop_within_pass(s, stats);
       break;
     }
-    if (control.finish_pass(s + 1, settings_.samples_per_pixel, elapsed(), stats)) break;
+    if (control.finish_pass(s + 1, end, elapsed(), stats)) break;
   }
 }
 

@@ -31,6 +31,8 @@ class PathIntegrator : public Integrator {
   std::string name() const override { return "path"; }
   std::string settings_json() const override;
   std::string stats_json() const override { return ""; }
+  int planned_passes() const override { return settings_.samples_per_pixel; }
+  PassKind pass_kind() const override { return PassKind::independent; }
   const PathSettings& settings() const { return settings_; }
 
  private:

@@ -47,6 +47,9 @@ class PhotonMapIntegrator : public Integrator {
   std::string name() const override { return "photonmap"; }
   std::string settings_json() const override;
   std::string stats_json() const override;
+  int planned_passes() const override { return settings_.samples_per_pixel; }
+  // Its photon maps are built once, before the samples, and are not saved: no checkpoints.
+  PassKind pass_kind() const override { return PassKind::none; }
   const PhotonMapStats& map_stats() const { return stats_; }
 
  private:

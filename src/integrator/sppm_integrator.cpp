@@ -101,13 +101,40 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
   const EyeWalkOptions eye_options{settings.photons.max_depth, EmissionAfterScatter::none, -1, true, film.has_gbuffer()};
   std::vector<float> filter_weight(pixel_count, 1.0f);  // this pass's camera samples'
 
+  // A checkpoint's state after a pass (docs/checkpoints.md), beyond the film: r₁, and in local
+  // mode the per-pixel statistics. One list for saving and restoring.
+  const auto state_fields = [&](auto&& field) {
+    field("sppm.initial_radius", sppm_stats.initial_radius);
+    if (!local) return;  // (the direct light's buckets are emptied into the film every pass)
+    field("sppm.n", stat_n);
+    field("sppm.radius", stat_radius);
+    field("sppm.tau", stat_tau);
+    field("sppm.direct_sum", direct_sum);
+    field("sppm.direct_buckets", direct_buckets);
+    field("sppm.tau_buckets", tau_buckets);
+    field("sppm.emitted", emitted_total);
+  };
+  const RenderControl::SaveState save_state = [&](RenderState& state) {
+    state_fields([&](const char* field, const auto& value) { state.save(field, value); });
+  };
+  if (control.resume) state_fields([&](const char* field, auto& value) { control.resume->restore(field, value); });
+  const int end = control.last_pass(settings.iterations);
+  if (local && control.first_pass > 0 && !control.resume)
+    throw InputError(fmt::format("{} with the local radius: each pass depends on the statistics of those before it, so "
+                                 "a run cannot start at pass {} without them (a checkpoint)",
+                                 name(), control.first_pass));
+  // A pass range starting later still needs r₁, which comes from pass 0's eye pass unless the
+  // scene gives it: that eye pass then runs for r₁ alone (below).
+  const bool needs_initial_radius = !control.resume && control.first_pass > 0 && !(settings.initial_radius > 0.0f);
+  if (!control.resume && control.first_pass > 0 && !needs_initial_radius) sppm_stats.initial_radius = settings.initial_radius;
+
   double phase_start = 0.0;
   const auto phase_seconds = [&] {
     const double now = elapsed(), d = now - phase_start;
     phase_start = now;
     return d;
   };
-  for (int pass = 0; pass < settings.iterations; ++pass) {
+  for (int pass = needs_initial_radius ? 0 : control.first_pass; pass < end; ++pass) {
     phase_seconds();
     // Eye pass: a new camera sample per pixel every pass, so that every term of a pixel's
     // estimate averages over the pixel and the wavelengths alike.
@@ -181,6 +208,12 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
       }
       sppm_stats.initial_radius = radius;
       for (double& r : stat_radius) r = radius;
+    }
+    if (pass < control.first_pass) {  // pass 0's eye pass ran for r₁ alone: nothing of it is kept
+      film.clear();
+      std::fill(direct_buckets.begin(), direct_buckets.end(), 0.0);
+      pass = control.first_pass - 1;
+      continue;
     }
     const float r1 = sppm_stats.initial_radius;
     const float h1 = settings.spectral_bandwidth;
@@ -316,7 +349,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
       control.stop_within_pass(pass + 1, stats);  // a pass with fewer photons, complete as an estimate
       break;
     }
-    if (control.finish_pass(pass + 1, settings.iterations, elapsed(), stats)) break;
+    if (control.finish_pass(pass + 1, end, elapsed(), stats, save_state)) break;
   }
   if (local) {
     const int passes = std::max(stats.passes, 1);

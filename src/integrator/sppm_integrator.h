@@ -77,6 +77,9 @@ class SppmIntegrator : public Integrator {
   std::string name() const override { return settings_.ppm ? "ppm" : "sppm"; }
   std::string settings_json() const override;
   std::string stats_json() const override;
+  int planned_passes() const override { return settings_.iterations; }
+  // Global radius: every pass an independent estimate; local: per-pixel statistics carried on.
+  PassKind pass_kind() const override { return settings_.local_radius ? PassKind::sequential : PassKind::independent; }
   const SppmSettings& settings() const { return settings_; }
   const SppmStats& sppm_stats() const { return stats_; }
 
