@@ -140,10 +140,12 @@ Command add_render_command(CLI::App& app) {
   cmd->add_flag("--quiet", o->quiet, "Print no warnings or progress");
   cmd->add_option("--progress", o->progress, "Progress on stderr: bar (a bar on a terminal, lines otherwise) or json")
       ->check(CLI::IsMember({"bar", "json"}));
-  cmd->add_option("--checkpoint", o->checkpoint,
-                  "Keep the render's state at the last complete pass in this file (see --checkpoint-every), to --resume from");
+  CLI::Option* checkpoint = cmd->add_option(
+      "--checkpoint", o->checkpoint,
+      "Keep the render's state at the last complete pass in this file (see --checkpoint-every), to --resume from");
   cmd->add_option("--checkpoint-every", o->checkpoint_every, "Seconds between checkpoints (default 60; 0: every pass)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::NonNegativeNumber)
+      ->needs(checkpoint);
   cmd->add_option("--resume", o->resume, "Continue the render saved in this checkpoint");
   cmd->add_option("--pass-range", o->pass_range,
                   "Render passes (path: samples) [A, B) alone into the --checkpoint file, for prism merge")
@@ -207,8 +209,6 @@ Command add_render_command(CLI::App& app) {
               throw InputError(fmt::format("{}: {} builds its photon maps once, before its samples, and keeps them in memory "
                                            "only: it has no checkpoints (--checkpoint, --resume, --pass-range); sppm and ppm do",
                                            o->scene, integrator->name()));
-            if (o->checkpoint.empty() && o->checkpoint_every != 60.0)
-              throw InputError("--checkpoint-every: expected --checkpoint FILE as well");
             int range_begin = 0, range_end = planned;
             if (partial) {
               if (integrator->pass_kind() != PassKind::independent)

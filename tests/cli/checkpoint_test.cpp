@@ -55,9 +55,9 @@ void write_bytes(const fs::path& path, const std::string& bytes) { std::ofstream
 
 // A 16×16 diffuse box (the photon tests' walls, included) with 32-bit float output, so that
 // images compare bit for bit.
-std::string box_scene(const std::string& integrator, const std::string& light_scale = "4") {
+std::string box_scene(const std::string& integrator, const std::string& light_scale = "4", const std::string& film = "rgb") {
   return "LookAt 0 1 3.4   0 1 0   0 1 0\nCamera \"perspective\" \"float fov\" [ 40 ]\n"
-         "Film \"rgb\" \"integer xresolution\" [ 16 ] \"integer yresolution\" [ 16 ] \"bool savefp16\" false\n"
+         "Film \"" + film + "\" \"integer xresolution\" [ 16 ] \"integer yresolution\" [ 16 ] \"bool savefp16\" false\n"
          "Sampler \"sobol\" \"integer pixelsamples\" [ 8 ]\n" +
          integrator +
          "\nWorldBegin\nAttributeBegin\n  AreaLightSource \"diffuse\" \"spectrum L\" \"stdillum-F11\" \"float scale\" [ " +
@@ -71,6 +71,7 @@ std::string box_scene(const std::string& integrator, const std::string& light_sc
 struct Case {
   const char* name;
   const char* integrator;
+  const char* film = "rgb";  // "spectral": buckets in the state too; "gbuffer": its channels
 };
 const Case kCases[] = {
     {"path", "Integrator \"path\" \"integer maxdepth\" [ 5 ]"},
@@ -78,6 +79,10 @@ const Case kCases[] = {
     {"sppm_local",
      "Integrator \"sppm\" \"string radiusmode\" \"local\" \"integer iterations\" [ 6 ] \"integer photonsperiteration\" [ 3000 ]"},
     {"ppm", "Integrator \"ppm\" \"integer iterations\" [ 6 ] \"integer photonsperiteration\" [ 3000 ]"},
+    {"path_gbuffer", "Integrator \"path\" \"integer maxdepth\" [ 5 ]", "gbuffer"},
+    {"sppm_global_spectral", "Integrator \"sppm\" \"integer iterations\" [ 6 ] \"integer photonsperiteration\" [ 3000 ]",
+     "spectral"},
+    {"ppm_spectral", "Integrator \"ppm\" \"integer iterations\" [ 6 ] \"integer photonsperiteration\" [ 3000 ]", "spectral"},
 };
 
 // The image's floats, or empty when the file is missing.
@@ -97,7 +102,7 @@ int passes_in(const fs::path& checkpoint) { return prism::read_checkpoint(checkp
 
 class Checkpoints : public ::testing::TestWithParam<Case> {
  protected:
-  Checkpoints() : scene_("box.pbrt", box_scene(GetParam().integrator)) {}
+  Checkpoints() : scene_("box.pbrt", box_scene(GetParam().integrator, "4", GetParam().film)) {}
   fs::path file(const std::string& name) const { return scene_.folder() / name; }
   std::string render(const std::string& arguments) const {
     return "render " + scene_.path().string() + " --seed 7 --threads 2 --quiet " + arguments;
@@ -134,8 +139,10 @@ TEST_P(Checkpoints, ResumedEqualsUninterrupted) {
 // Killed (SIGKILL) at random moments, rendering or writing its checkpoint, and resumed each
 // time: the last run's image is the uninterrupted one. (More passes than above, each written to
 // disk, so that the kills land within the render.)
-TEST_P(Checkpoints, KilledAtRandomMomentsAndResumed) {
-  const std::string budget = std::string(GetParam().name) == "path" ? "--spp 32" : "--passes 24";
+class Killed : public Checkpoints {};
+
+TEST_P(Killed, AtRandomMomentsAndResumed) {
+  const std::string budget = std::string(GetParam().integrator).find("path") != std::string::npos ? "--spp 32" : "--passes 24";
   const std::string checkpointing = " --checkpoint-every 0 --checkpoint ";
   const auto start = std::chrono::steady_clock::now();
   const Result whole = run(render(budget + " -o " + file("whole.exr").string() + checkpointing + file("whole.ckpt").string()));
@@ -178,19 +185,20 @@ TEST_P(Checkpoints, KilledAtRandomMomentsAndResumed) {
   EXPECT_EQ(read_bytes(ckpt), read_bytes(file("whole.ckpt"))) << "random seed " << seed;
 }
 
-INSTANTIATE_TEST_SUITE_P(Integrators, Checkpoints, ::testing::ValuesIn(kCases),
-                         [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.name); });
+const auto kCaseName = [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.name); };
+INSTANTIATE_TEST_SUITE_P(Integrators, Checkpoints, ::testing::ValuesIn(kCases), kCaseName);
+INSTANTIATE_TEST_SUITE_P(Integrators, Killed, ::testing::Values(kCases[0], kCases[1], kCases[2], kCases[3]), kCaseName);
 
 // Two pass ranges rendered apart and merged: the single run's image (within 1e-5 relative: the
 // films' double sums are regrouped), and a merged checkpoint that resumes to the end.
 class Merge : public ::testing::TestWithParam<Case> {};
 
 TEST_P(Merge, PassRangesMergeToTheSingleRun) {
-  const prism::testing::TemporaryFile scene("box.pbrt", box_scene(GetParam().integrator));
+  const prism::testing::TemporaryFile scene("box.pbrt", box_scene(GetParam().integrator, "4", GetParam().film));
   const auto file = [&](const std::string& name) { return (scene.folder() / name).string(); };
   const std::string render = "render " + scene.path().string() + " --seed 7 --threads 2 --quiet ";
   ASSERT_EQ(run(render + "-o " + file("whole.exr")).status, 0);
-  const int planned = std::string(GetParam().name) == "path" ? 8 : 6;
+  const int planned = std::string(GetParam().integrator).find("path") != std::string::npos ? 8 : 6;
   Result r = run(render + "--pass-range 3 " + std::to_string(planned) + " --checkpoint " + file("b.ckpt"));
   ASSERT_EQ(r.status, 0) << r.err;
   r = run(render + "--pass-range 0 3 --checkpoint " + file("a.ckpt"));
@@ -201,10 +209,19 @@ TEST_P(Merge, PassRangesMergeToTheSingleRun) {
   const std::vector<float> expected = pixels(file("whole.exr")), merged = pixels(file("merged.exr"));
   ASSERT_EQ(merged.size(), expected.size());
   ASSERT_FALSE(expected.empty());
-  double largest = 0.0;
-  for (std::size_t i = 0; i < expected.size(); ++i)
-    largest = std::max(largest, std::abs(double(merged[i]) - expected[i]) / std::max(std::abs(double(expected[i])), 1e-30));
-  EXPECT_LE(largest, 1e-5);
+  const auto largest_difference = [](const std::vector<float>& a, const std::vector<float>& b) {
+    double largest = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      largest = std::max(largest, std::abs(double(a[i]) - b[i]) / std::max(std::abs(double(b[i])), 1e-30));
+    return largest;
+  };
+  EXPECT_LE(largest_difference(merged, expected), 1e-5);
+  if (std::string(GetParam().film) == "spectral") {  // the buckets, too
+    const prism::SpectralImage a = prism::read_spectral_exr(file("merged.exr")), b = prism::read_spectral_exr(file("whole.exr"));
+    ASSERT_EQ(a.channels.size(), b.channels.size());
+    ASSERT_FALSE(a.channels.empty());
+    for (std::size_t c = 0; c < a.channels.size(); ++c) EXPECT_LE(largest_difference(a.channels[c], b.channels[c]), 1e-5) << c;
+  }
   // One part alone is not the image (the test can tell them apart).
   ASSERT_EQ(run("merge " + file("a.ckpt") + " -o " + file("a.exr") + " --quiet").status, 0);
   EXPECT_NE(pixels(file("a.exr")), expected);
@@ -215,8 +232,7 @@ TEST_P(Merge, PassRangesMergeToTheSingleRun) {
   EXPECT_EQ(pixels(file("resumed.exr")), merged);
 }
 
-INSTANTIATE_TEST_SUITE_P(IndependentPasses, Merge, ::testing::Values(kCases[0], kCases[1]),
-                         [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(IndependentPasses, Merge, ::testing::Values(kCases[0], kCases[1], kCases[4], kCases[5]), kCaseName);
 
 // One line on stderr naming the file and what is wrong, status 2, and the outputs as they were.
 void expect_refused(const Result& r, const std::string& file, const std::string& what,
