@@ -167,5 +167,50 @@ TEST(AtomicFile, StaleTemporariesAreRemoved) {
   EXPECT_EQ(text, "done");
 }
 
+
+// A checkpoint's film: restored bit for bit into a film of the same configuration, refused by
+// another; two films of independent samples added give the film of all of them (the gbuffer's
+// variance by Chan et al.'s pairwise formula, equal to the running one up to rounding).
+TEST(Film, StateRoundTripsAndFilmsAdd) {
+  const auto make = [] {
+    Film film(3, 2, SpectralBuckets{4, 400.0f, 800.0f});
+    film.enable_gbuffer(Matrix3::identity());
+    return film;
+  };
+  Film all = make(), first = make(), second = make();
+  GBufferSample g;
+  g.hit = true;
+  for (int k = 0; k < 10; ++k) {
+    const Xyz xyz{0.1f * float(k), 1.0f / float(k + 1), 0.3f + 0.01f * float(k * k)};
+    const float weight = 0.5f + 0.1f * float(k);
+    g.albedo = xyz;
+    for (Film* film : {&all, k < 4 ? &first : &second}) {
+      film->add_xyz(1, 1, xyz, weight);
+      film->add_spectral(1, 1, k % 4, 0.25f * float(k));
+      film->add_gbuffer(1, 1, g, weight);
+    }
+  }
+  RenderState state;
+  all.save_state(state);
+  Film restored = make();
+  restored.restore_state(state);
+  RenderState again;
+  restored.save_state(again);
+  EXPECT_EQ(again.sections(), state.sections());
+  EXPECT_EQ(Film::from_state(state).mean(1, 1).y, all.mean(1, 1).y);
+  Film other(3, 2);
+  EXPECT_THROW(other.restore_state(state), InputError);
+
+  first.add(second);
+  EXPECT_NEAR(first.mean(1, 1).x, all.mean(1, 1).x, 1e-6);
+  EXPECT_EQ(first.weight_sum(1, 1), all.weight_sum(1, 1));
+  const ImageChannels a = first.gbuffer_channels(Matrix3::identity()), b = all.gbuffer_channels(Matrix3::identity());
+  ASSERT_EQ(a.planes.size(), b.planes.size());
+  for (std::size_t c = 0; c < a.planes.size(); ++c) EXPECT_NEAR(a.planes[c][4], b.planes[c][4], 1e-5 * (1 + std::abs(b.planes[c][4]))) << a.names[c];
+  EXPECT_GT(b.planes[14][4], 0.0f);  // (the variance is not trivially zero)
+  first.clear();
+  EXPECT_TRUE(first.empty());
+}
+
 }  // namespace
 }  // namespace prism
