@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "../spectrum/test_support.h"
+#include "film/film.h"
 #include "film/image_io.h"
 #include "integrator/checkpoint.h"
 
@@ -188,6 +189,29 @@ TEST_P(Killed, AtRandomMomentsAndResumed) {
 const auto kCaseName = [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.name); };
 INSTANTIATE_TEST_SUITE_P(Integrators, Checkpoints, ::testing::ValuesIn(kCases), kCaseName);
 INSTANTIATE_TEST_SUITE_P(Integrators, Killed, ::testing::Values(kCases[0], kCases[1], kCases[2], kCases[3]), kCaseName);
+
+// Stopped by a signal within a pass, a render writes the image so far and a checkpoint of the
+// passes complete before it: with the box filter every sample weighs 1 (sppm: every pass), so
+// each pixel's weight is the checkpoint's pass count exactly, never a part pass more.
+TEST(CheckpointOnSignal, HoldsCompletePassesOnly) {
+  for (const Case& c : {kCases[0], kCases[1]}) {
+    const prism::testing::TemporaryFile scene("box.pbrt", "PixelFilter \"box\"\n" + box_scene(c.integrator));
+    const fs::path ckpt = scene.folder() / "render.ckpt", exr = scene.folder() / "render.exr";
+    const std::string budget = std::string(c.name) == "path" ? "--spp 1000000" : "--passes 1000000";
+    const Result r = run("render " + scene.path().string() + " --quiet " + budget + " -o " + exr.string() +
+                         " --checkpoint-every 1000 --checkpoint " + ckpt.string() + " & pid=$!; sleep 0.4; kill -INT $pid; wait $pid");
+    EXPECT_EQ(r.status, 0) << c.name << ": " << r.err;
+    ASSERT_TRUE(fs::exists(ckpt)) << c.name;
+    EXPECT_TRUE(fs::exists(exr)) << c.name;
+    const prism::Checkpoint checkpoint = prism::read_checkpoint(ckpt);
+    EXPECT_GT(checkpoint.header.pass_end, 0);
+    EXPECT_LT(checkpoint.header.pass_end, checkpoint.header.passes_planned);
+    const prism::Film film = prism::Film::from_state(checkpoint.state);
+    for (int y = 0; y < film.height(); ++y)
+      for (int x = 0; x < film.width(); ++x)
+        ASSERT_EQ(film.weight_sum(x, y), double(checkpoint.header.pass_end)) << c.name << " at " << x << ", " << y;
+  }
+}
 
 // Two pass ranges rendered apart and merged: the single run's image (within 1e-5 relative: the
 // films' double sums are regrouped), and a merged checkpoint that resumes to the end.
