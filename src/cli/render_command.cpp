@@ -70,10 +70,15 @@ std::string format_seconds(double s) {
                        : fmt::format("{}:{:02}", total / 60, total % 60);
 }
 
-std::function<void(int, int, double)> progress_printer(bool quiet, bool json) {
+// Progress of passes first…total, `first` of them done before this run (resumed): the ETA is
+// from this run's pace.
+std::function<void(int, int, double)> progress_printer(bool quiet, bool json, int first) {
+  const auto eta_of = [first](int done, int total, double elapsed) {
+    return done > first ? elapsed * (total - done) / (done - first) : 0.0;
+  };
   if (json)  // one line per pass, for schedulers and dashboards (even with --quiet)
-    return [](int done, int total, double elapsed) {
-      const double eta = done > 0 ? elapsed * (total - done) / done : 0.0;
+    return [eta_of](int done, int total, double elapsed) {
+      const double eta = eta_of(done, total, elapsed);
       fmt::print(stderr, "{{\"passes_done\": {}, \"passes_planned\": {}, \"elapsed_seconds\": {:.3f}, \"eta_seconds\": {:.3f}}}\n",
                  done, total, elapsed, eta);
       std::fflush(stderr);
@@ -81,8 +86,8 @@ std::function<void(int, int, double)> progress_printer(bool quiet, bool json) {
   if (quiet) return {};
   const bool terminal = isatty(STDERR_FILENO);
   auto last_print = std::make_shared<double>(-1e9);
-  return [terminal, last_print](int done, int total, double elapsed) {
-    const double eta = done > 0 ? elapsed * (total - done) / done : 0.0;
+  return [terminal, last_print, eta_of](int done, int total, double elapsed) {
+    const double eta = eta_of(done, total, elapsed);
     if (terminal) {
       constexpr int kWidth = 40;
       const int filled = total > 0 ? kWidth * done / total : kWidth;
@@ -140,12 +145,12 @@ Command add_render_command(CLI::App& app) {
   cmd->add_flag("--quiet", o->quiet, "Print no warnings or progress");
   cmd->add_option("--progress", o->progress, "Progress on stderr: bar (a bar on a terminal, lines otherwise) or json")
       ->check(CLI::IsMember({"bar", "json"}));
-  CLI::Option* checkpoint = cmd->add_option(
+  CLI::Option* checkpoint_option = cmd->add_option(
       "--checkpoint", o->checkpoint,
       "Keep the render's state at the last complete pass in this file (see --checkpoint-every), to --resume from");
   cmd->add_option("--checkpoint-every", o->checkpoint_every, "Seconds between checkpoints (default 60; 0: every pass)")
       ->check(CLI::NonNegativeNumber)
-      ->needs(checkpoint);
+      ->needs(checkpoint_option);
   cmd->add_option("--resume", o->resume, "Continue the render saved in this checkpoint");
   cmd->add_option("--pass-range", o->pass_range,
                   "Render passes (path: samples) [A, B) alone into the --checkpoint file, for prism merge")
@@ -189,7 +194,6 @@ Command add_render_command(CLI::App& app) {
             control.time_budget_seconds = o->time;
             control.stop_after_passes = o->stop_after;
             control.interrupted = &g_interrupted;
-            control.progress = progress_printer(o->quiet, o->progress == "json");
             const FilmSettings& fs = scene->film;
             const FilmOutput film_output{fs.output_from_xyz(), fs.color_space->xyz_to_rgb_matrix(), fs.imaging_ratio(),
                                          fs.x0, fs.y0, fs.width, fs.height, fs.save_fp16, spectral_film};
@@ -245,6 +249,7 @@ Command add_render_command(CLI::App& app) {
               control.resume = &resumed.state;
               stats.passes = h.pass_end;
             }
+            control.progress = progress_printer(o->quiet, o->progress == "json", control.first_pass);
             std::optional<PeriodicCheckpoint> checkpoint;
             if (!o->checkpoint.empty()) {
               CheckpointHeader header = render_header;
@@ -269,7 +274,7 @@ Command add_render_command(CLI::App& app) {
             // The checkpoint first: it is what the next run continues from.
             if (checkpoint && checkpoint->finish() && !o->quiet)
               fmt::print(stderr, "prism: checkpoint {} holds passes {}–{}\n", o->checkpoint, range_begin,
-                         checkpoint->passes_written());
+                         checkpoint->passes());
             if (film.empty())
               throw InterruptedError(fmt::format("{}: stopped before any work was complete; nothing written", output.string()));
             const std::uint64_t nonfinite = film.nonfinite_samples() + stats.nonfinite.load();

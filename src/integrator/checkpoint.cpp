@@ -224,7 +224,6 @@ void PeriodicCheckpoint::write(bool last) {
     return;
   }
   written_ = true;
-  written_passes_ = passes_;
   last_write_ = std::chrono::steady_clock::now();
 }
 

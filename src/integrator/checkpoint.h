@@ -65,7 +65,8 @@ class PeriodicCheckpoint {
   void start_from(const Checkpoint& checkpoint, bool on_disk);
   // Writes the last complete pass's state if it is not on disk yet; false when there is none.
   bool finish();
-  int passes_written() const { return written_passes_; }
+  // The passes of the last complete state (on disk after finish()).
+  int passes() const { return passes_; }
 
  private:
   void write(bool last);
@@ -75,7 +76,7 @@ class PeriodicCheckpoint {
   SaveState save_common_;
   Warn warn_;
   std::string bytes_;  // the last complete pass's checkpoint
-  int passes_ = 0, written_passes_ = 0;
+  int passes_ = 0;
   bool written_ = true, warned_ = false;
   std::chrono::steady_clock::time_point last_write_ = std::chrono::steady_clock::now();
 };

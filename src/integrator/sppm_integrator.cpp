@@ -118,7 +118,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
     state_fields([&](const char* field, const auto& value) { state.save(field, value); });
   };
   if (control.resume) state_fields([&](const char* field, auto& value) { control.resume->restore(field, value); });
-  const int end = control.last_pass(settings.iterations);
+  const int end_pass = control.last_pass(settings.iterations);
   if (local && control.first_pass > 0 && !control.resume)
     throw InputError(fmt::format("{} with the local radius: each pass depends on the statistics of those before it, so "
                                  "a run cannot start at pass {} without them (a checkpoint)",
@@ -134,7 +134,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
     phase_start = now;
     return d;
   };
-  for (int pass = needs_initial_radius ? 0 : control.first_pass; pass < end; ++pass) {
+  for (int pass = needs_initial_radius ? 0 : control.first_pass; pass < end_pass; ++pass) {
     phase_seconds();
     // Eye pass: a new camera sample per pixel every pass, so that every term of a pixel's
     // estimate averages over the pixel and the wavelengths alike.
@@ -349,7 +349,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
       control.stop_within_pass(pass + 1, stats);  // a pass with fewer photons, complete as an estimate
       break;
     }
-    if (control.finish_pass(pass + 1, end, elapsed(), stats, save_state)) break;
+    if (control.finish_pass(pass + 1, end_pass, elapsed(), stats, save_state)) break;
   }
   if (local) {
     const int passes = std::max(stats.passes, 1);
