@@ -152,16 +152,17 @@ TEST_P(Killed, AtRandomMomentsAndResumed) {
   const fs::path ckpt = file("render.ckpt"), out = file("resumed.exr");
   const unsigned seed = std::random_device{}();
   std::mt19937 rng(seed);
-  // The first run is killed within 20–60 % of a whole run's time, past the scene's set-up.
-  std::uniform_real_distribution<double> moment(0.2 * seconds, 0.6 * seconds);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
   int exited = -1, resumed_mid_render = 0;
   for (int attempt = 0; attempt < 12 && exited != 0; ++attempt) {
     std::vector<std::string> args{PRISM_BINARY, "render", scene_.path().string(), "--seed", "7", "--threads", "2", "--quiet",
                                   "-o", out.string(), "--checkpoint", ckpt.string(), "--checkpoint-every", "0"};
     for (std::istringstream words(budget); !words.eof();) args.emplace_back(), words >> args.back();
+    double remaining = 1.0;
     if (fs::exists(ckpt)) {
       const prism::CheckpointHeader h = prism::read_checkpoint(ckpt).header;
       resumed_mid_render += h.pass_end < h.passes_planned;
+      remaining = 1.0 - double(h.pass_end) / h.passes_planned;
       args.insert(args.end(), {"--resume", ckpt.string()});
     }
     std::vector<char*> argv;
@@ -169,10 +170,19 @@ TEST_P(Killed, AtRandomMomentsAndResumed) {
     argv.push_back(nullptr);
     pid_t pid = 0;
     ASSERT_EQ(posix_spawn(&pid, PRISM_BINARY, nullptr, nullptr, argv.data(), environ), 0);
-    if (attempt < 4) {  // the first runs are killed, the later ones left to finish
-      std::this_thread::sleep_for(std::chrono::duration<double>(moment(rng) / (attempt + 1)));
-      kill(pid, SIGKILL);
+    // The first runs are killed, the later ones left to finish. The first is killed within the
+    // first quarter of the render after its first checkpoint, so that one resume at least starts
+    // from within the render; the others at any moment of the time their remaining passes take
+    // (set-up, rendering or writing).
+    if (attempt == 0) {
+      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+      while (!fs::exists(ckpt) && std::chrono::steady_clock::now() < deadline)
+        std::this_thread::sleep_for(std::chrono::microseconds(200));
+      std::this_thread::sleep_for(std::chrono::duration<double>(0.25 * seconds * uniform(rng)));
+    } else if (attempt < 4) {
+      std::this_thread::sleep_for(std::chrono::duration<double>(seconds * remaining * uniform(rng)));
     }
+    if (attempt < 4) kill(pid, SIGKILL);
     int status = 0;
     waitpid(pid, &status, 0);
     exited = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
