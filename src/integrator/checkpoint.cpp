@@ -89,26 +89,31 @@ const char* prism_version() { return PRISM_VERSION; }
 
 std::string encode_checkpoint(const Checkpoint& checkpoint) {
   const CheckpointHeader& h = checkpoint.header;
-  std::string payload;
-  put(payload, h.scene_hash);
-  put(payload, h.settings_hash);
-  put_string(payload, h.integrator);
-  put(payload, std::uint32_t(h.pass_kind));
-  put(payload, h.pass_begin);
-  put(payload, h.pass_end);
-  put(payload, h.passes_planned);
-  put(payload, std::uint64_t(checkpoint.state.sections().size()));
-  for (const auto& [name, bytes] : checkpoint.state.sections()) {
-    put_string(payload, name);
-    put_string(payload, bytes);
-  }
   std::string out(kMagic, sizeof kMagic);
   put(out, kCheckpointFormatVersion);
   put(out, std::uint32_t(h.prism_version.size()));
   out += h.prism_version;
-  put(out, std::uint64_t(payload.size()));
-  out += payload;
-  put(out, crc_of(payload.data(), payload.size()));
+  const std::size_t length_at = out.size();
+  put(out, std::uint64_t(0));  // the payload's length, known at the end
+  const std::size_t payload_at = out.size();
+  std::size_t size = 0;
+  for (const auto& [name, bytes] : checkpoint.state.sections()) size += name.size() + bytes.size() + 16;
+  out.reserve(payload_at + 64 + h.integrator.size() + size + 4);
+  put(out, h.scene_hash);
+  put(out, h.settings_hash);
+  put_string(out, h.integrator);
+  put(out, std::uint32_t(h.pass_kind));
+  put(out, h.pass_begin);
+  put(out, h.pass_end);
+  put(out, h.passes_planned);
+  put(out, std::uint64_t(checkpoint.state.sections().size()));
+  for (const auto& [name, bytes] : checkpoint.state.sections()) {
+    put_string(out, name);
+    put_string(out, bytes);
+  }
+  const std::uint64_t payload_size = out.size() - payload_at;
+  std::memcpy(out.data() + length_at, &payload_size, sizeof payload_size);
+  put(out, crc_of(out.data() + payload_at, std::size_t(payload_size)));
   return out;
 }
 
@@ -191,32 +196,31 @@ PeriodicCheckpoint::PeriodicCheckpoint(std::filesystem::path path, CheckpointHea
       warn_(std::move(warn)) {}
 
 void PeriodicCheckpoint::pass_complete(int done, const SaveState& save_integrator) {
-  Checkpoint c;
-  c.header = header_;
-  c.header.pass_end = done;
-  save_common_(c.state);
-  if (save_integrator) save_integrator(c.state);
-  bytes_ = encode_checkpoint(c);
-  passes_ = done;
+  // (The sections are overwritten in place: their memory is reused from pass to pass.)
+  last_.header = header_;
+  last_.header.pass_end = done;
+  save_common_(last_.state);
+  if (save_integrator) save_integrator(last_.state);
+  has_state_ = true;
   written_ = false;
   if (std::chrono::duration<double>(std::chrono::steady_clock::now() - last_write_).count() >= interval_) write(false);
 }
 
 void PeriodicCheckpoint::start_from(const Checkpoint& checkpoint, bool on_disk) {
-  bytes_ = encode_checkpoint(checkpoint);
-  passes_ = checkpoint.header.pass_end;
+  last_ = checkpoint;
+  has_state_ = true;
   written_ = on_disk;
 }
 
 bool PeriodicCheckpoint::finish() {
-  if (bytes_.empty()) return false;
+  if (!has_state_) return false;
   if (!written_) write(true);
   return true;
 }
 
 void PeriodicCheckpoint::write(bool last) {
   try {
-    write_checkpoint(path_, bytes_);
+    write_checkpoint(path_, encode_checkpoint(last_));
   } catch (const InputError& e) {
     if (last) throw;
     if (!warned_ && warn_) warn_(fmt::format("{} (the render goes on; the next checkpoint tries again)", e.what()));

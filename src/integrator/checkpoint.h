@@ -48,9 +48,9 @@ void check_same_render(const std::filesystem::path& path, const CheckpointHeader
                        const std::string& than);
 
 // A render's checkpoints: at the end of every complete pass (RenderControl::pass_complete) the
-// state is encoded in memory — so that the state of the last pass boundary is at hand when a
-// signal cuts the next pass short — and written when `interval_seconds` have passed since the
-// last write (0: every pass). finish() writes the last state unless it is on disk already. A
+// state is copied — so that the state of the last pass boundary is at hand when a signal cuts
+// the next pass short — and written when `interval_seconds` have passed since the last write
+// (0: every pass). finish() writes the last state unless it is on disk already. A
 // periodic write that fails is a warning (the render goes on; the next write retries); the last
 // one is an error. The memory this takes is the state's size again (about the film's).
 class PeriodicCheckpoint {
@@ -66,7 +66,7 @@ class PeriodicCheckpoint {
   // Writes the last complete pass's state if it is not on disk yet; false when there is none.
   bool finish();
   // The passes of the last complete state (on disk after finish()).
-  int passes() const { return passes_; }
+  int passes() const { return last_.header.pass_end; }
 
  private:
   void write(bool last);
@@ -75,9 +75,8 @@ class PeriodicCheckpoint {
   double interval_;
   SaveState save_common_;
   Warn warn_;
-  std::string bytes_;  // the last complete pass's checkpoint
-  int passes_ = 0;
-  bool written_ = true, warned_ = false;
+  Checkpoint last_;  // the last complete pass's state
+  bool has_state_ = false, written_ = true, warned_ = false;
   std::chrono::steady_clock::time_point last_write_ = std::chrono::steady_clock::now();
 };
 
