@@ -102,6 +102,23 @@ std::function<void(int, int, double)> progress_printer(bool quiet, bool json, in
   };
 }
 
+// What a checkpoint of this render must match: the scene's files, and the settings that affect
+// its image (a hash of their text: the integrator's resolved settings, which include the budget
+// and the seed, the film's, the resolution, the transport and the wavelength band).
+CheckpointHeader identify_render(const SceneDescription& description, const std::string& scene_file, const RenderScene& scene,
+                                 const Integrator& integrator) {
+  CheckpointHeader h;
+  h.scene_hash = scene_hash(description, scene_file);
+  h.settings_hash = text_hash(fmt::format("{}\n{}\n{}\n{}x{}\n{}\n{}-{}", integrator.name(), integrator.settings_json(),
+                                          film_settings_json(scene.film), scene.film.film_width(), scene.film.film_height(),
+                                          scene.rgb() ? "rgb" : "spectral", wavelength_range().min_nm,
+                                          wavelength_range().max_nm));
+  h.integrator = integrator.name();
+  h.pass_kind = integrator.pass_kind();
+  h.passes_planned = integrator.planned_passes();
+  return h;
+}
+
 }  // namespace
 
 Command add_render_command(CLI::App& app) {
@@ -199,15 +216,7 @@ Command add_render_command(CLI::App& app) {
                                          fs.x0, fs.y0, fs.width, fs.height, fs.save_fp16, spectral_film};
 
             // Checkpoints: which render this is, where it starts and ends.
-            CheckpointHeader render_header;
-            render_header.scene_hash = scene_hash(description, o->scene);
-            render_header.settings_hash = text_hash(fmt::format(
-                "{}\n{}\n{}\n{}x{}\n{}\n{}-{}", integrator->name(), integrator->settings_json(), film_settings_json(fs),
-                film.width(), film.height(), scene->rgb() ? "rgb" : "spectral", wavelength_range().min_nm,
-                wavelength_range().max_nm));
-            render_header.integrator = integrator->name();
-            render_header.pass_kind = integrator->pass_kind();
-            render_header.passes_planned = integrator->planned_passes();
+            const CheckpointHeader render_header = identify_render(description, o->scene, *scene, *integrator);
             const int planned = integrator->planned_passes();
             if ((!o->checkpoint.empty() || !o->resume.empty() || partial) && integrator->pass_kind() == PassKind::none)
               throw InputError(fmt::format("{}: {} builds its photon maps once, before its samples, and keeps them in memory "
