@@ -268,6 +268,36 @@ TEST_P(Merge, PassRangesMergeToTheSingleRun) {
 
 INSTANTIATE_TEST_SUITE_P(IndependentPasses, Merge, ::testing::Values(kCases[0], kCases[1], kCases[4], kCases[5]), kCaseName);
 
+// --progress json: one JSON object a line per pass, for schedulers; resumed, the passes count on
+// from the checkpoint's.
+TEST(ProgressJson, OneLinePerPass) {
+  const prism::testing::TemporaryFile scene("box.pbrt", box_scene(kCases[0].integrator));
+  const std::string ckpt = (scene.folder() / "c.ckpt").string(), exr = (scene.folder() / "c.exr").string();
+  const std::string render = "render " + scene.path().string() + " --quiet --progress json -o " + exr + " --checkpoint " + ckpt;
+  Result r = run(render + " --stop-after 3");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto lines = [](const std::string& text) {
+    std::vector<std::string> out;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) out.push_back(line);
+    return out;
+  };
+  std::vector<std::string> progress = lines(r.err);
+  ASSERT_EQ(progress.size(), 3u) << r.err;
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(progress[std::size_t(k)].rfind("{\"passes_done\": " + std::to_string(k + 1) + ", \"passes_planned\": 8, "
+                                             "\"elapsed_seconds\": ", 0), 0u) << progress[std::size_t(k)];
+    EXPECT_NE(progress[std::size_t(k)].find("\"eta_seconds\": "), std::string::npos);
+    EXPECT_EQ(progress[std::size_t(k)].back(), '}');
+  }
+  r = run(render + " --resume " + ckpt);
+  ASSERT_EQ(r.status, 0) << r.err;
+  progress = lines(r.err);
+  ASSERT_EQ(progress.size(), 5u) << r.err;
+  EXPECT_EQ(progress.front().rfind("{\"passes_done\": 4, ", 0), 0u) << progress.front();
+  EXPECT_EQ(progress.back().rfind("{\"passes_done\": 8, ", 0), 0u) << progress.back();
+}
+
 // One line on stderr naming the file and what is wrong, status 2, and the outputs as they were.
 void expect_refused(const Result& r, const std::string& file, const std::string& what,
                     const std::vector<fs::path>& untouched) {
