@@ -207,9 +207,15 @@ TEST(CheckpointOnSignal, HoldsCompletePassesOnly) {
   for (const Case& c : {kCases[0], kCases[1]}) {
     const prism::testing::TemporaryFile scene("box.pbrt", "PixelFilter \"box\"\n" + box_scene(c.integrator));
     const fs::path ckpt = scene.folder() / "render.ckpt", exr = scene.folder() / "render.exr";
+    const fs::path progress = scene.folder() / "progress.txt";
     const std::string budget = std::string(c.name) == "path" ? "--spp 1000000" : "--passes 1000000";
-    const Result r = run("render " + scene.path().string() + " --quiet " + budget + " -o " + exr.string() +
-                         " --checkpoint-every 1000 --checkpoint " + ckpt.string() + " & pid=$!; sleep 0.4; kill -INT $pid; wait $pid");
+    // The signal goes once the render has begun (its first progress line; a shell's background
+    // job ignores SIGINT until prism installs its handler), a few passes in, and within 20 s
+    // whatever happens.
+    const Result r = run("render " + scene.path().string() + " --quiet --progress json " + budget + " -o " + exr.string() +
+                         " --checkpoint-every 1000 --checkpoint " + ckpt.string() + " 2>" + progress.string() +
+                         " & pid=$!; i=0; until grep -q passes_done " + progress.string() +
+                         " || [ $i -ge 1000 ]; do sleep 0.02; i=$((i+1)); done; sleep 0.1; kill -INT $pid; wait $pid");
     EXPECT_EQ(r.status, 0) << c.name << ": " << r.err;
     ASSERT_TRUE(fs::exists(ckpt)) << c.name;
     EXPECT_TRUE(fs::exists(exr)) << c.name;
