@@ -32,6 +32,8 @@ prism_test(texture_test unit texture/texture_test.cpp texture/texture_scene_test
 target_link_libraries(texture_test PRIVATE OpenEXR::OpenEXR)  # writes malformed spectral files
 prism_test(cli_test unit cli/cli_test.cpp)
 add_dependencies(cli_test prism)
+prism_test(checkpoint_test render cli/checkpoint_test.cpp)
+add_dependencies(checkpoint_test prism)
 prism_test(geometry_test unit geometry/embree_scene_test.cpp geometry/quadric_test.cpp geometry/loop_subdivision_test.cpp
   geometry/bilinear_patch_test.cpp)
 prism_test(fuzz_regressions_test unit fuzz/regressions_test.cpp)
@@ -40,7 +42,7 @@ prism_test(scene_test unit scene/tokenizer_test.cpp scene/parameters_test.cpp sc
 target_link_libraries(scene_test PRIVATE ZLIB::ZLIB)  # writes gzip files
 prism_test(integrator_test render integrator/path_integrator_test.cpp integrator/shapes_render_test.cpp)
 prism_test(integrator_factory_test unit integrator/integrator_factory_test.cpp integrator/transport_test.cpp
-  integrator/radius_schedule_test.cpp)
+  integrator/radius_schedule_test.cpp integrator/checkpoint_file_test.cpp)
 prism_test(cornell_box_test render integrator/cornell_box_test.cpp)
 prism_test(material_render_test render integrator/material_render_test.cpp)
 prism_test(sampler_test unit sampler/pixel_sampler_test.cpp)
