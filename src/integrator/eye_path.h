@@ -37,7 +37,8 @@ using CameraWavelengths = SampledWavelengths<kCameraWavelengths>;
 inline constexpr int kMaxEyeChain = 8;  // specular or glossy vertices before a visible point
 
 // The camera's wavelengths for W: stratified by the scene's camera sampler (pbrt-v4's
-// SampleVisible, mixed with the lights' lines), or the three RGB channels. u is always drawn.
+// SampleVisible mixed with the lights' visible emission, and the lights' lines;
+// CameraWavelengthSampler), or the three RGB channels. u is always drawn.
 template <typename W>
 W sample_camera_wavelengths(const RenderScene& scene, float u);
 
