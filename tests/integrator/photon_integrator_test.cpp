@@ -62,12 +62,19 @@ std::string read_text(const std::filesystem::path& p) {
   return s.str();
 }
 
+// A test scene (tests/data/FILE) with its path-tracing Integrator line replaced by `integrator`
+// (the directive's name and parameters, without the keyword).
+std::string scene_with_integrator(const std::string& file, const std::string& integrator) {
+  std::string text = read_text(std::filesystem::path(PRISM_TEST_DATA_DIR) / file);
+  const std::string path_line = "Integrator \"path\" \"integer maxdepth\" [ 8 ]";
+  text.replace(text.find(path_line), path_line.size(), "Integrator " + integrator);
+  return text;
+}
+
 Errors render_photon_map_with(const std::string& scene_name, const std::string& parameters, int spp,
                               PhotonMapStats* map_stats = nullptr) {
   const std::filesystem::path data = PRISM_TEST_DATA_DIR;
-  std::string text = read_text(data / ("photon-" + scene_name + ".pbrt"));
-  const std::string path_line = "Integrator \"path\" \"integer maxdepth\" [ 8 ]";
-  text.replace(text.find(path_line), path_line.size(), "Integrator \"photonmap\" \"integer maxdepth\" 8 " + parameters);
+  const std::string text = scene_with_integrator("photon-" + scene_name + ".pbrt", "\"photonmap\" \"integer maxdepth\" 8 " + parameters);
   const auto built = build_with_integrator(parse_scene_string(text, data / "photon-test.pbrt"), "",
                                            {.samples_per_pixel = spp, .seed = 5});
   RenderStats stats;
@@ -92,10 +99,7 @@ double per_pixel_relative_mse(const Film& film, const Image& reference) {
 
 Film render_photon_scene(const std::string& scene_name, const std::string& integrator, int passes) {
   const std::filesystem::path data = PRISM_TEST_DATA_DIR;
-  std::string text = read_text(data / ("photon-" + scene_name + ".pbrt"));
-  const std::string path_line = "Integrator \"path\" \"integer maxdepth\" [ 8 ]";
-  text.replace(text.find(path_line), path_line.size(),
-               "Integrator " + integrator + " \"integer maxdepth\" 8 \"integer photonsperiteration\" 20000 "
+  const std::string text = scene_with_integrator("photon-" + scene_name + ".pbrt", integrator + " \"integer maxdepth\" 8 \"integer photonsperiteration\" 20000 "
                "\"integer iterations\" " + std::to_string(passes));
   const auto built = build_with_integrator(parse_scene_string(text, data / "photon-test.pbrt"));
   RenderStats stats;
@@ -201,10 +205,7 @@ INSTANTIATE_TEST_SUITE_P(Integrators, PerPixelConvergence,
 // against 0.0130 with the spectral kernel it replaced (and 0.036 against 0.053 at 4 passes).
 TEST(PhotonIntegrators, SppmTracesPhotonsAtThePassWavelengthBehindDispersion) {
   const std::filesystem::path data = PRISM_TEST_DATA_DIR;
-  std::string text = read_text(data / "photon-dispersion.pbrt");
-  const std::string path_line = "Integrator \"path\" \"integer maxdepth\" [ 8 ]";
-  text.replace(text.find(path_line), path_line.size(),
-               "Integrator \"sppm\" \"integer maxdepth\" 8 \"integer photonsperiteration\" 20000 \"integer iterations\" 32 "
+  const std::string text = scene_with_integrator("photon-dispersion.pbrt", "\"sppm\" \"integer maxdepth\" 8 \"integer photonsperiteration\" 20000 \"integer iterations\" 32 "
                "\"bool directlighting\" false");
   const auto built = build_with_integrator(parse_scene_string(text, data / "photon-test.pbrt"));
   RenderStats stats;
@@ -444,10 +445,7 @@ TEST(PhotonRoulette, ExpectedSurvivingPowerIsRhoTimesPower) {
 // path tracer (tests/data/cornell-box-32-rgb-reference.exr), and the sodium notch is bright.
 TEST(PhotonIntegrators, RgbModeMatchesTheRgbPathTracer) {
   const std::filesystem::path data = PRISM_TEST_DATA_DIR;
-  std::string text = read_text(data / "cornell-box-32.pbrt");
-  const std::string path_line = "Integrator \"path\" \"integer maxdepth\" [ 8 ]";
-  text.replace(text.find(path_line), path_line.size(),
-               "Integrator \"sppm\" \"integer maxdepth\" 8 \"integer photonsperiteration\" 20000 \"integer iterations\" 16 "
+  const std::string text = scene_with_integrator("cornell-box-32.pbrt", "\"sppm\" \"integer maxdepth\" 8 \"integer photonsperiteration\" 20000 \"integer iterations\" 16 "
                "\"bool directlighting\" false");
   const auto built = build_with_integrator(parse_scene_string(text, data / "cornell-rgb.pbrt"), "rgb", {}, kIgnoreWarnings);
   RenderStats stats;
@@ -463,10 +461,7 @@ TEST(PhotonIntegrators, RgbModeMatchesTheRgbPathTracer) {
 // RGB-mode path-traced reference.
 TEST(PhotonIntegrators, PhotonMapRgbModeMatchesTheRgbPathTracer) {
   const std::filesystem::path data = PRISM_TEST_DATA_DIR;
-  std::string text = read_text(data / "cornell-box-32.pbrt");
-  const std::string path_line = "Integrator \"path\" \"integer maxdepth\" [ 8 ]";
-  text.replace(text.find(path_line), path_line.size(),
-               "Integrator \"photonmap\" \"integer maxdepth\" 8 \"integer photons\" 200000 "
+  const std::string text = scene_with_integrator("cornell-box-32.pbrt", "\"photonmap\" \"integer maxdepth\" 8 \"integer photons\" 200000 "
                "\"integer causticphotons\" 200000 \"integer nearest\" 100 \"bool finalgather\" false");
   const auto built = build_with_integrator(parse_scene_string(text, data / "cornell-rgb.pbrt"), "rgb",
                                            {.samples_per_pixel = 16, .seed = 5}, kIgnoreWarnings);

@@ -179,6 +179,13 @@ Rgb centre_pixels(const Film& film) {
   return {float(r / n), float(g / n), float(b / n)};
 }
 
+// The same light reached by path tracing and by photons: each channel within `tolerance` (relative).
+void expect_photons_match_paths(const Rgb& paths, const Rgb& photons, double tolerance) {
+  EXPECT_GT(paths.g, 0.01f);
+  for (const auto& [a, b] : {std::pair{paths.r, photons.r}, std::pair{paths.g, photons.g}, std::pair{paths.b, photons.b}})
+    EXPECT_NEAR(b, a, tolerance * a);
+}
+
 testing::SceneAndIntegrator build(const std::string& integrator, const std::string& world, int spp,
                                   const std::string& mode = "", const std::string& camera = "LookAt 0 0 4  0 0 0  0 1 0") {
   const std::string text = camera + R"(
@@ -283,11 +290,6 @@ TEST(ImageInfiniteLight, BadMapsAreErrors) {
   EXPECT_NE(attempt("LightSource \"infinite\" \"string filename\" \"" + white.string() + "\" \"point3 portal\" [0 0 0 1 0 0 1 1 0]")
                 .find("4 points"),
             std::string::npos);
-}
-
-LightEntity light_entity(const std::string& text) {
-  const SceneDescription d = parse_scene_string("LookAt 0 0 4  0 0 0  0 1 0 Camera \"perspective\" WorldBegin " + text, "l.pbrt");
-  return d.lights.at(0);
 }
 
 std::unique_ptr<RenderScene> scene_with_light(const std::string& light) {
@@ -414,9 +416,7 @@ TEST(AreaLightImage, ShowsTheImageAndLightsTheScene) {
   const Rgb photons = centre_pixels(build(R"("sppm" "integer maxdepth" 1 "integer photonsperiteration" 100000 "bool directlighting" false)",
                                           lit, 32, "", beside)
                                         .render(stats));
-  EXPECT_GT(path_traced.g, 0.01f);
-  for (const auto& [a, b] : {std::pair{path_traced.r, photons.r}, std::pair{path_traced.g, photons.g}, std::pair{path_traced.b, photons.b}})
-    EXPECT_NEAR(b, a, 0.06 * a);
+  expect_photons_match_paths(path_traced, photons, 0.06);
 }
 
 TEST(AreaLightImage, OnlyOnMeshesAndNotWithL) {
@@ -462,9 +462,7 @@ TEST(ImageInfiniteLight, PortalLightsARoomTheSameForPhotonsAndPaths) {
   const Rgb photons = centre_pixels(build(R"("sppm" "integer maxdepth" 1 "integer photonsperiteration" 200000 "bool directlighting" false)",
                                           room, 32, "", camera)
                                         .render(stats));
-  EXPECT_GT(paths.g, 0.01f);
-  for (const auto& [a, b] : {std::pair{paths.r, photons.r}, std::pair{paths.g, photons.g}, std::pair{paths.b, photons.b}})
-    EXPECT_NEAR(b, a, 0.08 * a);
+  expect_photons_match_paths(paths, photons, 0.08);
 }
 
 }  // namespace
