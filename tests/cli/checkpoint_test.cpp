@@ -15,6 +15,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <random>
 #include <sstream>
@@ -153,42 +154,57 @@ TEST_P(Killed, AtRandomMomentsAndResumed) {
   const unsigned seed = std::random_device{}();
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
-  int exited = -1, resumed_mid_render = 0;
-  for (int attempt = 0; attempt < 12 && exited != 0; ++attempt) {
+  // One run of prism on the checkpoint (resuming it when it exists). `kill_after` is called once
+  // the process is spawned and says whether to SIGKILL it; returns the exit status, -1 if killed.
+  const auto run_once = [&](const std::function<bool()>& kill_after) {
     std::vector<std::string> args{PRISM_BINARY, "render", scene_.path().string(), "--seed", "7", "--threads", "2", "--quiet",
                                   "-o", out.string(), "--checkpoint", ckpt.string(), "--checkpoint-every", "0"};
     for (std::istringstream words(budget); !words.eof();) args.emplace_back(), words >> args.back();
-    double remaining = 1.0;
-    if (fs::exists(ckpt)) {
-      const prism::CheckpointHeader h = prism::read_checkpoint(ckpt).header;
-      resumed_mid_render += h.pass_end < h.passes_planned;
-      remaining = 1.0 - double(h.pass_end) / h.passes_planned;
-      args.insert(args.end(), {"--resume", ckpt.string()});
-    }
+    if (fs::exists(ckpt)) args.insert(args.end(), {"--resume", ckpt.string()});
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
     pid_t pid = 0;
-    ASSERT_EQ(posix_spawn(&pid, PRISM_BINARY, nullptr, nullptr, argv.data(), environ), 0);
-    // The first runs are killed, the later ones left to finish. The first is killed within the
-    // first quarter of the render after its first checkpoint, so that one resume at least starts
-    // from within the render; the others at any moment of the time their remaining passes take
-    // (set-up, rendering or writing).
-    if (attempt == 0) {
+    if (posix_spawn(&pid, PRISM_BINARY, nullptr, nullptr, argv.data(), environ) != 0) return -2;
+    if (kill_after()) kill(pid, SIGKILL);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  const auto remaining = [&] {
+    if (!fs::exists(ckpt)) return 1.0;
+    const prism::CheckpointHeader h = prism::read_checkpoint(ckpt).header;
+    return 1.0 - double(h.pass_end) / h.passes_planned;
+  };
+  // The first kill lands soon after the first checkpoint appears, so that one resume at least
+  // starts from within the render. The set-up dominates `seconds` on a fast machine, so a run
+  // that finished before its kill is started again from nothing (at most a few times).
+  bool within_render = false;
+  for (int attempt = 0; attempt < 4 && !within_render; ++attempt) {
+    fs::remove(ckpt);
+    run_once([&] {
       const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
       while (!fs::exists(ckpt) && std::chrono::steady_clock::now() < deadline)
         std::this_thread::sleep_for(std::chrono::microseconds(200));
-      std::this_thread::sleep_for(std::chrono::duration<double>(0.25 * seconds * uniform(rng)));
-    } else if (attempt < 4) {
-      std::this_thread::sleep_for(std::chrono::duration<double>(seconds * remaining * uniform(rng)));
-    }
-    if (attempt < 4) kill(pid, SIGKILL);
-    int status = 0;
-    waitpid(pid, &status, 0);
-    exited = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+      std::this_thread::sleep_for(std::chrono::duration<double>(0.05 * seconds * uniform(rng) / (attempt + 1)));
+      return true;
+    });
+    within_render = fs::exists(ckpt) && remaining() > 0.0;
+  }
+  ASSERT_TRUE(within_render) << "no kill landed within the render; random seed " << seed;
+  // Then kills at any moment of the time the remaining passes take (set-up, rendering or
+  // writing), and the last runs are left to finish.
+  int exited = -1;
+  for (int attempt = 0; attempt < 12 && exited != 0; ++attempt) {
+    const double left = remaining();
+    exited = run_once([&] {
+      if (attempt >= 3) return false;
+      std::this_thread::sleep_for(std::chrono::duration<double>(seconds * left * uniform(rng)));
+      return true;
+    });
+    ASSERT_NE(exited, -2) << "posix_spawn failed";
   }
   ASSERT_EQ(exited, 0) << "random seed " << seed;
-  EXPECT_GT(resumed_mid_render, 0) << "no kill landed within the render; random seed " << seed;
   const std::vector<float> expected = pixels(file("whole.exr"));
   ASSERT_FALSE(expected.empty());
   EXPECT_EQ(pixels(out), expected) << "random seed " << seed;
