@@ -45,6 +45,7 @@ add_library(prism_core STATIC
   geometry/piecewise_constant.cpp
   sampler/pixel_sampler.cpp
   geometry/transform.cpp
+  geometry/animated_transform.cpp
   texture/mapping.cpp
   texture/noise.cpp
   texture/image_texture.cpp

@@ -35,12 +35,14 @@ add_dependencies(cli_test prism)
 prism_test(checkpoint_test render cli/checkpoint_test.cpp)
 add_dependencies(checkpoint_test prism)
 prism_test(geometry_test unit geometry/embree_scene_test.cpp geometry/quadric_test.cpp geometry/loop_subdivision_test.cpp
+  geometry/animated_transform_test.cpp
   geometry/bilinear_patch_test.cpp)
 prism_test(fuzz_regressions_test unit fuzz/regressions_test.cpp)
 prism_test(scene_test unit scene/tokenizer_test.cpp scene/parameters_test.cpp scene/parser_test.cpp scene/ply_test.cpp
   scene/scene_builder_test.cpp scene/shapes_test.cpp)
 target_link_libraries(scene_test PRIVATE ZLIB::ZLIB)  # writes gzip files
-prism_test(integrator_test render integrator/path_integrator_test.cpp integrator/shapes_render_test.cpp)
+prism_test(integrator_test render integrator/path_integrator_test.cpp integrator/shapes_render_test.cpp
+  integrator/motion_blur_test.cpp)
 prism_test(integrator_factory_test unit integrator/integrator_factory_test.cpp integrator/transport_test.cpp
   integrator/radius_schedule_test.cpp integrator/checkpoint_file_test.cpp)
 prism_test(cornell_box_test render integrator/cornell_box_test.cpp)

@@ -6,6 +6,7 @@
 // A Camera maps a raster position and a lens sample to a world-space ray, one virtual call per
 // camera ray.
 #include <array>
+#include <cmath>
 #include <memory>
 
 #include "geometry/transform.h"
@@ -39,11 +40,15 @@ class Camera {
   const Transform& world_from_camera() const { return world_from_camera_; }
   int width() const { return width_; }
   int height() const { return height_; }
+  // The shutter (pbrt-v4's "shutteropen", "shutterclose"): ray times are uniform over it.
+  void set_shutter(float open, float close) { shutter_open_ = open, shutter_close_ = close; }
+  float sample_time(float u) const { return std::lerp(shutter_open_, shutter_close_, u); }
 
  protected:
   Ray to_world(const Point3& origin, const Vector3& direction) const;
   Transform camera_from_world_, world_from_camera_;
   int width_, height_;
+  float shutter_open_ = 0.0f, shutter_close_ = 1.0f;
 };
 
 // Screen space of the projective cameras: raster → screen window.

@@ -1,5 +1,6 @@
 #include "geometry/embree_scene.h"
 
+#include <algorithm>
 #include <bit>
 
 #include "util/random.h"
@@ -303,28 +304,59 @@ int EmbreeScene::create_prototype() {
   return int(prototypes_.size()) - 1;
 }
 
-int EmbreeScene::add_instance(int prototype, const Transform& render_from_instance) {
+int EmbreeScene::add_instance(int prototype, const AnimatedTransform& render_from_instance) {
   const Prototype& p = prototypes_.at(std::size_t(prototype));
   RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
   rtcSetGeometryInstancedScene(geometry, p.scene);
-  float m[12];
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 4; ++c) m[4 * r + c] = float(render_from_instance.matrix().m[r][c]);
-  rtcSetGeometryTransform(geometry, 0, RTC_FORMAT_FLOAT3X4_ROW_MAJOR, m);
+  Instance instance{prototype, render_from_instance.start(), {}};
+  if (render_from_instance.moves()) instance.steps = render_from_instance.linear_steps();
+  const std::vector<Transform> keys = instance.steps.empty() ? std::vector<Transform>{instance.render_from_instance} : instance.steps;
+  rtcSetGeometryTimeStepCount(geometry, unsigned(keys.size()));
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    float m[12];
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 4; ++c) m[4 * r + c] = float(keys[k].matrix().m[r][c]);
+    rtcSetGeometryTransform(geometry, unsigned(k), RTC_FORMAT_FLOAT3X4_ROW_MAJOR, m);
+  }
   rtcCommitGeometry(geometry);
   const unsigned id = rtcAttachGeometry(scene_, geometry);
   rtcReleaseGeometry(geometry);
   if (id != shape_of_geometry_.size()) throw std::logic_error("Embree geometry ids out of step");
   shape_of_geometry_.push_back(-1);
   instance_of_geometry_.push_back(int(instances_.size()));
-  instances_.push_back({prototype, render_from_instance});
+  has_motion_ = has_motion_ || !instance.steps.empty();
+  instances_.push_back(std::move(instance));
   check_errors();
+  // Between keys each corner moves on a straight line, so the keys' boxes bound the motion.
   if (!p.bounds.empty())
-    for (int corner = 0; corner < 8; ++corner)
-      bounds_.extend(render_from_instance(Point3(corner & 1 ? p.bounds.max.x : p.bounds.min.x,
-                                                 corner & 2 ? p.bounds.max.y : p.bounds.min.y,
-                                                 corner & 4 ? p.bounds.max.z : p.bounds.min.z)));
+    for (const Transform& key : keys)
+      for (int corner = 0; corner < 8; ++corner)
+        bounds_.extend(key(Point3(corner & 1 ? p.bounds.max.x : p.bounds.min.x, corner & 2 ? p.bounds.max.y : p.bounds.min.y,
+                                  corner & 4 ? p.bounds.max.z : p.bounds.min.z)));
   return int(instances_.size()) - 1;
+}
+
+void EmbreeScene::set_transform_times(float start, float end) {
+  if (!(end >= start)) throw std::invalid_argument("transform times: the end is before the start");
+  time_start_ = start, time_end_ = end;
+}
+
+float EmbreeScene::embree_time(float time) const {
+  if (!has_motion_) return 0.0f;
+  if (!(time_end_ > time_start_)) return time <= time_start_ ? 0.0f : 1.0f;
+  return std::clamp((time - time_start_) / (time_end_ - time_start_), 0.0f, 1.0f);
+}
+
+Transform EmbreeScene::instance_transform(const Instance& instance, float tau) const {
+  if (instance.steps.empty()) return instance.render_from_instance;
+  const float x = tau * float(instance.steps.size() - 1);
+  const std::size_t k = std::min(std::size_t(x), instance.steps.size() - 2);
+  const double f = double(x) - double(k);
+  const Matrix4 &a = instance.steps[k].matrix(), &b = instance.steps[k + 1].matrix();
+  Matrix4 m;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) m.m[r][c] = (1.0 - f) * a.m[r][c] + f * b.m[r][c];
+  return Transform(m);
 }
 
 void EmbreeScene::commit() {
@@ -430,6 +462,7 @@ std::optional<SurfaceHit> EmbreeScene::intersect(const Ray& ray, float t_max) co
   rh.ray.dir_x = ray.direction.x, rh.ray.dir_y = ray.direction.y, rh.ray.dir_z = ray.direction.z;
   rh.ray.tnear = 0.0f;
   rh.ray.tfar = t_max;
+  rh.ray.time = embree_time(ray.time);
   rh.ray.mask = 0xFFFFFFFFu;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
@@ -440,20 +473,24 @@ std::optional<SurfaceHit> EmbreeScene::intersect(const Ray& ray, float t_max) co
     const unsigned shape = unsigned(shape_of_geometry_[rh.hit.geomID]);
     SurfaceHit hit = object_space_hit(shapes_[shape], rh);
     hit.geometry = shape;
+    hit.time = ray.time;
     return hit;
   }
   // An instance: compute the hit in the prototype's space, then move it to render space with
-  // the error growth of an affine transform (pbrt-v4 Sec. 6.8.6).
+  // the error growth of an affine transform (pbrt-v4 Sec. 6.8.6). A moving instance's transform
+  // at the ray's time is interpolated here in double precision and by Embree in float: its
+  // error bound is doubled to cover the difference.
   const int instance = instance_of_geometry_[rh.hit.instID[0]];
   const Instance& inst = instances_[std::size_t(instance)];
   const unsigned shape = prototypes_[std::size_t(inst.prototype)].shape_of_geometry[rh.hit.geomID];
   SurfaceHit local = object_space_hit(shapes_[shape], rh);
-  const Transform& T = inst.render_from_instance;
+  const Transform T = instance_transform(inst, rh.ray.time);
   SurfaceHit hit = local;
   hit.geometry = shape;
   hit.instance = instance;
+  hit.time = ray.time;
   hit.p = T(local.p);
-  hit.p_error = transform_error(T, local.p, local.p_error);
+  hit.p_error = (inst.steps.empty() ? 1.0f : 2.0f) * transform_error(T, local.p, local.p_error);
   hit.ng = normalize(T(local.ng));
   hit.ns = normalize(T(local.ns));
   hit.dpdu = T(local.dpdu);
@@ -468,6 +505,7 @@ bool EmbreeScene::intersect_bare(const Ray& ray) const {
   rh.ray.org_x = ray.origin.x, rh.ray.org_y = ray.origin.y, rh.ray.org_z = ray.origin.z;
   rh.ray.dir_x = ray.direction.x, rh.ray.dir_y = ray.direction.y, rh.ray.dir_z = ray.direction.z;
   rh.ray.tfar = INFINITY;
+  rh.ray.time = embree_time(ray.time);
   rh.ray.mask = 0xFFFFFFFFu;
   rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
@@ -483,6 +521,7 @@ bool EmbreeScene::occluded(const Ray& ray, float t_max) const {
   r.dir_x = ray.direction.x, r.dir_y = ray.direction.y, r.dir_z = ray.direction.z;
   r.tnear = 0.0f;
   r.tfar = t_max;
+  r.time = embree_time(ray.time);
   r.mask = 0xFFFFFFFFu;
   rtcOccluded1(scene_, &context, &r);
   return r.tfar < 0.0f;
@@ -504,13 +543,13 @@ Point3 offset_origin(const SurfaceHit& hit, const Vector3& w) {
 }
 }  // namespace
 
-Ray spawn_ray(const SurfaceHit& hit, const Vector3& w) { return {offset_origin(hit, w), w}; }
+Ray spawn_ray(const SurfaceHit& hit, const Vector3& w) { return {offset_origin(hit, w), w, hit.time}; }
 
 Ray spawn_ray_to(const SurfaceHit& hit, const Point3& target, float* t_max) {
   const Point3 o = offset_origin(hit, target - hit.p);
   const Vector3 d = target - o;
   *t_max = 1.0f - 1e-4f;  // in units of d: stop short of the target surface
-  return {o, d};
+  return {o, d, hit.time};
 }
 
 }  // namespace prism

@@ -22,6 +22,7 @@
 #include <optional>
 #include <vector>
 
+#include "geometry/animated_transform.h"
 #include "geometry/bilinear_patch.h"
 #include "geometry/quadric.h"
 #include "geometry/transform.h"
@@ -60,6 +61,7 @@ struct SurfaceHit {
   unsigned geometry = 0;  // shape id
   unsigned primitive = 0;
   int instance = -1;      // the instance hit, or −1
+  float time = 0.0f;      // the ray's; rays spawned here keep it
 };
 
 class EmbreeScene {
@@ -81,8 +83,14 @@ class EmbreeScene {
   // Exact bilinear patches (geometry/bilinear_patch.h), one Embree primitive each.
   unsigned add_bilinear_mesh(std::shared_ptr<const BilinearMesh> mesh, int prototype = -1);
   int create_prototype();
-  // Places the prototype in the scene; returns the instance index hits report.
-  int add_instance(int prototype, const Transform& render_from_instance);
+  // Places the prototype in the scene, moving when `render_from_instance` does (motion blur:
+  // Embree's matrix motion with the transform's linear_steps()); returns the instance index hits
+  // report.
+  int add_instance(int prototype, const AnimatedTransform& render_from_instance);
+  // The transform times (pbrt-v4's TransformTimes) over which instances move; ray times beyond
+  // them see the start or the end key.
+  void set_transform_times(float start, float end);
+  bool has_motion() const { return has_motion_; }
   // Builds the acceleration structures; call once, after adding everything.
   void commit();
 
@@ -125,7 +133,12 @@ class EmbreeScene {
   struct Instance {
     int prototype;
     Transform render_from_instance;
+    std::vector<Transform> steps;  // a moving instance's keys at equal times (empty: it stays)
   };
+  // Embree's time in [0, 1] for a ray's time.
+  float embree_time(float time) const;
+  // The render-from-instance transform at Embree time τ, interpolated as Embree does.
+  Transform instance_transform(const Instance& instance, float tau) const;
   // Attaches g to the scene or prototype and records which shape its Embree id stands for.
   void attach(RTCGeometry g, unsigned shape, int prototype);
   SurfaceHit object_space_hit(const Shape& shape, const RTCRayHit& rh) const;
@@ -141,6 +154,8 @@ class EmbreeScene {
   std::vector<int> shape_of_geometry_;     // top-level Embree geometry id → shape id, or −1 for an instance
   std::vector<int> instance_of_geometry_;  // top-level Embree geometry id → instance index, or −1
   Bounds3 bounds_;
+  bool has_motion_ = false;
+  float time_start_ = 0.0f, time_end_ = 1.0f;
 };
 
 // A ray leaving the hit in direction w, its origin offset past the hit's error bound.

@@ -77,6 +77,7 @@ inline void coordinate_system(const Vector3& n, Vector3& s, Vector3& t) {
 struct Ray {
   Point3 origin;
   Vector3 direction;
+  float time = 0.0f;  // within the camera's shutter; only moving shapes look at it
   Point3 at(float t) const { return origin + t * direction; }
 };
 

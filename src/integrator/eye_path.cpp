@@ -23,7 +23,8 @@ W sample_camera_wavelengths(const RenderScene& scene, float u) {
 }
 
 template <typename W>
-CameraSample<W> sample_camera(const RenderScene& scene, int x, int y, PixelSampler& sampler, std::optional<float> wavelength_u) {
+CameraSample<W> sample_camera(const RenderScene& scene, int x, int y, PixelSampler& sampler, std::optional<float> wavelength_u,
+                              std::optional<float> time) {
   CameraSample<W> c;
   const float u = sampler.uniform();
   c.wavelengths = sample_camera_wavelengths<W>(scene, wavelength_u.value_or(u));
@@ -33,6 +34,8 @@ CameraSample<W> sample_camera(const RenderScene& scene, int x, int y, PixelSampl
   const float px = float(x + scene.film.x0) + 0.5f + fs.dx, py = float(y + scene.film.y0) + 0.5f + fs.dy;
   c.filter_weight = fs.weight;
   c.ray = scene.camera->generate_ray(px, py, sampler.uniform2());
+  // A time only when something moves, so that still scenes keep their sample sequences.
+  if (scene.geometry.has_motion()) c.ray.time = time ? *time : scene.camera->sample_time(sampler.uniform());
   return c;
 }
 
@@ -243,7 +246,7 @@ VisiblePoint make_visible_point(const EyeWalk<W>& walk) {
 
 #define PRISM_EYE_PATH_INSTANTIATE(W)                                                       \
   template W sample_camera_wavelengths<W>(const RenderScene&, float);                       \
-  template CameraSample<W> sample_camera<W>(const RenderScene&, int, int, PixelSampler&, std::optional<float>); \
+  template CameraSample<W> sample_camera<W>(const RenderScene&, int, int, PixelSampler&, std::optional<float>, std::optional<float>); \
   template Xyz radiance_to_xyz<W>(const SpectrumOf<W>&, const W&);                          \
   template void append_spectral_values<W>(const SpectrumOf<W>&, const W&, SpectralValues&); \
   template SpectrumOf<W> EyeChain::weight<W>(const RenderScene&, const W&) const;           \

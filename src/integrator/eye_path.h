@@ -51,10 +51,12 @@ struct CameraSample {
 // A camera ray through film pixel (x, y) (offset by the film's pixel bounds into the full
 // image), its position drawn from the pixel filter about the pixel's centre, and a lens point;
 // the wavelengths from `wavelength_u` when it is given (sppm's pass wavelength) instead of the
-// sampler's number (which is drawn all the same, so that the other dimensions stay in place).
+// sampler's number (which is drawn all the same, so that the other dimensions stay in place). In
+// a scene with motion, the ray's time is `time` when it is given (sppm's pass time), else drawn
+// over the shutter.
 template <typename W>
 CameraSample<W> sample_camera(const RenderScene& scene, int x, int y, PixelSampler& sampler,
-                              std::optional<float> wavelength_u = std::nullopt);
+                              std::optional<float> wavelength_u = std::nullopt, std::optional<float> time = std::nullopt);
 
 // Radiance at W's wavelengths as XYZ (RGB: the channels are linear sRGB), and as spectral
 // values (λ, L/pdf/N) for Film "spectral" (nothing for RGB).

@@ -108,6 +108,7 @@ struct Context {
   const std::function<void(const PhotonHit&)>& deposit;
   PhotonTraceStats& stats;
   Rng& rng;
+  float time = 0.0f;  // the photon's, within the shutter
 };
 
 // Follows the photon from its ray; `first_hit`, when given, is where that ray is already known to
@@ -296,6 +297,7 @@ void emit(const RenderScene& scene, const PhotonWavelengths& wavelengths, std::s
     if (scene.geometry.occluded(back, INFINITY)) return;
   }
   photon.ray = e.ray;
+  photon.ray.time = c.time;
   photon.power = emitted_spectrum(l, e, photon.wavelengths) * (e.weight / light_probability);
   photon.power_at_light = photon.power;
   if (photon.power.is_black()) return;
@@ -307,9 +309,12 @@ void emit(const RenderScene& scene, const PhotonWavelengths& wavelengths, std::s
 void trace_photon(const RenderScene& scene, const PhotonSettings& settings, const PhotonWavelengths& wavelengths,
                   std::uint64_t seed, std::uint64_t pass, std::uint64_t index,
                   const std::function<void(const PhotonHit&)>& deposit, PhotonTraceStats& stats,
-                  const FixedWavelength* fixed) {
+                  const FixedWavelength* fixed, std::optional<float> time) {
   Rng rng(hash_indices(seed ^ 0x70686f746f6eULL, pass, index));
   Context c{scene, settings, deposit, stats, rng};
+  // A time of its own only when something moves, so that still scenes keep their streams.
+  if (time) c.time = *time;
+  else if (scene.geometry.has_motion()) c.time = scene.camera->sample_time(rng.uniform());
   const auto chosen = scene.light_sampler->sample(rng.uniform());
   if (!chosen) return;
   const auto [light, probability] = *chosen;

@@ -30,6 +30,7 @@
 #include <array>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -84,11 +85,12 @@ struct FixedWavelength {
 };
 
 // Traces photon `index` of a pass (its random stream hashed from seed, pass and index) and calls
-// deposit for every non-specular surface it reaches; at `fixed`'s wavelength when it is given.
+// deposit for every non-specular surface it reaches; at `fixed`'s wavelength when it is given,
+// and at `time` (in a scene with motion; otherwise a time drawn over the shutter).
 void trace_photon(const RenderScene& scene, const PhotonSettings& settings, const PhotonWavelengths& wavelengths,
                   std::uint64_t seed, std::uint64_t pass, std::uint64_t index,
                   const std::function<void(const PhotonHit&)>& deposit, PhotonTraceStats& stats,
-                  const FixedWavelength* fixed = nullptr);
+                  const FixedWavelength* fixed = nullptr, std::optional<float> time = std::nullopt);
 
 // One Russian-roulette decision on a photon with per-wavelength BSDF weights rho, powers phi and
 // powers at emission phi_light (each `count` long): the continuation probability (≤ 1).

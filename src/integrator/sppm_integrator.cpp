@@ -44,6 +44,15 @@ float pass_wavelength_u(int pass, std::uint64_t seed) {
   return float(std::min(u - std::floor(u), 0x1.fffffep-1));
 }
 
+// The pass time's number for pass i: the base-3 radical inverse of i (stratified over passes,
+// and not in step with the pass wavelength's base 2), shifted by the seed's own offset.
+float pass_time_u(int pass, std::uint64_t seed) {
+  double u = 0.0, digit = 1.0 / 3.0;
+  for (std::uint32_t i = std::uint32_t(pass); i > 0; i /= 3, digit /= 3.0) u += double(i % 3) * digit;
+  u += double(hash_indices(seed, 0x74696d65ULL) >> 11) * 0x1p-53;
+  return float(std::min(u - std::floor(u), 0x1.fffffep-1));
+}
+
 // Of a pass's n photons, `fixed` are traced at the pass wavelength, spread evenly over the
 // indices, so that a pass cut short still has both kinds in proportion: photon k is one when
 // ⌊(k+1)·fixed/n⌋ > ⌊k·fixed/n⌋, and ⌊k·fixed/n⌋ of them come before it.
@@ -163,6 +172,12 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
   for (int pass = needs_initial_radius ? 0 : control.first_pass; pass < end_pass; ++pass) {
     phase_seconds();
     const std::optional<float> pass_u = pass_wavelength ? std::optional<float>(pass_wavelength_u(pass, settings.seed)) : std::nullopt;
+    // With motion, one time per pass for its camera rays and its photons, so that the photons a
+    // visible point meets saw the scene as it was when the camera saw that point (photons at
+    // times of their own would light it with the average of the shutter, the wrong answer
+    // wherever what the camera sees and what lights it move together).
+    const std::optional<float> pass_time =
+        scene.geometry.has_motion() ? std::optional<float>(scene.camera->sample_time(pass_time_u(pass, settings.seed))) : std::nullopt;
     // Eye pass: a new camera sample per pixel every pass, so that every term of a pixel's
     // estimate averages over the pixel and the wavelengths alike.
     tbb::parallel_for(tbb::blocked_range<int>(0, pixels, 64), [&](const tbb::blocked_range<int>& r) {
@@ -172,7 +187,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
       std::uint64_t rays = 0;
       for (int i = r.begin(); i < r.end(); ++i) {
         sampler.start(i % width, i / width, std::uint64_t(pass));
-        const CameraSample<W> camera = sample_camera<W>(scene, i % width, i / width, sampler, pass_u);
+        const CameraSample<W> camera = sample_camera<W>(scene, i % width, i / width, sampler, pass_u, pass_time);
         filter_weight[std::size_t(i)] = camera.filter_weight;
         EyeWalk<W> walk(scene, camera, eye_options);
         bool has = false;
@@ -315,7 +330,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
         for (std::int64_t k = std::int64_t(c) * kChunk; k < end; ++k) {
           fixed_photon = fixed_photons_before(k + 1, fixed_total, photon_total) > fixed_photons_before(k, fixed_total, photon_total);
           trace_photon(scene, settings.photons, photon_wavelengths, settings.seed, std::uint64_t(pass), std::uint64_t(k),
-                       deposit, chunk_stats[std::size_t(c)], fixed_photon ? &*fixed_wavelength : nullptr);
+                       deposit, chunk_stats[std::size_t(c)], fixed_photon ? &*fixed_wavelength : nullptr, pass_time);
         }
       }
     });

@@ -1,5 +1,6 @@
 #include "scene/parser.h"
 
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <fmt/format.h>
@@ -43,7 +44,10 @@ std::string read_text_file(const std::filesystem::path& path, bool& ok) {
 }
 
 struct GraphicsState {
-  Transform ctm;
+  // The CTM at the start and at the end of the transform times (ActiveTransform picks which of
+  // them the transform directives change, as pbrt-v4's transform set of two).
+  std::array<Transform, 2> ctm;
+  bool moving() const { return ctm[0].matrix().m != ctm[1].matrix().m; }
   bool reverse_orientation = false;
   int material = 0;
   int area_light = -1;
@@ -322,12 +326,18 @@ class Parser {
   }
 
   void apply(const Transform& t) {
-    if (active_ == ActiveTransform::end) return;  // only start-time transforms are kept
-    gs_.ctm = gs_.ctm * t;
+    if (active_ != ActiveTransform::end) gs_.ctm[0] = gs_.ctm[0] * t;
+    if (active_ != ActiveTransform::start) gs_.ctm[1] = gs_.ctm[1] * t;
   }
   void set(const Transform& t) {
-    if (active_ == ActiveTransform::end) return;
-    gs_.ctm = t;
+    if (active_ != ActiveTransform::end) gs_.ctm[0] = t;
+    if (active_ != ActiveTransform::start) gs_.ctm[1] = t;
+  }
+  // The start-time CTM, for what cannot move in prism or in pbrt-v4 (lights, textures, shapes of
+  // an instance definition): a moving CTM there is warned about, as pbrt-v4 does.
+  const Transform& fixed_ctm(const FileLocation& where, const char* what) {
+    if (gs_.moving()) warn(where, fmt::format("{} cannot move; the start-time transform is used", what));
+    return gs_.ctm[0];
   }
 
   void push(PushKind kind, const FileLocation& where, std::string begin_name) {
@@ -390,28 +400,24 @@ class Parser {
       const Matrix4 m = read_matrix(tok, d);
       apply(located(where, [&] { return Transform(m); }));
     } else if (d == "CoordinateSystem") {
-      named_coordinate_systems_[read_string(tok, "coordinate system name")] = gs_.ctm;
+      named_coordinate_systems_[read_string(tok, "coordinate system name")] = gs_.ctm;  // both keys
     } else if (d == "CoordSysTransform") {
       const std::string name = read_string(tok, "coordinate system name");
       const auto it = named_coordinate_systems_.find(name);
       if (it == named_coordinate_systems_.end())
         warn(where, fmt::format("CoordSysTransform: unknown coordinate system '{}'; ignored", name));
       else
-        set(it->second);
+        gs_.ctm = it->second;
     } else if (d == "ActiveTransform") {
       Token which = tok.next();
       if (which.kind != Token::Kind::word || (which.text != "StartTime" && which.text != "EndTime" && which.text != "All"))
         throw InputError(tok.location(which), fmt::format("expected StartTime, EndTime or All after ActiveTransform, got {}", describe(which)));
       active_ = which.text == "StartTime" ? ActiveTransform::start : which.text == "EndTime" ? ActiveTransform::end : ActiveTransform::all;
-      if (active_ == ActiveTransform::end)
-        warn(where, "ActiveTransform EndTime: motion blur is not supported; end-time transforms are ignored");
-      else if (active_ == ActiveTransform::start)
-        warn(where, "ActiveTransform StartTime: motion blur is not supported; what moves is rendered where it is at the "
-                    "start time");
     } else if (d == "TransformTimes") {
-      read_number(tok, "start time");
-      read_number(tok, "end time");
-      warn(where, "TransformTimes ignored (motion blur is not supported)");
+      require_options(t, tok);
+      const double start = read_number(tok, "start time"), end = read_number(tok, "end time");
+      if (!(end >= start)) throw InputError(where, "TransformTimes: expected an end time not before the start time");
+      scene_.transform_times = {float(start), float(end)};
     } else if (d == "ReverseOrientation") {
       gs_.reverse_orientation = !gs_.reverse_orientation;
     } else if (d == "AttributeBegin") {
@@ -430,15 +436,15 @@ class Parser {
       require_options(t, tok);
       in_world_ = true;
       if (!film_given_) scene_.film_color_space = gs_.color_space;
-      gs_.ctm = Transform();
-      named_coordinate_systems_["world"] = Transform();
+      gs_.ctm = {};
+      named_coordinate_systems_["world"] = {};
     } else if (d == "WorldEnd") {
       warn(where, "WorldEnd (pbrt-v3) ignored");
     } else if (d == "Camera") {
       require_options(t, tok);
       CameraEntity c = entity<CameraEntity>(tok, t, folder, "camera type");
-      c.camera_from_world = gs_.ctm;
-      named_coordinate_systems_["camera"] = gs_.ctm.inverse();
+      c.camera_from_world = fixed_ctm(where, "the camera");
+      named_coordinate_systems_["camera"] = {gs_.ctm[0].inverse(), gs_.ctm[1].inverse()};
       scene_.camera = std::move(c);
     } else if (d == "Film" || d == "Sampler" || d == "Integrator") {
       require_options(t, tok);
@@ -480,7 +486,8 @@ class Parser {
     } else if (d == "Shape") {
       require_world(t, tok);
       ShapeEntity s = entity<ShapeEntity>(tok, t, folder, "shape type");
-      s.render_from_object = gs_.ctm;
+      s.render_from_object = current_instance_ >= 0 ? fixed_ctm(where, "a shape in an object definition") : gs_.ctm[0];
+      s.render_from_object_end = current_instance_ >= 0 ? s.render_from_object : gs_.ctm[1];
       s.reverse_orientation = gs_.reverse_orientation;
       s.material = gs_.material;
       s.area_light = gs_.area_light;
@@ -499,7 +506,7 @@ class Parser {
       require_world(t, tok);
       if (current_instance_ >= 0) throw InputError(where, "LightSource is not allowed inside ObjectBegin/ObjectEnd");
       LightEntity l = entity<LightEntity>(tok, t, folder, "light type");
-      l.render_from_light = gs_.ctm;
+      l.render_from_light = fixed_ctm(where, "a light");
       scene_.lights.push_back(std::move(l));
     } else if (d == "AreaLightSource") {
       require_world(t, tok);
@@ -539,7 +546,7 @@ class Parser {
         throw InputError(where, fmt::format("Texture '{}': expected type \"float\" or \"spectrum\", got \"{}\"", tex.name, tex.value_type));
       tex.type = read_string(tok, "texture class");
       tex.params = read_parameters(tok, folder);
-      tex.render_from_texture = gs_.ctm;
+      tex.render_from_texture = fixed_ctm(where, "a texture's space");
       scene_.textures.push_back(std::move(tex));
     } else if (d == "ObjectBegin") {
       require_world(t, tok);
@@ -562,7 +569,7 @@ class Parser {
       require_world(t, tok);
       const std::string name = read_string(tok, "object name");
       if (current_instance_ >= 0) throw InputError(where, "ObjectInstance is not allowed inside ObjectBegin/ObjectEnd");
-      scene_.instance_uses.push_back({name, gs_.ctm, where});
+      scene_.instance_uses.push_back({name, gs_.ctm[0], gs_.ctm[1], where});
     } else if (d == "Include" || d == "Import") {
       const bool import = d == "Import";
       if (import) require_world(t, tok);
@@ -604,7 +611,7 @@ class Parser {
   GraphicsState gs_;
   ActiveTransform active_ = ActiveTransform::all;
   std::vector<Pushed> stack_;
-  std::map<std::string, Transform> named_coordinate_systems_;
+  std::map<std::string, std::array<Transform, 2>> named_coordinate_systems_;
   std::map<std::string, int> named_materials_;
   std::map<std::string, int> instance_index_;
   int current_instance_ = -1;

@@ -830,7 +830,6 @@ std::unique_ptr<const Camera> build_camera(const SceneDescription& d, const Film
   const CameraEntity& c = *d.camera;
   const ParameterList& p = c.params;
   if (!c.camera_from_world.is_invertible()) throw InputError(c.where, "Camera: the camera transform is singular");
-  // No motion blur: the shutter interval is read and checked, and nothing moves.
   const float open = p.get_float("shutteropen", 0.0f), close = p.get_float("shutterclose", 1.0f);
   if (!(close >= open)) throw InputError(where_of(c, "shutterclose"), "camera \"shutterclose\": expected a time not before \"shutteropen\"");
   const auto projective = [&](ProjectiveCameraSettings& s) {
@@ -845,7 +844,7 @@ std::unique_ptr<const Camera> build_camera(const SceneDescription& d, const Film
       s.screen_window = {w[0], w[1], w[2], w[3]};
     }
   };
-  std::unique_ptr<const Camera> camera;
+  std::unique_ptr<Camera> camera;
   if (c.type == "perspective") {
     PerspectiveCameraSettings cs;
     cs.fov_degrees = p.get_float("fov", 90.0f);
@@ -874,6 +873,7 @@ std::unique_ptr<const Camera> build_camera(const SceneDescription& d, const Film
   } else {
     unsupported(c, "camera", "perspective, orthographic, spherical");
   }
+  camera->set_shutter(open, close);
   report_unused(c, warn);
   return camera;
 }
@@ -901,7 +901,20 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const
   const std::vector<int> material_index = build_materials(*scene, d, textures, warn);
   if (scene->materials.size() > 65535)  // eye chains store material indices in 16 bits
     throw InputError(d.materials.back().where, "more than 65535 materials");
-  for (const ShapeEntity& shape : d.shapes) add_shape(*scene, d, shape, shape.render_from_object, material_index, -1, textures, warn);
+  scene->geometry.set_transform_times(d.transform_times[0], d.transform_times[1]);
+  for (const ShapeEntity& shape : d.shapes) {
+    const AnimatedTransform motion(shape.render_from_object, shape.render_from_object_end);
+    if (!motion.moves()) {
+      add_shape(*scene, d, shape, shape.render_from_object, material_index, -1, textures, warn);
+      continue;
+    }
+    // A moving shape: its own prototype, in object space, under a moving instance (pbrt-v4
+    // likewise builds it in object space and moves the rays).
+    if (shape.area_light >= 0) throw InputError(shape.where, "an area light cannot move (pbrt-v4 does not allow it either)");
+    const int prototype = scene->geometry.create_prototype();
+    add_shape(*scene, d, shape, Transform(), material_index, prototype, textures, warn);
+    scene->geometry.add_instance(prototype, motion);
+  }
   // Each instanced object becomes one Embree prototype, placed by every use.
   for (const InstanceDefinition& def : d.instances) {
     int prototype = -1;
@@ -912,8 +925,10 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const
         for (const ShapeEntity& shape : def.shapes)
           add_shape(*scene, d, shape, shape.render_from_object, material_index, prototype, textures, warn);
       }
-      // A singular placement flattens the instance to nothing: skipped, as it has no area.
-      if (use.render_from_instance.is_invertible()) scene->geometry.add_instance(prototype, use.render_from_instance);
+      // A singular placement flattens the instance to nothing: skipped, as it has no area (a
+      // moving one only when it is singular at both ends).
+      if (use.render_from_instance.is_invertible() || use.render_from_instance_end.is_invertible())
+        scene->geometry.add_instance(prototype, AnimatedTransform(use.render_from_instance, use.render_from_instance_end));
     }
   }
   textures.finish();

@@ -12,6 +12,7 @@
 // Render space is world space: every render_from_* transform maps into the coordinate system
 // that is current at WorldBegin (pbrt-v4 renders in camera-world space by default; prism does not
 // move the origin to the camera).
+#include <array>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -34,7 +35,8 @@ struct CameraEntity : EntityBase {
 };
 
 struct ShapeEntity : EntityBase {
-  Transform render_from_object;
+  Transform render_from_object;      // at the start of the transform times
+  Transform render_from_object_end;  // at their end: the same unless the shape moves
   // ReverseOrientation's state at the shape. The builder should also flip when
   // render_from_object.swaps_handedness(), as pbrt-v4 does.
   bool reverse_orientation = false;
@@ -70,7 +72,8 @@ struct InstanceDefinition {
 
 struct InstanceUse {
   std::string name;
-  Transform render_from_instance;  // the CTM at ObjectInstance
+  Transform render_from_instance;      // the CTM at ObjectInstance, at the start of the transform times
+  Transform render_from_instance_end;  // at their end
   FileLocation where;
 };
 
@@ -81,6 +84,7 @@ struct SceneDescription {
   EntityBase pixel_filter{"gaussian", {}, {}};  // pbrt-v4's default filter
   EntityBase sampler{"zsobol", {}, {}};
   EntityBase integrator{"volpath", {}, {}};
+  std::array<float, 2> transform_times{0.0f, 1.0f};  // TransformTimes: when the CTM's two keys hold
   std::vector<ShapeEntity> shapes;
   std::vector<LightEntity> lights;
   // materials[0] is the default, a "diffuse" material with "float reflectance" 0.5, used by

@@ -261,11 +261,7 @@ TEST(Parser, IgnoredDirectivesWarn) {
     WorldBegin
     Attribute "shape" "float radius" 2
     Texture "checks" "spectrum" "checkerboard" "rgb tex1" [1 0 0]
-    ActiveTransform EndTime Translate 1 0 0 ActiveTransform All
-    TransformTimes 0 1
-    Shape "a"
-    WorldEnd
-    ActiveTransform StartTime)");
+    WorldEnd)");
   // PixelFilter and ColorSpace are read (the builder uses them); ColorSpace says inputs stay sRGB.
   EXPECT_FALSE(has_warning(s, "/scenes/s.pbrt:1:"));
   EXPECT_EQ(s.pixel_filter.type, "gaussian");
@@ -275,16 +271,49 @@ TEST(Parser, IgnoredDirectivesWarn) {
   EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:4: Accelerator \"bvh\" ignored"));
   EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:6: Attribute \"shape\" ignored"));
   EXPECT_FALSE(has_warning(s, "/scenes/s.pbrt:7:"));  // textures are built, not ignored
-  EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:8: ActiveTransform EndTime"));
-  EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:9: TransformTimes ignored"));
-  EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:11: WorldEnd (pbrt-v3) ignored"));
-  EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:12: ActiveTransform StartTime: motion blur is not supported"));
+  EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:8: WorldEnd (pbrt-v3) ignored"));
   ASSERT_EQ(s.textures.size(), 1u);
   EXPECT_EQ(s.textures[0].name, "checks");
   EXPECT_EQ(s.textures[0].value_type, "spectrum");
   EXPECT_EQ(s.textures[0].type, "checkerboard");
-  // End-time transforms are ignored.
-  EXPECT_TRUE(s.shapes[0].render_from_object.matrix().is_identity());
+}
+
+// ActiveTransform picks which of the CTM's two keys the transform directives change, as in
+// pbrt-v4; attributes restore it; what cannot move says so and keeps its start key.
+TEST(Parser, ActiveTransformSetsTheTwoKeys) {
+  const SceneDescription s = parse(R"(TransformTimes 0.5 2
+    WorldBegin
+    Translate 1 0 0
+    AttributeBegin
+      ActiveTransform EndTime Translate 0 3 0
+      ActiveTransform StartTime Translate 0 0 5
+      Shape "moving"
+    AttributeEnd
+    Shape "still"
+    ActiveTransform EndTime Scale 2 2 2
+    CoordinateSystem "later"
+    ActiveTransform All
+    LightSource "point"
+    ObjectBegin "thing" Shape "inside" ObjectEnd
+    ObjectInstance "thing"
+    CoordSysTransform "later" Shape "again")");
+  EXPECT_EQ(s.transform_times[0], 0.5f);
+  EXPECT_EQ(s.transform_times[1], 2.0f);
+  ASSERT_EQ(s.shapes.size(), 3u);
+  expect_point(s.shapes[0].render_from_object(Point3(0, 0, 0)), Point3(1, 0, 5));
+  expect_point(s.shapes[0].render_from_object_end(Point3(0, 0, 0)), Point3(1, 3, 0));
+  expect_point(s.shapes[1].render_from_object(Point3(0, 0, 0)), Point3(1, 0, 0));
+  expect_point(s.shapes[1].render_from_object_end(Point3(0, 0, 0)), Point3(1, 0, 0));
+  // CoordSysTransform restores both keys.
+  expect_point(s.shapes[2].render_from_object(Point3(1, 0, 0)), Point3(2, 0, 0));
+  expect_point(s.shapes[2].render_from_object_end(Point3(1, 0, 0)), Point3(3, 0, 0));
+  ASSERT_EQ(s.instance_uses.size(), 1u);
+  expect_point(s.instance_uses[0].render_from_instance(Point3(1, 0, 0)), Point3(2, 0, 0));
+  expect_point(s.instance_uses[0].render_from_instance_end(Point3(1, 0, 0)), Point3(3, 0, 0));
+  EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:13: a light cannot move; the start-time transform is used"));
+  EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:14: a shape in an object definition cannot move"));
+  EXPECT_THROW(parse("WorldBegin TransformTimes 0 1"), InputError);
+  EXPECT_THROW(parse("TransformTimes 1 0"), InputError);
 }
 
 TEST(Parser, SyntaxErrorsCarryExactPositions) {
