@@ -1,5 +1,6 @@
 #include "camera/camera.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -12,6 +13,22 @@ Camera::Camera(const Transform& camera_from_world, int width, int height)
 
 Ray Camera::to_world(const Point3& origin, const Vector3& direction) const {
   return {world_from_camera_(origin), normalize(world_from_camera_(direction))};
+}
+
+void Camera::set_motion(const Transform& camera_from_world_end, float start, float end) {
+  motion_ = AnimatedTransform(world_from_camera_, camera_from_world_end.inverse());
+  motion_start_ = start, motion_end_ = end;
+}
+
+Ray Camera::at_time(Ray ray, float time) const {
+  ray.time = time;
+  if (!motion_.moves()) return ray;
+  const float f = motion_end_ > motion_start_ ? (time - motion_start_) / (motion_end_ - motion_start_) : time <= motion_start_ ? 0.0f : 1.0f;
+  // Back to camera space by the start key, out again by the camera's transform at that time.
+  const Transform world_from_world = motion_.at(std::clamp(f, 0.0f, 1.0f)) * camera_from_world_;
+  ray.origin = world_from_world(ray.origin);
+  ray.direction = normalize(world_from_world(ray.direction));
+  return ray;
 }
 
 ProjectiveCamera::ProjectiveCamera(const Transform& camera_from_world, const ProjectiveCameraSettings& settings, int width,

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <memory>
 
+#include "geometry/animated_transform.h"
 #include "geometry/transform.h"
 
 namespace prism {
@@ -43,12 +44,20 @@ class Camera {
   // The shutter (pbrt-v4's "shutteropen", "shutterclose"): ray times are uniform over it.
   void set_shutter(float open, float close) { shutter_open_ = open, shutter_close_ = close; }
   float sample_time(float u) const { return std::lerp(shutter_open_, shutter_close_, u); }
+  // A camera that moves: `camera_from_world_end` holds at the end of the transform times
+  // [start, end], the constructor's transform at their start.
+  void set_motion(const Transform& camera_from_world_end, float start, float end);
+  bool moves() const { return motion_.moves(); }
+  // generate_ray()'s ray, at `time` (moved with the camera when it moves).
+  Ray at_time(Ray ray, float time) const;
 
  protected:
   Ray to_world(const Point3& origin, const Vector3& direction) const;
   Transform camera_from_world_, world_from_camera_;
   int width_, height_;
   float shutter_open_ = 0.0f, shutter_close_ = 1.0f;
+  AnimatedTransform motion_{Transform()};  // world from camera over the transform times
+  float motion_start_ = 0.0f, motion_end_ = 1.0f;
 };
 
 // Screen space of the projective cameras: raster → screen window.

@@ -35,7 +35,7 @@ CameraSample<W> sample_camera(const RenderScene& scene, int x, int y, PixelSampl
   c.filter_weight = fs.weight;
   c.ray = scene.camera->generate_ray(px, py, sampler.uniform2());
   // A time only when something moves, so that still scenes keep their sample sequences.
-  if (scene.geometry.has_motion()) c.ray.time = time ? *time : scene.camera->sample_time(sampler.uniform());
+  if (scene.has_motion()) c.ray = scene.camera->at_time(c.ray, time ? *time : scene.camera->sample_time(sampler.uniform()));
   return c;
 }
 

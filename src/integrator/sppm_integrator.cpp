@@ -177,7 +177,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
     // times of their own would light it with the average of the shutter, the wrong answer
     // wherever what the camera sees and what lights it move together).
     const std::optional<float> pass_time =
-        scene.geometry.has_motion() ? std::optional<float>(scene.camera->sample_time(pass_time_u(pass, settings.seed))) : std::nullopt;
+        scene.has_motion() ? std::optional<float>(scene.camera->sample_time(pass_time_u(pass, settings.seed))) : std::nullopt;
     // Eye pass: a new camera sample per pixel every pass, so that every term of a pixel's
     // estimate averages over the pixel and the wavelengths alike.
     tbb::parallel_for(tbb::blocked_range<int>(0, pixels, 64), [&](const tbb::blocked_range<int>& r) {

@@ -443,7 +443,8 @@ class Parser {
     } else if (d == "Camera") {
       require_options(t, tok);
       CameraEntity c = entity<CameraEntity>(tok, t, folder, "camera type");
-      c.camera_from_world = fixed_ctm(where, "the camera");
+      c.camera_from_world = gs_.ctm[0];
+      c.camera_from_world_end = gs_.ctm[1];
       named_coordinate_systems_["camera"] = {gs_.ctm[0].inverse(), gs_.ctm[1].inverse()};
       scene_.camera = std::move(c);
     } else if (d == "Film" || d == "Sampler" || d == "Integrator") {

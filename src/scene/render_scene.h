@@ -82,6 +82,8 @@ struct RenderScene {
   FilmSettings film;
   Transport transport = Transport::spectral;
   bool rgb() const { return transport == Transport::rgb; }
+  // Whether rays need times: a shape or the camera moves (motion blur).
+  bool has_motion() const { return geometry.has_motion() || camera->moves(); }
 
   // The index into materials of the material at `hit`, seen from direction wo (mixes resolved).
   int material_at(const SurfaceHit& hit, const Vector3& wo) const;

@@ -874,6 +874,10 @@ std::unique_ptr<const Camera> build_camera(const SceneDescription& d, const Film
     unsupported(c, "camera", "perspective, orthographic, spherical");
   }
   camera->set_shutter(open, close);
+  if (c.camera_from_world_end.matrix().m != c.camera_from_world.matrix().m) {
+    if (!c.camera_from_world_end.is_invertible()) throw InputError(c.where, "Camera: the camera transform at the end time is singular");
+    camera->set_motion(c.camera_from_world_end, d.transform_times[0], d.transform_times[1]);
+  }
   report_unused(c, warn);
   return camera;
 }

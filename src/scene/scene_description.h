@@ -31,7 +31,8 @@ struct EntityBase {
 };
 
 struct CameraEntity : EntityBase {
-  Transform camera_from_world;  // the CTM at the Camera directive
+  Transform camera_from_world;      // the CTM at the Camera directive, at the start of the transform times
+  Transform camera_from_world_end;  // at their end
 };
 
 struct ShapeEntity : EntityBase {

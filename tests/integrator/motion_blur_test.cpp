@@ -1,5 +1,5 @@
 // Motion blur against closed forms: a black square sliding across the shutter in front of the
-// camera (only camera rays need their time), and the same square between a point light and a
+// camera, or the camera sliding past it (only camera rays need their time), and the same square between a point light and a
 // floor, whose soft shadow the path tracer finds by shadow rays and sppm by photons that carry
 // their own time (with the square itself in view).
 #include "render_support.h"
@@ -43,26 +43,35 @@ double pixel_mean(int x, F f) {
   return sum / n;
 }
 
+// The square slides in front of the sky, or stays while the camera slides the other way (which
+// is the same picture mirrored, and the coverage is symmetric).
 TEST(MotionBlur, SlidingSquareInFrontOfTheSky) {
-  const std::string text = fmt::format(R"(
-    LookAt 0 0 5  0 0 0  0 1 0
-    Camera "orthographic" "float screenwindow" [-3 3 -0.25 0.25]
-    Film "rgb" "integer xresolution" 24 "integer yresolution" 2
-    PixelFilter "box"
-    Sampler "independent"
-    Integrator "path" "integer maxdepth" 1
-    WorldBegin
-    LightSource "infinite" "spectrum L" "stdillum-E"
-  )") + fmt::format(kSlidingSquare, fmt::arg("z", 0));
-  const auto built = build_with_integrator(parse_scene_string(text, "motion.pbrt"), "", {.samples_per_pixel = 1024, .seed = 2});
-  EXPECT_TRUE(built.scene->geometry.has_motion());
-  RenderStats stats;
-  const Film film = built.render(stats);
-  for (int x = 0; x < 24; ++x) {
-    const double expected = pixel_mean(x, [](double px) { return 1.0 - covered_share(px); });
-    for (int y = 0; y < 2; ++y) {
-      const double sigma = std::sqrt(std::max(expected * (1.0 - expected), 0.01) / 1024.0);
-      EXPECT_NEAR(film.mean(x, y).y, expected, 5.0 * sigma) << "pixel " << x << ", " << y;
+  const std::string camera_motion = "ActiveTransform StartTime Translate 1 0 0 ActiveTransform EndTime Translate -1 0 0 ActiveTransform All";
+  const std::string still_square = R"(Material "diffuse" "float reflectance" 0
+    Shape "bilinearmesh" "point3 P" [-0.5 -0.5 0  0.5 -0.5 0  -0.5 0.5 0  0.5 0.5 0] "integer indices" [0 1 2 3])";
+  for (const bool camera_moves : {false, true}) {
+    const std::string text = fmt::format(R"(
+      LookAt 0 0 5  0 0 0  0 1 0
+      {}
+      Camera "orthographic" "float screenwindow" [-3 3 -0.25 0.25]
+      Film "rgb" "integer xresolution" 24 "integer yresolution" 2
+      PixelFilter "box"
+      Sampler "independent"
+      Integrator "path" "integer maxdepth" 1
+      WorldBegin
+      LightSource "infinite" "spectrum L" "stdillum-E"
+    )", camera_moves ? camera_motion : "") + (camera_moves ? still_square : fmt::format(kSlidingSquare, fmt::arg("z", 0)));
+    const auto built = build_with_integrator(parse_scene_string(text, "motion.pbrt"), "", {.samples_per_pixel = 1024, .seed = 2});
+    EXPECT_NE(built.scene->geometry.has_motion(), camera_moves);
+    EXPECT_EQ(built.scene->camera->moves(), camera_moves);
+    RenderStats stats;
+    const Film film = built.render(stats);
+    for (int x = 0; x < 24; ++x) {
+      const double expected = pixel_mean(x, [](double px) { return 1.0 - covered_share(px); });
+      for (int y = 0; y < 2; ++y) {
+        const double sigma = std::sqrt(std::max(expected * (1.0 - expected), 0.01) / 1024.0);
+        EXPECT_NEAR(film.mean(x, y).y, expected, 5.0 * sigma) << (camera_moves ? "camera moves" : "square moves") << ", pixel " << x << ", " << y;
+      }
     }
   }
 }

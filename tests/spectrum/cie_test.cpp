@@ -65,8 +65,8 @@ TEST(Cie, StandardIlluminantsMatchColord) {
     for (std::size_t i = 0; i < reference.lambda_nm.size(); ++i) {
       const float lambda = reference.lambda_nm[i];
       const double ref = reference.sets[0][i] / ref_max, our = ours(lambda) / our_max;
-      const auto erratum = std::find_if(std::begin(kColordErrata), std::end(kColordErrata), [&](const ColordErratum& e) {
-        return name == e.illuminant && e.lambda_nm == lambda;
+      const auto erratum = std::find_if(std::begin(kColordErrata), std::end(kColordErrata), [&, &n = name](const ColordErratum& e) {
+        return n == e.illuminant && e.lambda_nm == lambda;
       });
       if (erratum != std::end(kColordErrata)) {
         EXPECT_FLOAT_EQ(ours(lambda), erratum->cie_value) << name << " at " << lambda;
