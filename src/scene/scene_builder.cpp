@@ -37,6 +37,11 @@ void report_unused(const EntityBase& e, const Warn& warn) {
   throw InputError(e.where, fmt::format("unsupported {} \"{}\": expected one of {}", kind, e.type, supported));
 }
 
+// The location to report a bad parameter at: the parameter's, or the entity's when it is absent.
+FileLocation where_of(const EntityBase& e, const char* name) {
+  return e.params.has(name) ? e.params.find(name)->where : e.where;
+}
+
 // pbrt-v4's light normalisation: a spectrum given as "spectrum"/"blackbody" is divided by its
 // luminance ∫ s ȳ dλ, so that scale 1 means 1 nit; an "rgb" emission already has its white at
 // Y = 1 (rgb_illuminant_spectrum), which is pbrt's normalisation of its illuminant part. With a
@@ -91,7 +96,52 @@ ConductorMaterial make_conductor(const ParameterList& p, TextureBuilder& texture
   return c;
 }
 
-Material make_material(const MaterialEntity& m, TextureBuilder& textures, bool rgb) {
+// pbrt-v4's "subsurface" needs volumetric light transport, which prism does not have: it renders
+// as a coated diffuse surface with the same interface (eta, roughness), whose diffuse reflectance
+// is the given "reflectance", or else the medium's total diffuse reflectance by the dipole
+// approximation of Jensen et al., "A Practical Model for Subsurface Light Transport" (2001):
+// R_d = α′/2 (1 + e^(−4/3 A √(3(1 − α′)))) e^(−√(3(1 − α′))), α′ = σs′/(σs′ + σa), σs′ = σs (1 − g),
+// A = (1 + F_dr)/(1 − F_dr), F_dr = −1.440/η² + 0.710/η + 0.668 + 0.0636 η.
+CoatedDiffuseMaterial subsurface_substitute(const MaterialEntity& m, TextureBuilder& textures, bool rgb, const Warn& warn) {
+  const ParameterList& p = m.params;
+  CoatedDiffuseMaterial c;
+  c.roughness = roughness_parameters(p, textures);
+  const float eta = p.get_float("eta", 1.33f);
+  if (!(eta > 0.0f)) throw InputError(where_of(m, "eta"), "subsurface \"eta\": expected an index of refraction above 0");
+  c.eta = Spectrum::constant(eta);
+  p.get_float("scale", 1.0f);  // the medium's density: no effect on a surface
+  if (p.has("mfp")) p.get_spectrum("mfp", SpectrumKind::unbounded);  // the mean free path: no effect on a surface
+  if (p.has("name"))
+    warn(fmt::format("{}: subsurface \"name\" \"{}\": prism has no measured media; \"sigma_a\" and \"sigma_s\" (or pbrt-v4's defaults) are used instead",
+                     m.where.to_string(), p.get_string("name", "")));
+  if (p.has("reflectance")) {
+    c.reflectance = textures.spectrum_parameter(p, "reflectance", SpectrumKind::reflectance, Spectrum::constant(1.0f));
+  } else {
+    // pbrt-v4's defaults (in mm⁻¹) when no coefficients are given, lifted as its unbounded rgb.
+    const auto unbounded = [](Rgb value) {
+      const float top = value.max_component();
+      return rgb_reflectance_spectrum(Rgb{value.r / top, value.g / top, value.b / top}).scaled(top);
+    };
+    const Spectrum sigma_a = p.get_spectrum("sigma_a", SpectrumKind::unbounded).value_or(unbounded({0.0011f, 0.0024f, 0.014f}));
+    const Spectrum sigma_s = p.get_spectrum("sigma_s", SpectrumKind::unbounded).value_or(unbounded({2.55f, 3.21f, 3.77f}));
+    const float g = p.get_float("g", 0.0f);
+    const float f_dr = -1.440f / (eta * eta) + 0.710f / eta + 0.668f + 0.0636f * eta, a = (1.0f + f_dr) / (1.0f - f_dr);
+    std::vector<float> values;
+    for (float lambda = 360.0f; lambda <= 830.0f; lambda += 5.0f) {
+      const float s = sigma_s(lambda) * (1.0f - g), total = s + sigma_a(lambda);
+      const float albedo = total > 0.0f ? s / total : 0.0f, root = std::sqrt(3.0f * (1.0f - albedo));
+      values.push_back(0.5f * albedo * (1.0f + std::exp(-4.0f / 3.0f * a * root)) * std::exp(-root));
+    }
+    c.reflectance = spectrum_for_transport(Spectrum::tabulated(360.0f, 5.0f, std::move(values), Extrapolation::clamp),
+                                           SpectrumUsage::reflectance, rgb);
+  }
+  warn(fmt::format("{}: material \"subsurface\": prism has no subsurface scattering; rendered as a coated diffuse surface "
+                   "of the same interface and the medium's diffuse reflectance",
+                   m.where.to_string()));
+  return c;
+}
+
+Material make_material(const MaterialEntity& m, TextureBuilder& textures, bool rgb, const Warn& warn) {
   const ParameterList& p = m.params;
   const auto reflectance = [&](const char* name, float fallback) {
     return textures.spectrum_parameter(p, name, SpectrumKind::reflectance, Spectrum::constant(fallback));
@@ -127,8 +177,16 @@ Material make_material(const MaterialEntity& m, TextureBuilder& textures, bool r
     return DiffuseTransmissionMaterial{reflectance("reflectance", 0.25f), reflectance("transmittance", 0.25f),
                                        p.get_float("scale", 1.0f)};
   if (m.type == "thindielectric") return ThinDielectricMaterial{index_of_refraction(m, "eta", rgb)};
-  if (m.type == "hair" || m.type == "subsurface" || m.type == "measured")
-    throw InputError(m.where, fmt::format("material \"{}\" is not supported yet", m.type));
+  if (m.type == "subsurface") return subsurface_substitute(m, textures, rgb, warn);
+  if (m.type == "measured") {
+    // pbrt-v4 reads an RGL measured-BSDF file; prism does not.
+    p.get_string("filename", "");
+    warn(fmt::format("{}: material \"measured\": prism does not read measured BSDF files; rendered as a diffuse surface "
+                     "of reflectance 0.5",
+                     m.where.to_string()));
+    return DiffuseMaterial{Spectrum::constant(0.5f)};
+  }
+  if (m.type == "hair") throw InputError(m.where, "material \"hair\" is not supported yet (nor are the curves it is made for)");
   unsupported(m, "material",
               "diffuse, conductor, dielectric, thindielectric, diffusetransmission, coateddiffuse, coatedconductor, mix, "
               "interface");
@@ -160,7 +218,7 @@ std::vector<int> build_materials(RenderScene& scene, const SceneDescription& d, 
       continue;
     }
     reference[i] = int(scene.materials.size());
-    scene.materials.push_back(make_material(m, textures, scene.rgb()));
+    scene.materials.push_back(make_material(m, textures, scene.rgb(), warn));
     scene.normal_perturbations.push_back(make_normal_perturbation(m, textures));
   }
   for (const std::size_t i : mixes) {
@@ -197,11 +255,6 @@ std::vector<int> build_materials(RenderScene& scene, const SceneDescription& d, 
   }
   for (const MaterialEntity& m : d.materials) report_unused(m, warn);
   return reference;
-}
-
-// The location to report a bad parameter at: the parameter's, or the entity's when it is absent.
-FileLocation where_of(const EntityBase& e, const char* name) {
-  return e.params.has(name) ? e.params.find(name)->where : e.where;
 }
 
 struct BilinearMeshData {

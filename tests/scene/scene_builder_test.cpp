@@ -10,6 +10,7 @@
 #include "scene/parser.h"
 #include "scene/scene_builder.h"
 #include "spectrum/named_spectra.h"
+#include "spectrum/rgb_to_spectrum.h"
 #include "../spectrum/test_support.h"
 
 namespace prism {
@@ -276,6 +277,52 @@ TEST(SceneBuilder, SamplersAsPbrtV4NamesThem) {
   EXPECT_EQ(error_of("Sampler \"lowdiscrepancy\" " + kCamera, kSphere).find("bad.pbrt:3:7: unsupported sampler"), 0u)
       << error_of("Sampler \"lowdiscrepancy\" " + kCamera, kSphere);
   EXPECT_NE(error_of("Sampler \"stratified\" \"integer xsamples\" 0 " + kCamera, kSphere).find("xsamples"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace prism
+
+namespace prism {
+namespace {
+
+// Materials prism has no transport for render as the closest it has, each with one warning:
+// "subsurface" as a coated diffuse surface of the medium's dipole diffuse reflectance, "measured"
+// as a grey diffuse one.
+TEST(SceneBuilder, SubsurfaceAndMeasuredMaterialsHaveSubstitutes) {
+  std::vector<std::string> warnings;
+  const SceneDescription d = parse_scene_string(R"(
+    LookAt 0 0 5  0 0 0  0 1 0
+    Camera "perspective"
+    WorldBegin
+    Material "subsurface" "float eta" 1.33 "rgb sigma_a" [1 1 1] "rgb sigma_s" [1 1 1] "float scale" 3
+    Shape "sphere"
+    Material "subsurface" "spectrum sigma_a" [400 0 700 0] "rgb sigma_s" [2 2 2] "float roughness" 0.2
+    Shape "sphere"
+    Material "subsurface" "rgb reflectance" [0.3 0.6 0.9] "rgb mfp" [1 1 1]
+    Shape "sphere"
+    Material "measured" "string filename" "some.bsdf"
+    Shape "sphere"
+  )", "materials.pbrt");
+  const auto scene = build_render_scene(d, [&](const std::string& w) { warnings.push_back(w); });
+  ASSERT_EQ(scene->materials.size(), 5u);  // the default, then the four above
+  // α′ = ½, η = 1.33: F_dr = 0.4723, A = 2.790, R_d = ¼ (1 + e^(−4/3 · 2.790 · √1.5)) e^(−√1.5).
+  const auto& grey = std::get<CoatedDiffuseMaterial>(scene->materials[1]);
+  EXPECT_NEAR(grey.reflectance.constant_value()(550.0f), 0.07423f, 2e-4f);
+  EXPECT_NEAR(grey.eta(550.0f), 1.33f, 1e-6f);
+  // No absorption: every photon that enters comes back out, R_d = 1.
+  const auto& white = std::get<CoatedDiffuseMaterial>(scene->materials[2]);
+  EXPECT_NEAR(white.reflectance.constant_value()(550.0f), 1.0f, 1e-5f);
+  // A given reflectance is the diffuse reflectance.
+  const auto& given = std::get<CoatedDiffuseMaterial>(scene->materials[3]);
+  EXPECT_EQ(given.reflectance.constant_value()(500.0f), rgb_reflectance_spectrum({0.3f, 0.6f, 0.9f})(500.0f));
+  const auto& measured = std::get<DiffuseMaterial>(scene->materials[4]);
+  EXPECT_EQ(measured.reflectance.constant_value()(550.0f), 0.5f);
+  int substitutes = 0;
+  for (const std::string& w : warnings) {
+    substitutes += w.find("rendered as") != std::string::npos;
+    EXPECT_EQ(w.find("unused"), std::string::npos) << w;
+  }
+  EXPECT_EQ(substitutes, 4);
 }
 
 }  // namespace
