@@ -2,6 +2,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <chrono>
@@ -118,9 +119,9 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
   std::vector<double> direct_buckets(bucket_values, 0.0), tau_buckets(bucket_values, 0.0);
   float radius = settings.initial_radius;  // r₁ until the first eye pass has run, then the pass's surface radius
   VisiblePointGrid grid;
-  // Per pass, kept here so that their memory is reused: the chunks' deposits and the pass's flux.
-  std::vector<std::vector<Deposit>> chunk_deposits;
-  std::vector<std::vector<SpectralDeposit>> chunk_spectral;
+  // Per pass, kept here so that their memory is reused: a wave's deposits and the pass's flux.
+  std::vector<std::vector<Deposit>> wave_deposits;
+  std::vector<std::vector<SpectralDeposit>> wave_spectral;
   std::vector<PhotonTraceStats> chunk_stats;
   std::vector<char> chunk_done;  // chunks traced whole (all of them unless stopped within the pass)
   std::vector<std::array<double, 3>> flux;
@@ -287,53 +288,86 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
       }
     }
 
-    // Photon pass, in fixed chunks merged in order.
+    // Photon pass, in fixed chunks of photons traced in parallel, a wave of chunks at a time: each
+    // wave's deposits are merged into the flux, in chunk order, before the next is traced, so a
+    // pass holds one wave's deposits whatever its photon count, and the sums (in photon order per
+    // visible point) are those of one thread.
     constexpr int kChunk = 1024;
     const int chunks = int((std::int64_t(settings.photons_per_iteration) + kChunk - 1) / kChunk);
     const std::size_t chunk_count = static_cast<std::size_t>(chunks);
-    chunk_deposits.resize(chunk_count);
-    chunk_spectral.resize(buckets ? chunk_count : 0);
-    for (auto& d : chunk_deposits) d.clear();
-    for (auto& d : chunk_spectral) d.clear();
+    const int threads = std::max(1, tbb::this_task_arena::max_concurrency());
+    const int wave = 16 * threads;
+    wave_deposits.resize(std::size_t(std::min(wave, chunks)));
+    wave_spectral.resize(buckets ? wave_deposits.size() : 0);
     chunk_stats.assign(chunk_count, {});
     chunk_done.assign(chunk_count, 0);
-    tbb::parallel_for(tbb::blocked_range<int>(0, chunks, 1), [&](const tbb::blocked_range<int>& range) {
-      for (int c = range.begin(); c < range.end(); ++c) {
-        if (control.stop_requested()) return;
-        chunk_done[std::size_t(c)] = 1;
-        std::vector<Deposit>& out = chunk_deposits[std::size_t(c)];
-        SpectralValues spectral;
-        bool fixed_photon = false;  // the photon being traced is at the pass wavelength
-        // (One std::function per chunk: built per photon, it allocated for every photon.)
-        const std::function<void(const PhotonHit&)> deposit = [&](const PhotonHit& hit) {
-          if (settings.direct_lighting && hit.depth == 0) return;  // direct light is estimated at the visible points
-          with_photon_contribution(scene, hit.photon, settings.normal_threshold, [&](auto& contribution) {
-            grid.for_each_within(hit.hit->p, [&](int i) {
-              const VisiblePoint& vp = points[std::size_t(i)];
-              if (fixed_wavelength && vp.behind_dispersion() != fixed_photon) return;  // each kind meets its own points
-              spectral.clear();
-              SpectralValues* sv = buckets ? &spectral : nullptr;
-              const std::optional<Xyz> xyz = fixed_photon ? contribution.at_own_wavelength(vp, sv) : contribution.at(vp, bandwidth_of(i), sv);
-              if (!xyz) return;  // outside the point's kernel
-              if (!is_finite(*xyz)) {  // one bad photon would spoil the point's flux for good
-                ++chunk_stats[std::size_t(c)].nonfinite;
-                return;
-              }
-              // Every photon inside the kernel counts for the local statistics' M, black or not.
-              out.push_back({std::uint32_t(i), xyz->x, xyz->y, xyz->z});
-              for (const auto& [lambda, value] : spectral)
-                if (const int b = film.bucket_of(lambda); b >= 0) chunk_spectral[std::size_t(c)].push_back({std::uint32_t(i), b, value});
-            });
+    flux.assign(pixel_count, {0, 0, 0});
+    photon_hits.assign(pixel_count, 0);
+    flux_buckets.assign(bucket_values, 0.0);
+    const auto trace_chunk = [&](int c, std::vector<Deposit>& out, std::vector<SpectralDeposit>* out_spectral) {
+      chunk_done[std::size_t(c)] = 1;
+      SpectralValues spectral;
+      bool fixed_photon = false;  // the photon being traced is at the pass wavelength
+      // (One std::function per chunk: built per photon, it allocated for every photon.)
+      const std::function<void(const PhotonHit&)> deposit = [&](const PhotonHit& hit) {
+        if (settings.direct_lighting && hit.depth == 0) return;  // direct light is estimated at the visible points
+        with_photon_contribution(scene, hit.photon, settings.normal_threshold, [&](auto& contribution) {
+          grid.for_each_within(hit.hit->p, [&](int i) {
+            const VisiblePoint& vp = points[std::size_t(i)];
+            if (fixed_wavelength && vp.behind_dispersion() != fixed_photon) return;  // each kind meets its own points
+            spectral.clear();
+            SpectralValues* sv = buckets ? &spectral : nullptr;
+            const std::optional<Xyz> xyz = fixed_photon ? contribution.at_own_wavelength(vp, sv) : contribution.at(vp, bandwidth_of(i), sv);
+            if (!xyz) return;  // outside the point's kernel
+            if (!is_finite(*xyz)) {  // one bad photon would spoil the point's flux for good
+              ++chunk_stats[std::size_t(c)].nonfinite;
+              return;
+            }
+            // Every photon inside the kernel counts for the local statistics' M, black or not.
+            out.push_back({std::uint32_t(i), xyz->x, xyz->y, xyz->z});
+            for (const auto& [lambda, value] : spectral)
+              if (const int b = film.bucket_of(lambda); b >= 0) out_spectral->push_back({std::uint32_t(i), b, value});
           });
-        };
-        const std::int64_t end = std::min<std::int64_t>(settings.photons_per_iteration, std::int64_t(c + 1) * kChunk);
-        for (std::int64_t k = std::int64_t(c) * kChunk; k < end; ++k) {
-          fixed_photon = fixed_photons_before(k + 1, fixed_total, photon_total) > fixed_photons_before(k, fixed_total, photon_total);
-          trace_photon(scene, settings.photons, photon_wavelengths, settings.seed, std::uint64_t(pass), std::uint64_t(k),
-                       deposit, chunk_stats[std::size_t(c)], fixed_photon ? &*fixed_wavelength : nullptr, pass_time);
-        }
+        });
+      };
+      const std::int64_t end = std::min<std::int64_t>(settings.photons_per_iteration, std::int64_t(c + 1) * kChunk);
+      for (std::int64_t k = std::int64_t(c) * kChunk; k < end; ++k) {
+        fixed_photon = fixed_photons_before(k + 1, fixed_total, photon_total) > fixed_photons_before(k, fixed_total, photon_total);
+        trace_photon(scene, settings.photons, photon_wavelengths, settings.seed, std::uint64_t(pass), std::uint64_t(k),
+                     deposit, chunk_stats[std::size_t(c)], fixed_photon ? &*fixed_wavelength : nullptr, pass_time);
       }
-    });
+    };
+    for (int first = 0; first < chunks && !control.stop_requested(); first += wave) {
+      const int count = std::min(wave, chunks - first);
+      tbb::parallel_for(tbb::blocked_range<int>(0, count, 1), [&](const tbb::blocked_range<int>& range) {
+        for (int j = range.begin(); j < range.end(); ++j) {
+          if (control.stop_requested()) return;
+          trace_chunk(first + j, wave_deposits[std::size_t(j)], buckets ? &wave_spectral[std::size_t(j)] : nullptr);
+        }
+      });
+      // The merge, in stripes of visible points, one per thread: each reads the wave's deposits
+      // in chunk order and adds those of its own points.
+      const auto stripe_end = [&](int stripe) { return std::uint32_t(pixel_count * std::size_t(stripe) / std::size_t(threads)); };
+      tbb::parallel_for(0, threads, [&](int stripe) {
+        const std::uint32_t lo = stripe_end(stripe), hi = stripe_end(stripe + 1);
+        for (int j = 0; j < count; ++j) {
+          if (!chunk_done[std::size_t(first + j)]) continue;
+          for (const Deposit& d : wave_deposits[std::size_t(j)]) {
+            if (d.point < lo || d.point >= hi) continue;
+            auto& f = flux[d.point];
+            f[0] += d.x, f[1] += d.y, f[2] += d.z;
+            ++photon_hits[d.point];
+          }
+          if (buckets)
+            for (const SpectralDeposit& d : wave_spectral[std::size_t(j)])
+              if (d.point >= lo && d.point < hi) flux_buckets[std::size_t(d.point) * std::size_t(buckets) + std::size_t(d.bucket)] += d.value;
+        }
+      });
+      for (int j = 0; j < count; ++j) {
+        wave_deposits[std::size_t(j)].clear();
+        if (buckets) wave_spectral[std::size_t(j)].clear();
+      }
+    }
     sppm_stats.photon_seconds += phase_seconds();
     // Interrupted within the photon pass: the pass is estimated from the chunks traced whole.
     const bool stopped = control.stop_requested();
@@ -352,36 +386,31 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
         break;
       }
     }
-    flux.assign(pixel_count, {0, 0, 0});
-    photon_hits.assign(pixel_count, 0);
-    flux_buckets.assign(bucket_values, 0.0);
     for (int c = 0; c < chunks; ++c) {
-      for (const Deposit& d : chunk_deposits[std::size_t(c)]) {
-        auto& f = flux[d.point];
-        f[0] += d.x, f[1] += d.y, f[2] += d.z;
-        ++photon_hits[d.point];
-      }
-      if (buckets)
-        for (const SpectralDeposit& d : chunk_spectral[std::size_t(c)])
-          flux_buckets[std::size_t(d.point) * std::size_t(buckets) + std::size_t(d.bucket)] += d.value;
       sppm_stats.photon_bounces += chunk_stats[std::size_t(c)].bounces;
       sppm_stats.deposits += chunk_stats[std::size_t(c)].deposits;
       stats.nonfinite += chunk_stats[std::size_t(c)].nonfinite;
       stats.rays += chunk_stats[std::size_t(c)].rays;
     }
-    for (std::size_t i = 0; i < pixel_count; ++i) {  // the visible points' share of the camera's filter weight
+    tbb::parallel_for(std::size_t(0), pixel_count, [&](std::size_t i) {  // the visible points' share of the camera's filter weight
       const double w = filter_weight[i];
-      if (w == 1.0) continue;
+      if (w == 1.0) return;
       for (double& f : flux[i]) f *= w;
       for (int b = 0; b < buckets; ++b) flux_buckets[i * std::size_t(buckets) + std::size_t(b)] *= w;
-    }
+    });
     sppm_stats.photons += std::uint64_t(photon_count);
     sppm_stats.pass_wavelength_photons += std::uint64_t(fixed_count);
     emitted_total += std::uint64_t(photon_count);
 
     // The pass's estimate.
+    // Every pixel's estimate on its own: in parallel.
+    const auto for_each_pixel = [&](auto&& f) {
+      tbb::parallel_for(tbb::blocked_range<int>(0, pixels, 1024), [&](const tbb::blocked_range<int>& r) {
+        for (int i = r.begin(); i < r.end(); ++i) f(i);
+      });
+    };
     if (!local) {
-      for (int i = 0; i < pixels; ++i) {
+      for_each_pixel([&](int i) {
         const double r = has_point[std::size_t(i)] ? radius_of(i) : radius;
         // Each kind of visible point is estimated from its own photons (none: no photon light).
         const std::int64_t n = fixed_wavelength && points[std::size_t(i)].behind_dispersion() ? fixed_count : photon_count - fixed_count;
@@ -394,14 +423,14 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
           film.add_spectral(i % width, i / width, b, float(direct_buckets[j] + flux_buckets[j] * norm));
           direct_buckets[j] = 0.0;
         }
-      }
+      });
       sppm_stats.final_radius = radius;
     } else {
-      for (int i = 0; i < pixels; ++i) {
+      for_each_pixel([&](int i) {
         auto& ds = direct_sum[std::size_t(i)];
         ds[0] += direct[std::size_t(i)].x, ds[1] += direct[std::size_t(i)].y, ds[2] += direct[std::size_t(i)].z;
         const int m = photon_hits[std::size_t(i)];
-        if (m == 0) continue;
+        if (m == 0) return;
         // Hachisuka & Jensen 2009: N' = N + αM, R' from local_radius_update, and τ' = (τ + Φ) R'²/R²
         // (behind dispersion τ is per nm: each deposit already holds the kernel's 1/(2h)).
         const double n = stat_n[std::size_t(i)], n_new = n + settings.alpha * m;
@@ -415,7 +444,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
           tau_buckets[j] = (tau_buckets[j] + flux_buckets[j]) * shrink;
         }
         stat_n[std::size_t(i)] = n_new, stat_radius[std::size_t(i)] = r_new;
-      }
+      });
     }
     sppm_stats.estimate_seconds += phase_seconds();
     if (stopped) {

@@ -1,7 +1,12 @@
 #pragma once
 // The hash grid sppm and ppm gather photons into visible points with.
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -12,23 +17,39 @@
 
 namespace prism {
 
-// A hash grid over visible points, rebuilt per eye pass in O(points): every point is listed in
-// each cell its sphere of radius r overlaps (cells are 2·r_max wide, so at most 8). The distance
-// test reads a compact copy of the points' positions and r² (16 bytes each, cache-resident), so
-// that only the points within their radius are loaded whole.
+// A hash grid over visible points, rebuilt per eye pass in O(points), in parallel: every point is
+// listed in each cell its sphere of radius r overlaps (cells are 2·r_max wide, so at most 8). The
+// distance test reads a compact copy of the points' positions and r² (16 bytes each,
+// cache-resident), so that only the points within their radius are loaded whole. The order of a
+// cell's points depends on the threads; nothing that sums over a point's photons does.
 class VisiblePointGrid {
  public:
   template <typename RadiusOf>
   void build(const std::vector<VisiblePoint>& points, const std::vector<int>& alive, RadiusOf&& radius_of) {
-    bounds_ = Bounds3{};
-    float r_max = 0.0f;
     spheres_.resize(points.size());
-    for (int i : alive) {
-      const Point3& p = points[std::size_t(i)].p;
-      const float r = radius_of(i);
-      bounds_.extend(p), r_max = std::max(r_max, r);
-      spheres_[std::size_t(i)] = {p.x, p.y, p.z, r * r};
-    }
+    struct Extent {
+      Bounds3 bounds;
+      float r_max = 0.0f;
+    };
+    const Extent extent = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, alive.size(), 4096), Extent{},
+        [&](const tbb::blocked_range<std::size_t>& range, Extent e) {
+          for (std::size_t k = range.begin(); k < range.end(); ++k) {
+            const int i = alive[k];
+            const Point3& p = points[std::size_t(i)].p;
+            const float r = radius_of(i);
+            e.bounds.extend(p), e.r_max = std::max(e.r_max, r);
+            spheres_[std::size_t(i)] = {p.x, p.y, p.z, r * r};
+          }
+          return e;
+        },
+        [](Extent a, const Extent& b) {
+          if (!b.bounds.empty()) a.bounds.extend(b.bounds.min), a.bounds.extend(b.bounds.max);
+          a.r_max = std::max(a.r_max, b.r_max);
+          return a;
+        });
+    bounds_ = extent.bounds;
+    const float r_max = extent.r_max;
     cell_ = 2.0f * std::max(r_max, 1e-6f);
     reach_min_ = bounds_.min - Vector3(r_max, r_max, r_max), reach_max_ = bounds_.max + Vector3(r_max, r_max, r_max);
     const std::size_t table = std::max<std::size_t>(64, std::bit_ceil(2 * alive.size() + 1));
@@ -37,27 +58,31 @@ class VisiblePointGrid {
     // Two sweeps over the points' cells: count per slot, then fill. A point whose cells share a
     // slot (a hash collision) is listed there once, or photons would count it twice.
     const auto for_each_cell = [&](auto&& f) {
-      for (int i : alive) {
-        const Sphere& s = spheres_[std::size_t(i)];
-        const float r = std::sqrt(s.radius_squared);
-        const auto lo = cell_of({s.x - r, s.y - r, s.z - r}), hi = cell_of({s.x + r, s.y + r, s.z + r});
-        std::array<std::size_t, 27> slots;  // 8, or up to 27 when rounding widens the span
-        int used = 0;
-        for (int z = lo[2]; z <= hi[2]; ++z)
-          for (int y = lo[1]; y <= hi[1]; ++y)
-            for (int x = lo[0]; x <= hi[0]; ++x) {
-              const std::size_t slot = hash(x, y, z);
-              if (std::find(slots.begin(), slots.begin() + used, slot) != slots.begin() + used) continue;
-              slots[std::size_t(used++)] = slot;
-              f(slot, i);
-            }
-      }
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, alive.size(), 4096), [&](const tbb::blocked_range<std::size_t>& range) {
+        for (std::size_t k = range.begin(); k < range.end(); ++k) {
+          const int i = alive[k];
+          const Sphere& s = spheres_[std::size_t(i)];
+          const float r = std::sqrt(s.radius_squared);
+          const auto lo = cell_of({s.x - r, s.y - r, s.z - r}), hi = cell_of({s.x + r, s.y + r, s.z + r});
+          std::array<std::size_t, 27> slots;  // 8, or up to 27 when rounding widens the span
+          int used = 0;
+          for (int z = lo[2]; z <= hi[2]; ++z)
+            for (int y = lo[1]; y <= hi[1]; ++y)
+              for (int x = lo[0]; x <= hi[0]; ++x) {
+                const std::size_t slot = hash(x, y, z);
+                if (std::find(slots.begin(), slots.begin() + used, slot) != slots.begin() + used) continue;
+                slots[std::size_t(used++)] = slot;
+                f(slot, i);
+              }
+        }
+      });
     };
-    for_each_cell([&](std::size_t slot, int) { ++start_[slot + 1]; });
+    const auto add = [](std::size_t& counter) { return std::atomic_ref<std::size_t>(counter).fetch_add(1, std::memory_order_relaxed); };
+    for_each_cell([&](std::size_t slot, int) { add(start_[slot + 1]); });
     for (std::size_t s = 1; s <= table; ++s) start_[s] += start_[s - 1];
     items_.resize(start_[table]);
     fill_.assign(start_.begin(), start_.end() - 1);
-    for_each_cell([&](std::size_t slot, int i) { items_[fill_[slot]++] = std::uint32_t(i); });
+    for_each_cell([&](std::size_t slot, int i) { items_[add(fill_[slot])] = std::uint32_t(i); });
   }
 
   // Calls f(index) for the points within their radius of p.
