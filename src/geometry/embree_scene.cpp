@@ -381,6 +381,16 @@ const Quadric* EmbreeScene::quadric(unsigned shape) const {
   return shape < shapes_.size() ? shapes_[shape].quadric.get() : nullptr;
 }
 
+Point2 sphere_uv(const Sphere& s, const Vector3& direction) {
+  constexpr float pi = 3.14159265358979323846f;
+  float x = dot(direction, s.axis_x), y = dot(direction, s.axis_y);
+  const float z = std::clamp(dot(direction, s.axis_z), -1.0f, 1.0f);
+  if (x == 0.0f && y == 0.0f) x = 1e-5f;
+  float phi = std::atan2(y, x);
+  if (phi < 0.0f) phi += 2.0f * pi;
+  return {phi / (2.0f * pi), 1.0f - std::acos(z) / pi};
+}
+
 SurfaceHit EmbreeScene::object_space_hit(const Shape& shape, const RTCRayHit& rh) const {
   SurfaceHit hit;
   if (shape.quadric || shape.bilinear) {
@@ -437,16 +447,10 @@ SurfaceHit EmbreeScene::object_space_hit(const Shape& shape, const RTCRayHit& rh
     hit.p_error = gamma(5) * Vector3(std::abs(hit.p.x) + std::abs(s.centre.x), std::abs(hit.p.y) + std::abs(s.centre.y),
                                      std::abs(hit.p.z) + std::abs(s.centre.z));
     hit.ng = hit.ns = s.inward_normals ? -Normal3(offset) : Normal3(offset);
-    // (u, v) as pbrt-v4's full spheres (Sec. 6.2.2): u = φ/2π about the object's z axis, v from
-    // the south pole (0) to the north pole (1).
     constexpr float pi = 3.14159265358979323846f;
-    float x = dot(offset, s.axis_x), y = dot(offset, s.axis_y);
-    const float z = std::clamp(dot(offset, s.axis_z), -1.0f, 1.0f);
-    if (x == 0.0f && y == 0.0f) x = 1e-5f;
-    float phi = std::atan2(y, x);
-    if (phi < 0.0f) phi += 2.0f * pi;
-    const float theta = std::acos(z), sin_theta = std::sqrt(std::max(0.0f, 1.0f - z * z));
-    hit.uv = {phi / (2.0f * pi), 1.0f - theta / pi};
+    hit.uv = sphere_uv(s, offset);
+    const float x = dot(offset, s.axis_x), y = dot(offset, s.axis_y), z = std::clamp(dot(offset, s.axis_z), -1.0f, 1.0f);
+    const float phi = 2.0f * pi * hit.uv.x, sin_theta = std::sqrt(std::max(0.0f, 1.0f - z * z));
     const float r = s.radius, cos_phi = std::cos(phi), sin_phi = std::sin(phi);
     hit.dpdu = (2.0f * pi * r) * (-(y * s.axis_x) + x * s.axis_y);
     hit.dpdv = (-pi * r) * (z * cos_phi * s.axis_x + z * sin_phi * s.axis_y - sin_theta * s.axis_z);

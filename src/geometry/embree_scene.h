@@ -49,6 +49,10 @@ struct Sphere {
   Vector3 axis_x{1.0f, 0.0f, 0.0f}, axis_y{0.0f, 1.0f, 0.0f}, axis_z{0.0f, 0.0f, 1.0f};
 };
 
+// (u, v) as pbrt-v4's full spheres (Sec. 6.2.2) at the unit direction from the centre: u = φ/2π
+// about the object's z axis from its x axis, v from the south pole (0) to the north pole (1).
+Point2 sphere_uv(const Sphere& s, const Vector3& direction);
+
 struct SurfaceHit {
   float t = 0.0f;
   Point3 p;

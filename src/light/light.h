@@ -156,7 +156,7 @@ struct DiffuseAreaLight {
   // pbrt-v4's "filename": an RGB image over the surface's (u, v) (bilinear, clamped, at
   // (u, 1 − v) as pbrt-v4 looks it up), each texel an illuminant spectrum × image_scale; then
   // `radiance` is the spectrum of the image's mean (for the light's power and wavelengths).
-  // Triangle meshes only.
+  // Not on bilinear patches.
   std::shared_ptr<const TextureImage> image;
   float image_scale = 1.0f;
 };
@@ -193,9 +193,11 @@ struct AreaPoint {
   Point3 p;
   Normal3 n;
   float pdf_area = 0.0f;
-  Point2 uv;  // the surface parameters at p (triangle meshes; what an emission image is read at)
+  Point2 uv;  // the surface parameters at p (what an emission image is read at)
 };
 AreaPoint sample_area(const DiffuseAreaLight& light, std::array<float, 2> u, float u_triangle);
+// The surface parameters of a point on a sphere or quadric light (as its hits report them).
+Point2 area_light_uv(const DiffuseAreaLight& light, const Point3& p);
 
 // An emission image's radiance at surface parameters uv.
 template <typename W>
@@ -328,7 +330,7 @@ std::optional<LightSample<W>> sample_li(const Light& light, const Point3& ref, s
       const Point3 p = ref + t * wi;
       const Vector3 outward = normalize(p - area.sphere->centre);
       const Normal3 n = area.sphere->inward_normals ? -Normal3(outward) : Normal3(outward);
-      const SpectrumOf<W> L = emitted_radiance(area, n, Point2{}, -wi, wavelengths);
+      const SpectrumOf<W> L = emitted_radiance(area, n, area.image ? area_light_uv(area, p) : Point2{}, -wi, wavelengths);
       if (L.is_black()) return std::nullopt;
       return LightSample<W>{L, wi, 1.0f / (2.0f * std::numbers::pi_v<float> * cone->one_minus_cos_max), p, false};
     }

@@ -402,13 +402,14 @@ std::shared_ptr<TriangleMesh> make_mesh(const ShapeEntity& shape, const Transfor
 // boundary between media, which prism does not have: such shapes are not added at all).
 // pbrt-v4's emission image on an area light ("string filename"): RGB texels over the shape's
 // (u, v), linear (8-bit files decoded from sRGB); "scale", and "power" by the image's mean
-// luminance. Triangle meshes only (their sampled points know their (u, v)).
+// luminance. On triangle meshes, spheres, partial spheres, cylinders and disks (whose sampled
+// points know their (u, v)); not yet on bilinear patches.
 void add_emission_image(DiffuseAreaLight& light, const AreaLightEntity& a, const ShapeEntity& shape, float k_e, bool rgb) {
   const FileLocation where = where_of(a, "filename");
   if (a.params.has("L")) throw InputError(where_of(a, "L"), "diffuse area light: give \"L\" or \"filename\", not both");
-  if (!light.mesh)
-    throw InputError(where, fmt::format("diffuse area light \"filename\": emission images are supported on triangle meshes, "
-                                        "not on a {} yet", shape.type));
+  if (light.bilinear)
+    throw InputError(where, fmt::format("diffuse area light \"filename\": emission images are supported on triangle meshes "
+                                        "and quadrics, not on a {} yet", shape.type));
   const TextureImage image = read_image(a.params.get_filename("filename"), ColorEncoding{ColorEncoding::Kind::srgb});
   std::vector<float> texels;
   texels.reserve(std::size_t(image.width()) * std::size_t(image.height()) * 3);

@@ -419,12 +419,46 @@ TEST(AreaLightImage, ShowsTheImageAndLightsTheScene) {
   expect_photons_match_paths(path_traced, photons, 0.06);
 }
 
-TEST(AreaLightImage, OnlyOnMeshesAndNotWithL) {
+// On a sphere and on a partial sphere, the image is laid over pbrt-v4's (u, v): a map red in
+// u < ½ and blue beyond lights the floor under the sphere red on one side, and both colours the
+// same by light samples (cone sampling for the full sphere, area sampling for the partial one,
+// each at its point's (u, v)) as by photons.
+TEST(AreaLightImage, OnSpheresAndQuadrics) {
+  std::vector<Rgb> halves(16);
+  for (int y = 0; y < 2; ++y)
+    for (int x = 0; x < 8; ++x) halves[std::size_t(y * 8 + x)] = x < 4 ? Rgb{40, 10, 0} : Rgb{0, 10, 40};
+  const auto path = write_map("halves.exr", 8, 2, halves);
+  for (const std::string shape : {"Shape \"sphere\" \"float radius\" 0.3",
+                                  "Shape \"sphere\" \"float radius\" 0.3 \"float zmin\" -0.29"}) {
+    // Rotated so that the sphere's z axis is vertical: u = φ/2π about it is below ½ where its
+    // object y ≥ 0, which faces world −z: that half is red, the +z half blue.
+    const std::string lit = "AttributeBegin Translate 0 1 0 Rotate -90 1 0 0 AreaLightSource \"diffuse\" \"string filename\" \"" +
+                            path.string() + "\" " + shape + " AttributeEnd Material \"diffuse\" \"rgb reflectance\" [0.5 0.5 0.5] "
+                            "Shape \"trianglemesh\" \"point3 P\" [-3 0 -3  3 0 -3  3 0 3  -3 0 3] \"integer indices\" [0 2 1 0 3 2]";
+    RenderStats stats;
+    // The floor on the −z side is lit red, on the +z side blue.
+    const Rgb red_side = centre_pixels(build(R"("path" "integer maxdepth" 1)", lit, 64, "", "LookAt 0 0.6 -3  0 0 -1.5  0 1 0").render(stats));
+    EXPECT_GT(red_side.r, 4.0f * red_side.b) << shape;
+    const Rgb blue_side = centre_pixels(build(R"("path" "integer maxdepth" 1)", lit, 64, "", "LookAt 0 0.6 3  0 0 1.5  0 1 0").render(stats));
+    EXPECT_GT(blue_side.b, 4.0f * blue_side.r) << shape;
+    // On the −x side, by both halves.
+    const std::string beside = "LookAt -3 0.6 0  -1.5 0 0  0 1 0";
+    const Rgb paths = centre_pixels(build(R"("path" "integer maxdepth" 1)", lit, 256, "", beside).render(stats));
+    const Rgb photons = centre_pixels(build(R"("sppm" "integer maxdepth" 1 "integer photonsperiteration" 100000 "bool directlighting" false)",
+                                            lit, 32, "", beside)
+                                          .render(stats));
+    expect_photons_match_paths(paths, photons, 0.08);
+  }
+}
+
+TEST(AreaLightImage, NotOnPatchesAndNotWithL) {
   const auto path = write_map("panel2.exr", 2, 2, std::vector<Rgb>(4, Rgb{1, 1, 1}));
   const auto attempt = [&](const std::string& shape, const std::string& extra) {
     return build_error("AreaLightSource \"diffuse\" \"string filename\" \"" + path.string() + "\" " + extra + " " + shape);
   };
-  EXPECT_NE(attempt("Shape \"sphere\"", "").find("triangle meshes"), std::string::npos);
+  EXPECT_NE(attempt("Shape \"bilinearmesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0 1 1 0] \"integer indices\" [0 1 2 3]", "")
+                .find("triangle meshes and quadrics"),
+            std::string::npos);
   EXPECT_NE(attempt("Shape \"trianglemesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0] \"integer indices\" [0 1 2]", "\"rgb L\" [1 1 1]")
                 .find("not both"),
             std::string::npos);
