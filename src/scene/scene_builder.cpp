@@ -773,7 +773,10 @@ void build_film(FilmSettings& film, const SceneDescription& d, const SceneOverri
     return v;
   };
   film.iso = positive("iso", 100.0f);
-  film.exposure_time = positive("exposuretime", 1.0f);
+  // The exposure time is the camera's shutter interval, as pbrt-v4 takes it (the film has no
+  // parameter of its own for it); build_camera checks the interval.
+  if (d.camera)
+    film.exposure_time = d.camera->params.get_float("shutterclose", 1.0f) - d.camera->params.get_float("shutteropen", 0.0f);
   film.max_component_value = positive("maxcomponentvalue", std::numeric_limits<float>::infinity());
   film.save_fp16 = p.get_bool("savefp16", true);
   film.diagonal_mm = positive("diagonal", 35.0f);
@@ -885,7 +888,9 @@ std::unique_ptr<const Camera> build_camera(const SceneDescription& d, const Film
   const ParameterList& p = c.params;
   if (!c.camera_from_world.is_invertible()) throw InputError(c.where, "Camera: the camera transform is singular");
   const float open = p.get_float("shutteropen", 0.0f), close = p.get_float("shutterclose", 1.0f);
-  if (!(close >= open)) throw InputError(where_of(c, "shutterclose"), "camera \"shutterclose\": expected a time not before \"shutteropen\"");
+  if (!(close > open))
+    throw InputError(where_of(c, "shutterclose"), "camera \"shutterclose\": expected a time after \"shutteropen\" (the shutter "
+                                                  "must open: pbrt-v4's exposure time is their difference)");
   const auto projective = [&](ProjectiveCameraSettings& s) {
     s.lens_radius = p.get_float("lensradius", 0.0f);
     if (!(s.lens_radius >= 0.0f)) throw InputError(where_of(c, "lensradius"), "camera \"lensradius\": expected 0 or more");

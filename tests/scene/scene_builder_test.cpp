@@ -92,7 +92,7 @@ TEST(SceneBuilder, BadFilmFilterAndCameraParametersAreErrorsWithTheirLocation) {
       {kCamera + "\nPixelFilter \"box\" \"float xradius\" -1", "bad.pbrt:4:19: pixel filter \"xradius\""},
       {kCamera + "\nPixelFilter \"sinc\"", "bad.pbrt:4:1: unsupported pixel filter \"sinc\": expected one of box, gaussian"},
       {kCamera + "\nFilm \"rgb\" \"float iso\" 0", "bad.pbrt:4:12: film \"iso\""},
-      {kCamera + "\nFilm \"rgb\" \"float exposuretime\" -1", "bad.pbrt:4:12: film \"exposuretime\""},
+      {"Camera \"perspective\" \"float shutteropen\" 0.5 \"float shutterclose\" 0.5", "bad.pbrt:3:52: camera \"shutterclose\": expected a time after"},
       {kCamera + "\nFilm \"rgb\" \"float maxcomponentvalue\" 0", "bad.pbrt:4:12: film \"maxcomponentvalue\""},
       {kCamera + "\nFilm \"rgb\" \"float whitebalance\" -1000", "bad.pbrt:4:12: film \"whitebalance\""},
       {kCamera + "\nFilm \"rgb\" \"float whitebalance\" 40000", "bad.pbrt:4:12: film \"whitebalance\""},
@@ -130,13 +130,13 @@ bool has(const std::vector<std::string>& warnings, const std::string& text) {
 
 TEST(SceneBuilder, FilmParametersAsPbrtV4ReadsThem) {
   std::vector<std::string> warnings;
-  auto scene = build(kCamera + R"(
+  auto scene = build(R"(Camera "perspective" "float shutteropen" 0.25 "float shutterclose" 0.75
     PixelFilter "mitchell" "float xradius" 1.5 "float B" 0.5 "float C" 0.25
-    Film "rgb" "integer xresolution" 40 "integer yresolution" 20 "float iso" 200 "float exposuretime" 0.5
+    Film "rgb" "integer xresolution" 40 "integer yresolution" 20 "float iso" 200
       "float maxcomponentvalue" 10 "bool savefp16" false "string colorspace" "rec2020" "float cropwindow" [0.25 0.75 0.1 0.5]
       "string sensor" "canon_eos_100d" "float diagonal" 50)", &warnings);
   const FilmSettings& f = scene->film;
-  EXPECT_FLOAT_EQ(f.imaging_ratio(), 1.0f);  // 0.5 s · ISO 200 / 100
+  EXPECT_FLOAT_EQ(f.imaging_ratio(), 1.0f);  // the shutter's 0.5 s · ISO 200 / 100
   EXPECT_FLOAT_EQ(f.max_component_value, 10.0f);
   EXPECT_FALSE(f.save_fp16);
   EXPECT_EQ(f.color_space, &RgbColorSpace::rec2020());
