@@ -153,7 +153,7 @@ ShapeSample sample_bilinear_patch(const BilinearMesh& mesh, std::size_t patch, s
     su = rng.uniform(), sv = rng.uniform();
   }
   const SurfaceHit hit = bilinear_patch_hit(mesh, patch, su, sv);
-  return {hit.p, hit.ng};
+  return {hit.p, hit.ng, hit.uv};
 }
 
 int bilinear_patch_grid_size(const Point3& p00, const Point3& p10, const Point3& p01, const Point3& p11) {

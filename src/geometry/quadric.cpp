@@ -238,7 +238,7 @@ ShapeSample sample_quadric(const Quadric& q, std::array<float, 2> u) {
     p = Point3(float(rho * std::cos(phi)), float(rho * std::sin(phi)), float(z));
   }
   const SurfaceHit hit = quadric_hit(q, p);
-  return {hit.p, hit.ng};
+  return {hit.p, hit.ng, hit.uv};
 }
 
 }  // namespace prism

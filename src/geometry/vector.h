@@ -81,10 +81,12 @@ struct Ray {
   Point3 at(float t) const { return origin + t * direction; }
 };
 
-// A point sampled on a shape (for area lights) and the geometric normal a hit there reports.
+// A point sampled on a shape (for area lights) and the geometric normal and surface parameters a
+// hit there reports.
 struct ShapeSample {
   Point3 p;
   Normal3 n;
+  Point2 uv;
 };
 
 struct Bounds3 {

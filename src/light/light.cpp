@@ -62,16 +62,11 @@ DiffuseAreaLight make_area_light(Spectrum radiance, bool two_sided, unsigned geo
   return light;
 }
 
-Point2 area_light_uv(const DiffuseAreaLight& light, const Point3& p) {
-  if (light.sphere) return sphere_uv(*light.sphere, normalize(p - light.sphere->centre));
-  if (light.quadric) return quadric_hit(*light.quadric, light.quadric->render_from_object.inverse()(p)).uv;
-  return {};
-}
 
 AreaPoint sample_area(const DiffuseAreaLight& light, std::array<float, 2> u, float u_triangle) {
   if (light.quadric) {
     const ShapeSample s = sample_quadric(*light.quadric, u);
-    return {s.p, s.n, 1.0f / light.area, light.image ? area_light_uv(light, s.p) : Point2{}};
+    return {s.p, s.n, 1.0f / light.area, s.uv};
   }
   if (light.bilinear) {
     const std::size_t patch = std::min<std::size_t>(
@@ -79,7 +74,7 @@ AreaPoint sample_area(const DiffuseAreaLight& light, std::array<float, 2> u, flo
                     light.triangle_cdf.begin()),
         light.bilinear->patch_count() - 1);
     const ShapeSample s = sample_bilinear_patch(*light.bilinear, patch, u);
-    return {s.p, s.n, 1.0f / light.area};
+    return {s.p, s.n, 1.0f / light.area, s.uv};
   }
   if (light.sphere) {
     const Vector3 n = sample_uniform_sphere(u);

@@ -156,7 +156,6 @@ struct DiffuseAreaLight {
   // pbrt-v4's "filename": an RGB image over the surface's (u, v) (bilinear, clamped, at
   // (u, 1 − v) as pbrt-v4 looks it up), each texel an illuminant spectrum × image_scale; then
   // `radiance` is the spectrum of the image's mean (for the light's power and wavelengths).
-  // Not on bilinear patches.
   std::shared_ptr<const TextureImage> image;
   float image_scale = 1.0f;
 };
@@ -196,8 +195,6 @@ struct AreaPoint {
   Point2 uv;  // the surface parameters at p (what an emission image is read at)
 };
 AreaPoint sample_area(const DiffuseAreaLight& light, std::array<float, 2> u, float u_triangle);
-// The surface parameters of a point on a sphere or quadric light (as its hits report them).
-Point2 area_light_uv(const DiffuseAreaLight& light, const Point3& p);
 
 // An emission image's radiance at surface parameters uv.
 template <typename W>
@@ -330,7 +327,7 @@ std::optional<LightSample<W>> sample_li(const Light& light, const Point3& ref, s
       const Point3 p = ref + t * wi;
       const Vector3 outward = normalize(p - area.sphere->centre);
       const Normal3 n = area.sphere->inward_normals ? -Normal3(outward) : Normal3(outward);
-      const SpectrumOf<W> L = emitted_radiance(area, n, area.image ? area_light_uv(area, p) : Point2{}, -wi, wavelengths);
+      const SpectrumOf<W> L = emitted_radiance(area, n, area.image ? sphere_uv(*area.sphere, outward) : Point2{}, -wi, wavelengths);
       if (L.is_black()) return std::nullopt;
       return LightSample<W>{L, wi, 1.0f / (2.0f * std::numbers::pi_v<float> * cone->one_minus_cos_max), p, false};
     }

@@ -402,14 +402,10 @@ std::shared_ptr<TriangleMesh> make_mesh(const ShapeEntity& shape, const Transfor
 // boundary between media, which prism does not have: such shapes are not added at all).
 // pbrt-v4's emission image on an area light ("string filename"): RGB texels over the shape's
 // (u, v), linear (8-bit files decoded from sRGB); "scale", and "power" by the image's mean
-// luminance. On triangle meshes, spheres, partial spheres, cylinders and disks (whose sampled
-// points know their (u, v)); not yet on bilinear patches.
-void add_emission_image(DiffuseAreaLight& light, const AreaLightEntity& a, const ShapeEntity& shape, float k_e, bool rgb) {
+// luminance. On every shape (their sampled points know their (u, v)).
+void add_emission_image(DiffuseAreaLight& light, const AreaLightEntity& a, float k_e, bool rgb) {
   const FileLocation where = where_of(a, "filename");
   if (a.params.has("L")) throw InputError(where_of(a, "L"), "diffuse area light: give \"L\" or \"filename\", not both");
-  if (light.bilinear)
-    throw InputError(where, fmt::format("diffuse area light \"filename\": emission images are supported on triangle meshes "
-                                        "and quadrics, not on a {} yet", shape.type));
   const TextureImage image = read_image(a.params.get_filename("filename"), ColorEncoding{ColorEncoding::Kind::srgb});
   std::vector<float> texels;
   texels.reserve(std::size_t(image.width()) * std::size_t(image.height()) * 3);
@@ -536,7 +532,7 @@ void add_shape(RenderScene& scene, const SceneDescription& d, const ShapeEntity&
     DiffuseAreaLight light = make_area_light(Spectrum::constant(0.0f), two_sided, geometry, scene.geometry);
     const float k_e = float(std::numbers::pi) * light.area * (two_sided ? 2.0f : 1.0f);
     if (a.params.has("filename")) {
-      add_emission_image(light, a, shape, k_e, scene.rgb());
+      add_emission_image(light, a, k_e, scene.rgb());
     } else {
       light.radiance = spectrum_for_transport(emission(a, "L", "power", k_e), SpectrumUsage::emission, scene.rgb());
     }

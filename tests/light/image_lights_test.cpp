@@ -381,9 +381,9 @@ TEST(ProjectionLight, SlideAndEmission) {
 namespace prism {
 namespace {
 
-// pbrt-v4's emission image on an area light: seen directly it shows the image over the shape's
-// (u, v) read at (u, 1 − v) (row 0 of the file at v = 1), and the light it casts — by light
-// samples at their own (u, v) and by photons leaving from theirs — agrees.
+// pbrt-v4's emission image on an area light (a triangle mesh, a bilinear patch): seen directly it
+// shows the image over the shape's (u, v) read at (u, 1 − v) (row 0 of the file at v = 1), and the
+// light it casts — by light samples at their own (u, v) and by photons leaving from theirs — agrees.
 TEST(AreaLightImage, ShowsTheImageAndLightsTheScene) {
   // 8 × 8 in quadrants: top rows red | green, bottom rows blue | white.
   std::vector<Rgb> quadrants(64);
@@ -391,32 +391,36 @@ TEST(AreaLightImage, ShowsTheImageAndLightsTheScene) {
     for (int x = 0; x < 8; ++x)
       quadrants[std::size_t(y * 8 + x)] = y < 4 ? (x < 4 ? Rgb{4, 0, 0} : Rgb{0, 4, 0}) : (x < 4 ? Rgb{0, 0, 4} : Rgb{4, 4, 4});
   const auto path = write_map("panel.exr", 8, 8, quadrants);
-  const std::string panel = "AttributeBegin AreaLightSource \"diffuse\" \"string filename\" \"" + path.string() + "\" "
-                            "Shape \"trianglemesh\" \"point3 P\" [-1 -1 0  1 -1 0  1 1 0  -1 1 0] \"point2 uv\" [0 0 1 0 1 1 0 1] "
-                            "\"integer indices\" [0 1 2 0 2 3] AttributeEnd ";
-  {
-    // The camera looks at the panel from +z with +y up: u grows to the right, v upwards.
-    const auto seen = build(R"("path" "integer maxdepth" 1)", panel, 4, "", "LookAt 0 0 6  0 0 0  0 1 0");
+  // A triangle mesh, and a bilinear patch with the same (u, v).
+  for (const std::string shape : {"Shape \"trianglemesh\" \"point3 P\" [-1 -1 0  1 -1 0  1 1 0  -1 1 0] \"point2 uv\" [0 0 1 0 1 1 0 1] "
+                                  "\"integer indices\" [0 1 2 0 2 3]",
+                                  "Shape \"bilinearmesh\" \"point3 P\" [-1 -1 0  1 -1 0  -1 1 0  1 1 0] \"integer indices\" [0 1 2 3]"}) {
+    const std::string panel = "AttributeBegin AreaLightSource \"diffuse\" \"string filename\" \"" + path.string() + "\" " + shape +
+                              " AttributeEnd ";
+    {
+      // The camera looks at the panel from +z with +y up: u grows to the right, v upwards.
+      const auto seen = build(R"("path" "integer maxdepth" 1)", panel, 4, "", "LookAt 0 0 6  0 0 0  0 1 0");
+      RenderStats stats;
+      const Image image = seen.render(stats).to_image(RgbColorSpace::srgb());
+      // pbrt-v4's LookAt frames are left-handed: seen from +z, world +x (growing u) is the image's left.
+      const Rgb low_left = image.pixel(4, 11), low_right = image.pixel(11, 11), up_left = image.pixel(4, 4), up_right = image.pixel(11, 4);
+      EXPECT_GT(up_right.r, 3 * (up_right.g + up_right.b)) << "u = 0, v = 1: the file's top-left texel (red)";
+      EXPECT_GT(up_left.g, 3 * (up_left.r + up_left.b)) << "u = 1, v = 1: green";
+      EXPECT_GT(low_right.b, 3 * (low_right.r + low_right.g)) << "u = 0, v = 0: blue";
+      EXPECT_GT(std::min({low_left.r, low_left.g, low_left.b}), 1.0f) << "u = 1, v = 0: white";
+    }
+    // The panel turned to face down, 1 above a floor seen from the side, under the panel.
+    const std::string lit = "AttributeBegin Translate 0 1 0 Rotate 90 1 0 0 " + panel +
+                            " AttributeEnd Material \"diffuse\" \"rgb reflectance\" [0.5 0.5 0.5] "
+                            "Shape \"trianglemesh\" \"point3 P\" [-3 0 -3  3 0 -3  3 0 3  -3 0 3] \"integer indices\" [0 2 1 0 3 2]";
+    const std::string beside = "LookAt 2.5 0.6 2.5  0 0 0  0 1 0";
     RenderStats stats;
-    const Image image = seen.render(stats).to_image(RgbColorSpace::srgb());
-    // pbrt-v4's LookAt frames are left-handed: seen from +z, world +x (growing u) is the image's left.
-    const Rgb low_left = image.pixel(4, 11), low_right = image.pixel(11, 11), up_left = image.pixel(4, 4), up_right = image.pixel(11, 4);
-    EXPECT_GT(up_right.r, 3 * (up_right.g + up_right.b)) << "u = 0, v = 1: the file's top-left texel (red)";
-    EXPECT_GT(up_left.g, 3 * (up_left.r + up_left.b)) << "u = 1, v = 1: green";
-    EXPECT_GT(low_right.b, 3 * (low_right.r + low_right.g)) << "u = 0, v = 0: blue";
-    EXPECT_GT(std::min({low_left.r, low_left.g, low_left.b}), 1.0f) << "u = 1, v = 0: white";
+    const Rgb path_traced = centre_pixels(build(R"("path" "integer maxdepth" 1)", lit, 256, "", beside).render(stats));
+    const Rgb photons = centre_pixels(build(R"("sppm" "integer maxdepth" 1 "integer photonsperiteration" 100000 "bool directlighting" false)",
+                                            lit, 32, "", beside)
+                                          .render(stats));
+    expect_photons_match_paths(path_traced, photons, 0.06);
   }
-  // The panel turned to face down, 1 above a floor seen from the side, under the panel.
-  const std::string lit = "AttributeBegin Translate 0 1 0 Rotate 90 1 0 0 " + panel +
-                          " AttributeEnd Material \"diffuse\" \"rgb reflectance\" [0.5 0.5 0.5] "
-                          "Shape \"trianglemesh\" \"point3 P\" [-3 0 -3  3 0 -3  3 0 3  -3 0 3] \"integer indices\" [0 2 1 0 3 2]";
-  const std::string beside = "LookAt 2.5 0.6 2.5  0 0 0  0 1 0";
-  RenderStats stats;
-  const Rgb path_traced = centre_pixels(build(R"("path" "integer maxdepth" 1)", lit, 256, "", beside).render(stats));
-  const Rgb photons = centre_pixels(build(R"("sppm" "integer maxdepth" 1 "integer photonsperiteration" 100000 "bool directlighting" false)",
-                                          lit, 32, "", beside)
-                                        .render(stats));
-  expect_photons_match_paths(path_traced, photons, 0.06);
 }
 
 // On a sphere and on a partial sphere, the image is laid over pbrt-v4's (u, v): a map red in
@@ -451,17 +455,11 @@ TEST(AreaLightImage, OnSpheresAndQuadrics) {
   }
 }
 
-TEST(AreaLightImage, NotOnPatchesAndNotWithL) {
+TEST(AreaLightImage, NotWithL) {
   const auto path = write_map("panel2.exr", 2, 2, std::vector<Rgb>(4, Rgb{1, 1, 1}));
-  const auto attempt = [&](const std::string& shape, const std::string& extra) {
-    return build_error("AreaLightSource \"diffuse\" \"string filename\" \"" + path.string() + "\" " + extra + " " + shape);
-  };
-  EXPECT_NE(attempt("Shape \"bilinearmesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0 1 1 0] \"integer indices\" [0 1 2 3]", "")
-                .find("triangle meshes and quadrics"),
-            std::string::npos);
-  EXPECT_NE(attempt("Shape \"trianglemesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0] \"integer indices\" [0 1 2]", "\"rgb L\" [1 1 1]")
-                .find("not both"),
-            std::string::npos);
+  const std::string error = build_error("AreaLightSource \"diffuse\" \"string filename\" \"" + path.string() +
+                                        "\" \"rgb L\" [1 1 1] Shape \"trianglemesh\" \"point3 P\" [0 0 0 1 0 0 0 1 0] \"integer indices\" [0 1 2]");
+  EXPECT_NE(error.find("not both"), std::string::npos) << error;
 }
 
 }  // namespace
