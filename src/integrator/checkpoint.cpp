@@ -232,15 +232,22 @@ void PeriodicCheckpoint::write(bool last) {
 }
 
 std::uint64_t scene_hash(const SceneDescription& d, const std::filesystem::path& scene_file) {
-  // The files the description was read from: each entity and parameter knows its own.
+  // The files the description was read from (each entity and parameter knows its own), and the
+  // data files its parameters name: meshes, images, lens descriptions (not spectrum files: they
+  // are read while parsing, docs/checkpoints.md).
   std::set<std::string> files{scene_file.string()};
   const auto entity = [&](const EntityBase& e) {
     if (!e.where.file.empty()) files.insert(e.where.file);
-    for (const Parameter& p : e.params.parameters())
+    for (const Parameter& p : e.params.parameters()) {
       if (!p.where.file.empty()) files.insert(p.where.file);
+      if (p.type == ParameterType::string && p.strings.size() == 1 && (p.name == "filename" || p.name == "lensfile"))
+        files.insert(resolve_scene_path(p.strings[0], p.main_folder, std::filesystem::path(p.where.file).parent_path()).string());
+    }
   };
   if (d.camera) entity(*d.camera);
-  for (const EntityBase* e : {&d.film, &d.pixel_filter, &d.sampler, &d.integrator}) entity(*e);
+  // (Not the film: its "filename" is the output.)
+  for (const EntityBase* e : {&d.pixel_filter, &d.sampler, &d.integrator}) entity(*e);
+  if (!d.film.where.file.empty()) files.insert(d.film.where.file);
   for (const auto& e : d.shapes) entity(e);
   for (const auto& e : d.lights) entity(e);
   for (const auto& e : d.materials) entity(e);
@@ -250,12 +257,33 @@ std::uint64_t scene_hash(const SceneDescription& d, const std::filesystem::path&
     for (const auto& e : instance.shapes) entity(e);
   for (const auto& use : d.instance_uses)
     if (!use.where.file.empty()) files.insert(use.where.file);
-  // Contents alone, so that a scene folder may move; in the order of the files' names.
+  // Contents alone, so that a scene folder may move; in the order of the files' names. A file
+  // above 64 MiB (a large mesh) is hashed by its size and its first and last MiB, so that resuming
+  // does not read gigabytes again.
   Fnv fnv;
+  constexpr std::uintmax_t kWhole = std::uintmax_t(64) << 20, kPart = std::uintmax_t(1) << 20;
   for (const std::string& file : files) {
+    std::error_code ec;
+    const std::uintmax_t size = std::filesystem::file_size(file, ec);
     std::ifstream in(file, std::ios::binary);
-    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    fnv.add(bytes);
+    if (ec || !in) {
+      fnv.add("(missing) " + file);
+      continue;
+    }
+    const auto read = [&](std::uintmax_t offset, std::uintmax_t count) {
+      std::string bytes(std::size_t(count), '\0');
+      in.seekg(std::streamoff(offset));
+      in.read(bytes.data(), std::streamsize(count));
+      bytes.resize(std::size_t(in.gcount()));
+      fnv.add(bytes);
+    };
+    if (size <= kWhole) {
+      read(0, size);
+    } else {
+      fnv.add(std::to_string(size));
+      read(0, kPart);
+      read(size - kPart, kPart);
+    }
   }
   return fnv.h;
 }

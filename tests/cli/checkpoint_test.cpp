@@ -376,6 +376,26 @@ TEST_F(CheckpointErrors, OtherSceneOrSettings) {
   expect_refused(run(resume(file("a.ckpt"), "--spp 16 --pass-range 0 3")), file("a.ckpt"), "other settings", outputs());
 }
 
+// A mesh file the scene names is part of the scene: changed under the same name, the checkpoint
+// is another scene's.
+TEST_F(CheckpointErrors, ChangedMeshFile) {
+  const fs::path ply = scene_.folder() / "block.ply";
+  const auto write_ply = [&](const char* z) {
+    write_bytes(ply, std::string("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                                 "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 ") +
+                         z + "\n0.5 0 " + z + "\n0 0.5 " + z + "\n3 0 1 2\n");
+  };
+  write_ply("0");
+  const prism::testing::TemporaryFile with_mesh("mesh.pbrt", box_scene(kCases[0].integrator) + "Shape \"plymesh\" \"string filename\" \"" +
+                                                                  ply.string() + "\"\n");
+  const std::string render = "render " + with_mesh.path().string() + " --seed 7 --threads 2 --quiet ";
+  const std::string part = (with_mesh.folder() / "part.ckpt").string();
+  ASSERT_EQ(run(render + "--pass-range 0 3 --checkpoint " + part).status, 0);
+  write_ply("0.1");
+  expect_refused(run(render + "--resume " + part + " -o " + out().string() + " --checkpoint " + file("out.ckpt")), part,
+                 "another scene", outputs());
+}
+
 TEST_F(CheckpointErrors, TruncatedCorruptOrOtherVersion) {
   const std::string bytes = read_bytes(file("a.ckpt"));
   ASSERT_GT(bytes.size(), 200u);
