@@ -25,8 +25,8 @@ class AnimatedTransform {
   // The transform at f ∈ [0, 1] of the way from the start to the end key.
   Transform at(float f) const;
   // Transforms at f = k / (K − 1), k = 0 … K − 1, so that interpolating their matrices linearly
-  // (what Embree's matrix motion blur does) stays within about 10⁻⁴ of at(f) relative to the
-  // object's size: two keys when nothing rotates (then the interpolation is exact), more the more
+  // (what Embree's matrix motion blur does) stays within about 10⁻⁴ of at(f), relative to a
+  // point's distance from the object-space origin: two keys when nothing rotates (then the interpolation is exact), more the more
   // it turns; at most 129, Embree's limit.
   std::vector<Transform> linear_steps() const;
 
@@ -40,7 +40,7 @@ class AnimatedTransform {
 
   Transform start_, end_;
   bool moves_ = false;
-  std::array<Decomposition, 2> keys_;
+  std::array<Decomposition, 2> keys_{};
 };
 
 }  // namespace prism

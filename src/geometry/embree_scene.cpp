@@ -449,7 +449,9 @@ SurfaceHit EmbreeScene::object_space_hit(const Shape& shape, const RTCRayHit& rh
     hit.ng = hit.ns = s.inward_normals ? -Normal3(offset) : Normal3(offset);
     constexpr float pi = 3.14159265358979323846f;
     hit.uv = sphere_uv(s, offset);
-    const float x = dot(offset, s.axis_x), y = dot(offset, s.axis_y), z = std::clamp(dot(offset, s.axis_z), -1.0f, 1.0f);
+    float x = dot(offset, s.axis_x);
+    const float y = dot(offset, s.axis_y), z = std::clamp(dot(offset, s.axis_z), -1.0f, 1.0f);
+    if (x == 0.0f && y == 0.0f) x = 1e-5f;  // at a pole ∂p/∂u would vanish (pbrt-v4 nudges x alike)
     const float phi = 2.0f * pi * hit.uv.x, sin_theta = std::sqrt(std::max(0.0f, 1.0f - z * z));
     const float r = s.radius, cos_phi = std::cos(phi), sin_phi = std::sin(phi);
     hit.dpdu = (2.0f * pi * r) * (-(y * s.axis_x) + x * s.axis_y);

@@ -293,7 +293,7 @@ void emit(const RenderScene& scene, const PhotonWavelengths& wavelengths, std::s
   // against must be open sky (a photon heading out of the room, or one with something outside
   // between the portal and the sky, is dropped), as an eye ray's escape test requires.
   if (const auto* image = std::get_if<ImageInfiniteLight>(&l); image && image->portal) {
-    const Ray back{e.ray.origin, -e.ray.direction};
+    const Ray back{e.ray.origin, -e.ray.direction, c.time};
     if (scene.geometry.occluded(back, INFINITY)) return;
   }
   photon.ray = e.ray;

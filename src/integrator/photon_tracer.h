@@ -86,7 +86,8 @@ struct FixedWavelength {
 
 // Traces photon `index` of a pass (its random stream hashed from seed, pass and index) and calls
 // deposit for every non-specular surface it reaches; at `fixed`'s wavelength when it is given,
-// and at `time` (in a scene with motion; otherwise a time drawn over the shutter).
+// and at `time` when it is given; else, when shapes move, at a time drawn over the shutter (and
+// at time 0 when nothing moves).
 void trace_photon(const RenderScene& scene, const PhotonSettings& settings, const PhotonWavelengths& wavelengths,
                   std::uint64_t seed, std::uint64_t pass, std::uint64_t index,
                   const std::function<void(const PhotonHit&)>& deposit, PhotonTraceStats& stats,

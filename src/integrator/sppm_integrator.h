@@ -53,8 +53,8 @@ struct SppmStats {
   std::size_t bytes_per_visible_point = 0;
   float initial_radius = 0.0f, final_radius = 0.0f;
   // Wall time of each phase, summed over passes: eye pass, visible-point grid, photon tracing with
-  // the gather into visible points (one loop: a photon deposits as it goes), and the merge of the
-  // deposits with the pass's estimate.
+  // the gather into visible points (a photon deposits as it goes) and the merge of each wave's
+  // deposits, and the pass's estimate.
   double eye_seconds = 0.0, grid_seconds = 0.0, photon_seconds = 0.0, estimate_seconds = 0.0;
 };
 

@@ -437,6 +437,7 @@ class Parser {
       in_world_ = true;
       if (!film_given_) scene_.film_color_space = gs_.color_space;
       gs_.ctm = {};
+      active_ = ActiveTransform::all;  // as pbrt-v4 resets it
       named_coordinate_systems_["world"] = {};
     } else if (d == "WorldEnd") {
       warn(where, "WorldEnd (pbrt-v3) ignored");

@@ -31,7 +31,7 @@ struct FilmSettings {
   int film_height() const { return y1 < 0 ? height : y1 - y0; }
   std::optional<SpectralBuckets> spectral;  // Film "spectral"
   std::string filename = "pbrt.exr";
-  float iso = 100.0f, exposure_time = 1.0f;  // "iso", "exposuretime"
+  float iso = 100.0f, exposure_time = 1.0f;  // "iso"; the camera's shutterclose − shutteropen
   float white_balance = 0.0f;                // "whitebalance" (K): 0, none
   std::string sensor = "cie1931";            // "sensor": the XYZ matching functions
   float max_component_value = std::numeric_limits<float>::infinity();  // "maxcomponentvalue"

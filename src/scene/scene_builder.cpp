@@ -114,7 +114,14 @@ CoatedDiffuseMaterial subsurface_substitute(const MaterialEntity& m, TextureBuil
   if (p.has("name"))
     warn(fmt::format("{}: subsurface \"name\" \"{}\": prism has no measured media; \"sigma_a\" and \"sigma_s\" (or pbrt-v4's defaults) are used instead",
                      m.where.to_string(), p.get_string("name", "")));
-  if (p.has("reflectance")) {
+  // pbrt-v4's order: "sigma_a" with "sigma_s" (both or neither), else "reflectance", else its
+  // default coefficients.
+  const bool coefficients = p.has("sigma_a") || p.has("sigma_s");
+  if (coefficients && !(p.has("sigma_a") && p.has("sigma_s")))
+    throw InputError(where_of(m, p.has("sigma_a") ? "sigma_a" : "sigma_s"),
+                     "subsurface: give both \"sigma_a\" and \"sigma_s\", or neither");
+  const float g = p.get_float("g", 0.0f);
+  if (!coefficients && p.has("reflectance")) {
     c.reflectance = textures.spectrum_parameter(p, "reflectance", SpectrumKind::reflectance, Spectrum::constant(1.0f));
   } else {
     // pbrt-v4's defaults (in mm⁻¹) when no coefficients are given, lifted as its unbounded rgb.
@@ -124,7 +131,6 @@ CoatedDiffuseMaterial subsurface_substitute(const MaterialEntity& m, TextureBuil
     };
     const Spectrum sigma_a = p.get_spectrum("sigma_a", SpectrumKind::unbounded).value_or(unbounded({0.0011f, 0.0024f, 0.014f}));
     const Spectrum sigma_s = p.get_spectrum("sigma_s", SpectrumKind::unbounded).value_or(unbounded({2.55f, 3.21f, 3.77f}));
-    const float g = p.get_float("g", 0.0f);
     const float f_dr = -1.440f / (eta * eta) + 0.710f / eta + 0.668f + 0.0636f * eta, a = (1.0f + f_dr) / (1.0f - f_dr);
     std::vector<float> values;
     for (float lambda = 360.0f; lambda <= 830.0f; lambda += 5.0f) {
@@ -963,7 +969,8 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const
   scene->geometry.set_transform_times(d.transform_times[0], d.transform_times[1]);
   for (const ShapeEntity& shape : d.shapes) {
     const AnimatedTransform motion(shape.render_from_object, shape.render_from_object_end);
-    if (!motion.moves()) {
+    const bool interface = material_index[std::size_t(std::max(shape.material, 0))] == -1;  // not built at all
+    if (!motion.moves() || interface) {
       add_shape(*scene, d, shape, shape.render_from_object, material_index, -1, textures, warn);
       continue;
     }

@@ -1,4 +1,5 @@
-# libFuzzer targets (clang only; configured with -DPRISM_FUZZ=ON by scripts/fuzz). prism_core is
+# libFuzzer targets (clang only; configured with -DPRISM_FUZZ=ON by scripts/build Sanitize, run by
+# scripts/fuzz). prism_core is
 # instrumented too (fuzzer-no-link, through prism_options), so coverage reaches into it.
 foreach(target parser ply obj spectrum gzip)
   add_executable(${target}_fuzzer ${target}_fuzzer.cpp)

@@ -1,7 +1,7 @@
 // Motion blur against closed forms: a black square sliding across the shutter in front of the
 // camera, or the camera sliding past it (only camera rays need their time), and the same square between a point light and a
-// floor, whose soft shadow the path tracer finds by shadow rays and sppm by photons that carry
-// their own time (with the square itself in view).
+// floor, whose soft shadow the path tracer finds by shadow rays and sppm by photons traced at
+// their pass's time (with the square itself in view).
 #include "render_support.h"
 
 #include <gtest/gtest.h>

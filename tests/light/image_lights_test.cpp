@@ -381,6 +381,17 @@ TEST(ProjectionLight, SlideAndEmission) {
 namespace prism {
 namespace {
 
+// The centre of the view lit alike by light samples (path tracing, 256 spp) and by photons alone
+// (sppm, 32 passes of 100 k).
+void expect_lit_alike_by_photons_and_paths(const std::string& world, const std::string& camera, double tolerance) {
+  RenderStats stats;
+  const Rgb paths = centre_pixels(build(R"("path" "integer maxdepth" 1)", world, 256, "", camera).render(stats));
+  const Rgb photons = centre_pixels(build(R"("sppm" "integer maxdepth" 1 "integer photonsperiteration" 100000 "bool directlighting" false)",
+                                          world, 32, "", camera)
+                                        .render(stats));
+  expect_photons_match_paths(paths, photons, tolerance);
+}
+
 // pbrt-v4's emission image on an area light (a triangle mesh, a bilinear patch): seen directly it
 // shows the image over the shape's (u, v) read at (u, 1 − v) (row 0 of the file at v = 1), and the
 // light it casts — by light samples at their own (u, v) and by photons leaving from theirs — agrees.
@@ -413,13 +424,7 @@ TEST(AreaLightImage, ShowsTheImageAndLightsTheScene) {
     const std::string lit = "AttributeBegin Translate 0 1 0 Rotate 90 1 0 0 " + panel +
                             " AttributeEnd Material \"diffuse\" \"rgb reflectance\" [0.5 0.5 0.5] "
                             "Shape \"trianglemesh\" \"point3 P\" [-3 0 -3  3 0 -3  3 0 3  -3 0 3] \"integer indices\" [0 2 1 0 3 2]";
-    const std::string beside = "LookAt 2.5 0.6 2.5  0 0 0  0 1 0";
-    RenderStats stats;
-    const Rgb path_traced = centre_pixels(build(R"("path" "integer maxdepth" 1)", lit, 256, "", beside).render(stats));
-    const Rgb photons = centre_pixels(build(R"("sppm" "integer maxdepth" 1 "integer photonsperiteration" 100000 "bool directlighting" false)",
-                                            lit, 32, "", beside)
-                                          .render(stats));
-    expect_photons_match_paths(path_traced, photons, 0.06);
+    expect_lit_alike_by_photons_and_paths(lit, "LookAt 2.5 0.6 2.5  0 0 0  0 1 0", 0.06);
   }
 }
 
@@ -446,12 +451,7 @@ TEST(AreaLightImage, OnSpheresAndQuadrics) {
     const Rgb blue_side = centre_pixels(build(R"("path" "integer maxdepth" 1)", lit, 64, "", "LookAt 0 0.6 3  0 0 1.5  0 1 0").render(stats));
     EXPECT_GT(blue_side.b, 4.0f * blue_side.r) << shape;
     // On the −x side, by both halves.
-    const std::string beside = "LookAt -3 0.6 0  -1.5 0 0  0 1 0";
-    const Rgb paths = centre_pixels(build(R"("path" "integer maxdepth" 1)", lit, 256, "", beside).render(stats));
-    const Rgb photons = centre_pixels(build(R"("sppm" "integer maxdepth" 1 "integer photonsperiteration" 100000 "bool directlighting" false)",
-                                            lit, 32, "", beside)
-                                          .render(stats));
-    expect_photons_match_paths(paths, photons, 0.08);
+    expect_lit_alike_by_photons_and_paths(lit, "LookAt -3 0.6 0  -1.5 0 0  0 1 0", 0.08);
   }
 }
 

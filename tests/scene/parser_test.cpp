@@ -289,6 +289,7 @@ TEST(Parser, ActiveTransformSetsTheTwoKeys) {
       ActiveTransform StartTime Translate 0 0 5
       Shape "moving"
     AttributeEnd
+    Translate 0 0 1
     Shape "still"
     ActiveTransform EndTime Scale 2 2 2
     CoordinateSystem "later"
@@ -302,16 +303,21 @@ TEST(Parser, ActiveTransformSetsTheTwoKeys) {
   ASSERT_EQ(s.shapes.size(), 3u);
   expect_point(s.shapes[0].render_from_object(Point3(0, 0, 0)), Point3(1, 0, 5));
   expect_point(s.shapes[0].render_from_object_end(Point3(0, 0, 0)), Point3(1, 3, 0));
-  expect_point(s.shapes[1].render_from_object(Point3(0, 0, 0)), Point3(1, 0, 0));
-  expect_point(s.shapes[1].render_from_object_end(Point3(0, 0, 0)), Point3(1, 0, 0));
+  // AttributeEnd restored ActiveTransform All: the Translate after it moves both keys.
+  expect_point(s.shapes[1].render_from_object(Point3(0, 0, 0)), Point3(1, 0, 1));
+  expect_point(s.shapes[1].render_from_object_end(Point3(0, 0, 0)), Point3(1, 0, 1));
   // CoordSysTransform restores both keys.
-  expect_point(s.shapes[2].render_from_object(Point3(1, 0, 0)), Point3(2, 0, 0));
-  expect_point(s.shapes[2].render_from_object_end(Point3(1, 0, 0)), Point3(3, 0, 0));
+  expect_point(s.shapes[2].render_from_object(Point3(1, 0, 0)), Point3(2, 0, 1));
+  expect_point(s.shapes[2].render_from_object_end(Point3(1, 0, 0)), Point3(3, 0, 1));
   ASSERT_EQ(s.instance_uses.size(), 1u);
-  expect_point(s.instance_uses[0].render_from_instance(Point3(1, 0, 0)), Point3(2, 0, 0));
-  expect_point(s.instance_uses[0].render_from_instance_end(Point3(1, 0, 0)), Point3(3, 0, 0));
-  EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:13: a light cannot move; the start-time transform is used"));
-  EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:14: a shape in an object definition cannot move"));
+  expect_point(s.instance_uses[0].render_from_instance(Point3(1, 0, 0)), Point3(2, 0, 1));
+  expect_point(s.instance_uses[0].render_from_instance_end(Point3(1, 0, 0)), Point3(3, 0, 1));
+  EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:14: a light cannot move; the start-time transform is used"));
+  EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:15: a shape in an object definition cannot move"));
+  // WorldBegin resets ActiveTransform to All, as pbrt-v4 does.
+  const SceneDescription reset = parse("ActiveTransform EndTime WorldBegin Translate 1 0 0 Shape \"a\"");
+  expect_point(reset.shapes[0].render_from_object(Point3(0, 0, 0)), Point3(1, 0, 0));
+  expect_point(reset.shapes[0].render_from_object_end(Point3(0, 0, 0)), Point3(1, 0, 0));
   EXPECT_THROW(parse("WorldBegin TransformTimes 0 1"), InputError);
   EXPECT_THROW(parse("TransformTimes 1 0"), InputError);
 }
