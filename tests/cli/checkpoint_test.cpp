@@ -57,7 +57,8 @@ void write_bytes(const fs::path& path, const std::string& bytes) { std::ofstream
 
 // A 16×16 diffuse box (the photon tests' walls, included) with 32-bit float output, so that
 // images compare bit for bit.
-std::string box_scene(const std::string& integrator, const std::string& light_scale = "4", const std::string& film = "rgb") {
+std::string box_scene(const std::string& integrator, const std::string& light_scale = "4", const std::string& film = "rgb",
+                      const std::string& world = "") {
   return "LookAt 0 1 3.4   0 1 0   0 1 0\nCamera \"perspective\" \"float fov\" [ 40 ]\n"
          "Film \"" + film + "\" \"integer xresolution\" [ 16 ] \"integer yresolution\" [ 16 ] \"bool savefp16\" false\n"
          "Sampler \"sobol\" \"integer pixelsamples\" [ 8 ]\n" +
@@ -67,14 +68,20 @@ std::string box_scene(const std::string& integrator, const std::string& light_sc
          " ]\n  Shape \"trianglemesh\" \"integer indices\" [ 0 1 2  0 2 3 ]\n"
          "    \"point3 P\" [ -0.4 1.98 -0.4   0.4 1.98 -0.4   0.4 1.98 0.4   -0.4 1.98 0.4 ]\nAttributeEnd\n"
          "Include \"" +
-         std::string(PRISM_TEST_DATA_DIR) + "/photon-box-common.inc\"\n";
+         std::string(PRISM_TEST_DATA_DIR) + "/photon-box-common.inc\"\n" + world;
 }
 
 struct Case {
   const char* name;
   const char* integrator;
   const char* film = "rgb";  // "spectral": buckets in the state too; "gbuffer": its channels
+  const char* world = "";     // more of the world: something that moves
 };
+// A block sliding across the shutter: path samples draw their times, sppm passes take theirs.
+constexpr const char* kMovingBlock =
+    "AttributeBegin ActiveTransform EndTime Translate 0.6 0 0 ActiveTransform All Translate -0.3 0.5 0\n"
+    "  Shape \"trianglemesh\" \"point3 P\" [-0.2 0 0  0.2 0 0  0.2 0.4 0  -0.2 0.4 0] \"integer indices\" [0 1 2 0 2 3]\n"
+    "AttributeEnd\n";
 const Case kCases[] = {
     {"path", "Integrator \"path\" \"integer maxdepth\" [ 5 ]"},
     {"sppm_global", "Integrator \"sppm\" \"integer iterations\" [ 6 ] \"integer photonsperiteration\" [ 3000 ]"},
@@ -85,6 +92,9 @@ const Case kCases[] = {
     {"sppm_global_spectral", "Integrator \"sppm\" \"integer iterations\" [ 6 ] \"integer photonsperiteration\" [ 3000 ]",
      "spectral"},
     {"ppm_spectral", "Integrator \"ppm\" \"integer iterations\" [ 6 ] \"integer photonsperiteration\" [ 3000 ]", "spectral"},
+    {"path_motion", "Integrator \"path\" \"integer maxdepth\" [ 5 ]", "rgb", kMovingBlock},
+    {"sppm_global_motion", "Integrator \"sppm\" \"integer iterations\" [ 6 ] \"integer photonsperiteration\" [ 3000 ]", "rgb",
+     kMovingBlock},
 };
 
 // The image's floats, or empty when the file is missing.
@@ -104,7 +114,7 @@ int passes_in(const fs::path& checkpoint) { return prism::read_checkpoint(checkp
 
 class Checkpoints : public ::testing::TestWithParam<Case> {
  protected:
-  Checkpoints() : scene_("box.pbrt", box_scene(GetParam().integrator, "4", GetParam().film)) {}
+  Checkpoints() : scene_("box.pbrt", box_scene(GetParam().integrator, "4", GetParam().film, GetParam().world)) {}
   fs::path file(const std::string& name) const { return scene_.folder() / name; }
   std::string render(const std::string& arguments) const {
     return "render " + scene_.path().string() + " --seed 7 --threads 2 --quiet " + arguments;
@@ -288,7 +298,8 @@ TEST_P(Merge, PassRangesMergeToTheSingleRun) {
   EXPECT_EQ(pixels(file("resumed.exr")), merged);
 }
 
-INSTANTIATE_TEST_SUITE_P(IndependentPasses, Merge, ::testing::Values(kCases[0], kCases[1], kCases[4], kCases[5]), kCaseName);
+INSTANTIATE_TEST_SUITE_P(IndependentPasses, Merge, ::testing::Values(kCases[0], kCases[1], kCases[4], kCases[5], kCases[8]),
+                         kCaseName);
 
 // --progress json: one JSON object a line per pass, for schedulers; resumed, the passes count on
 // from the checkpoint's.
