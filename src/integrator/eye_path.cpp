@@ -33,7 +33,9 @@ CameraSample<W> sample_camera(const RenderScene& scene, int x, int y, PixelSampl
   // x + u before filters did.)
   const float px = float(x + scene.film.x0) + 0.5f + fs.dx, py = float(y + scene.film.y0) + 0.5f + fs.dy;
   c.filter_weight = fs.weight;
-  c.ray = scene.camera->generate_ray(px, py, sampler.uniform2());
+  // The camera's weight scales the radiance (the walk's throughput), not the filter weight: the
+  // film divides by the sum of filter weights, and a blocked ray is still a (black) sample.
+  c.camera_weight = scene.camera->generate_ray_weighted(px, py, sampler.uniform2(), c.ray);
   // A time only when something moves, so that still scenes keep their sample sequences.
   if (scene.has_motion()) c.ray = scene.camera->at_time(c.ray, time ? *time : scene.camera->sample_time(sampler.uniform()));
   return c;
@@ -150,6 +152,7 @@ void EyeWalk<W>::record_gbuffer() {
 template <typename W>
 bool EyeWalk<W>::next_vertex(PixelSampler& sampler, std::uint64_t& rays) {
   const RenderScene& scene = *scene_;
+  if (!hit_ && beta_.is_black()) return false;  // a camera ray the lens blocked: nothing to trace
   for (;;) {
     ++rays;
     const bool camera_ray = !hit_;  // (a walk ends at its first miss)
@@ -197,7 +200,7 @@ bool EyeWalk<W>::take(const BsdfSample<W>& bs, PixelSampler& sampler) {
   // glass carries 1/η² of its radiance weight only until it leaves, and must not be culled for it.
   eta_scale_ *= bs.eta * bs.eta;
   if (options_.roulette_depth >= 0 && depth_ >= options_.roulette_depth) {
-    const float survive = std::min(1.0f, beta_.max_value() * eta_scale_);
+    const float survive = std::min(1.0f, beta_.max_value() * eta_scale_ / camera_weight_);
     if (sampler.uniform() >= survive) return false;
     beta_ /= survive;
   }

@@ -47,6 +47,7 @@ struct CameraSample {
   Ray ray;
   W wavelengths;
   float filter_weight = 1.0f;  // the pixel filter's f/pdf, normalised so that its mean is 1
+  float camera_weight = 1.0f;  // the camera's weight of the ray's radiance (0: blocked by a lens)
 };
 // A camera ray through film pixel (x, y) (offset by the film's pixel bounds into the full
 // image), its position drawn from the pixel filter about the pixel's centre, and a lens point;
@@ -112,7 +113,8 @@ class EyeWalk {
  public:
   using Spectrum = SpectrumOf<W>;
   EyeWalk(const RenderScene& scene, const CameraSample<W>& camera, const EyeWalkOptions& options)
-      : scene_(&scene), options_(options), ray_(camera.ray), wavelengths_(camera.wavelengths) {}
+      : scene_(&scene), options_(options), ray_(camera.ray), wavelengths_(camera.wavelengths),
+        beta_(camera.camera_weight), camera_weight_(camera.camera_weight) {}
 
   // Traces the current ray and follows specular surfaces to the next non-specular vertex,
   // adding the emission seen. False when the path escapes, is absorbed, or ends at max_depth
@@ -162,6 +164,7 @@ class EyeWalk {
   bool specular_bounce_ = true;  // the last bounce was specular (or there was none)
   float previous_pdf_ = 1.0f;
   float eta_scale_ = 1.0f;  // Π η² of the refractions taken (BsdfSample::eta)
+  float camera_weight_ = 1.0f;  // in beta_ from the start; roulette leaves it out, as pbrt-v4 does
   Point3 previous_p_;
   EyeChain chain_;
   GBufferSample gbuffer_;

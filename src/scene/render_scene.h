@@ -36,7 +36,7 @@ struct FilmSettings {
   std::string sensor = "cie1931";            // "sensor": the XYZ matching functions
   float max_component_value = std::numeric_limits<float>::infinity();  // "maxcomponentvalue"
   bool save_fp16 = true;                      // "savefp16": half-float EXR
-  float diagonal_mm = 35.0f;                  // "diagonal": read and reported, unused (no realistic camera)
+  float diagonal_mm = 35.0f;                  // "diagonal": the film size of the realistic camera
   const RgbColorSpace* color_space = &RgbColorSpace::srgb();  // "colorspace", or the ColorSpace directive
   std::string color_space_name = "srgb";
   // XYZ → XYZ: the white balance's chromatic adaptation (identity without one).

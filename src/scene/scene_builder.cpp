@@ -777,10 +777,7 @@ void build_film(FilmSettings& film, const SceneDescription& d, const SceneOverri
   film.max_component_value = positive("maxcomponentvalue", std::numeric_limits<float>::infinity());
   film.save_fp16 = p.get_bool("savefp16", true);
   film.diagonal_mm = positive("diagonal", 35.0f);
-  if (p.has("diagonal")) {  // the film's size (mm) matters to pbrt-v4's realistic camera alone
-    warn(fmt::format("{}: film \"diagonal\" is read but unused (it sizes the film of a realistic camera, which prism "
-                     "does not have)", where_of(f, "diagonal").to_string()));
-  }
+  // (The film's size in mm: it matters to the realistic camera alone, as in pbrt-v4.)
   // Colour space: the film's "colorspace", else the ColorSpace directive's.
   const std::string cs_name = p.get_string("colorspace", d.film_color_space);
   film.color_space = RgbColorSpace::named(cs_name);
@@ -922,10 +919,38 @@ std::unique_ptr<const Camera> build_camera(const SceneDescription& d, const Film
         c.camera_from_world, mapping == "equalarea" ? SphericalCameraMapping::equal_area : SphericalCameraMapping::equirectangular,
         film.width, film.height);
   } else if (c.type == "realistic") {
-    throw InputError(c.where, "camera \"realistic\" (lens description files) is not supported yet; expected perspective, "
-                              "orthographic or spherical");
+    const std::filesystem::path path = p.get_filename("lensfile");
+    if (path.empty()) throw InputError(c.where, "realistic camera: expected a \"string lensfile\" (a lens description)");
+    if (!std::filesystem::exists(path))
+      throw InputError(where_of(c, "lensfile"), fmt::format("realistic camera \"lensfile\": no such file {}", path.string()));
+    RealisticCameraSettings cs;
+    cs.elements = read_lens_file(path);
+    cs.aperture_diameter_mm = p.get_float("aperturediameter", 1.0f);
+    if (!(cs.aperture_diameter_mm > 0.0f))
+      throw InputError(where_of(c, "aperturediameter"), "realistic camera \"aperturediameter\": expected a positive diameter (mm)");
+    cs.focus_distance = p.get_float("focusdistance", 10.0f);
+    if (!(cs.focus_distance > 0.0f))
+      throw InputError(where_of(c, "focusdistance"), "realistic camera \"focusdistance\": expected a positive distance (m)");
+    cs.film_diagonal_mm = film.diagonal_mm;
+    const bool has_stop = std::any_of(cs.elements.begin(), cs.elements.end(), [](const LensElement& e) { return e.radius == 0.0f; });
+    if (!has_stop && (p.has("aperturediameter") || p.has("aperture")))
+      throw InputError(FileLocation{path.string()}, "lens description: no aperture stop (a row of radius 0) for the camera's "
+                                                   "\"aperturediameter\" or \"aperture\"");
+    const std::string aperture = p.get_string("aperture", "");
+    if (!aperture.empty())
+      warn(fmt::format("{}: realistic camera \"aperture\" \"{}\": prism's stop is always circular; using a circle of "
+                       "\"aperturediameter\"", where_of(c, "aperture").to_string(), aperture));
+    try {
+      auto realistic = std::make_unique<RealisticCamera>(c.camera_from_world, cs, film.width, film.height);
+      if (realistic->aperture_clamped())
+        warn(fmt::format("{}: realistic camera \"aperturediameter\" {} mm is wider than the lens's stop; clamped to it",
+                         where_of(c, "aperturediameter").to_string(), cs.aperture_diameter_mm));
+      camera = std::move(realistic);
+    } catch (const InputError& error) {
+      throw InputError(where_of(c, "lensfile"), error.what());
+    }
   } else {
-    unsupported(c, "camera", "perspective, orthographic, spherical");
+    unsupported(c, "camera", "perspective, orthographic, spherical, realistic");
   }
   camera->set_shutter(open, close);
   if (c.camera_from_world_end.matrix().m != c.camera_from_world.matrix().m) {

@@ -3,8 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
 #include <random>
+#include <string>
+
+#include "util/error.h"
 
 #include "camera/camera.h"
 #include "geometry/sampling.h"
@@ -163,6 +168,236 @@ TEST(EqualAreaMap, WrapIsContinuousAcrossTheEdges) {
   const Point2 p = wrap_equal_area_square({0.3f, 0.8f});
   EXPECT_EQ(p.x, 0.3f);
   EXPECT_EQ(p.y, 0.8f);
+}
+
+// --- The realistic camera ---
+
+std::filesystem::path write_lens(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / ("prism_camera_test_" + name);
+  std::ofstream(path) << text;
+  return path;
+}
+
+// A biconvex singlet (R = ±50 mm, 5 mm of n = 1.5) and a stop of 8 mm behind it: the
+// lensmaker's equation gives 1/f = (n − 1)(2/R − (n − 1)d/(nR²)), f = 50.85 mm.
+const char* kSinglet = R"(# radius thickness eta aperture
+50    5   1.5  20
+-50   2   1    20   # air behind
+0     45  0    8    # the stop; 45 mm to the film before focusing
+)";
+constexpr double kSingletFocal = 0.0508475;
+
+// Where a camera-space ray comes closest to the axis (its z), and how far it is then.
+std::pair<double, double> axis_crossing(const Ray& r) {
+  const double dx = r.direction.x, dy = r.direction.y;
+  const double t = -(double(r.origin.x) * dx + double(r.origin.y) * dy) / (dx * dx + dy * dy);
+  return {r.origin.z + t * r.direction.z, std::hypot(r.origin.x + t * dx, r.origin.y + t * dy)};
+}
+
+RealisticCamera singlet(float focus_distance, float aperture_mm = 4.0f, int width = 60, int height = 40) {
+  RealisticCameraSettings s;
+  s.elements = read_lens_file(write_lens("singlet.dat", kSinglet));
+  s.focus_distance = focus_distance, s.aperture_diameter_mm = aperture_mm;
+  return RealisticCamera(Transform(), s, width, height);
+}
+
+TEST(RealisticCamera, LensFileRowsInMillimetres) {
+  const auto e = read_lens_file(write_lens("singlet.dat", kSinglet));
+  ASSERT_EQ(e.size(), 3u);
+  EXPECT_FLOAT_EQ(e[0].radius, 50.0f);
+  EXPECT_FLOAT_EQ(e[1].radius, -50.0f);
+  EXPECT_FLOAT_EQ(e[2].thickness, 45.0f);
+  EXPECT_FLOAT_EQ(e[2].aperture, 8.0f);
+  EXPECT_FLOAT_EQ(e[0].eta, 1.5f);
+}
+
+TEST(RealisticCamera, ParallelRaysMeetAtTheThickLensFocus) {
+  const RealisticCamera camera = singlet(1e5f);  // focused at (nearly) infinity
+  const auto lens = camera.thick_lens();
+  EXPECT_NEAR(lens.focal_length, kSingletFocal, 2e-4);
+  // The rear principal plane of an equiconvex lens lies inside it, f behind it is the film.
+  EXPECT_GT(lens.rear_principal_z, camera.rear_z());
+  EXPECT_LT(lens.rear_principal_z, camera.front_z());
+  EXPECT_NEAR(lens.rear_principal_z - lens.focal_length, 0.0, 2e-6);
+  for (float h : {0.0002f, 0.0005f, 0.001f, 0.0015f}) {
+    const auto out = camera.trace_from_scene(Point3(h, 0, 2), Vector3(0, 0, -1));
+    ASSERT_TRUE(out) << h;
+    const auto [z, miss] = axis_crossing(*out);
+    EXPECT_NEAR(z, 0.0, 1e-4) << h;  // on the film, within the singlet's spherical aberration
+    EXPECT_LT(miss, 1e-6);
+  }
+  // Rays beyond the stop's 2 mm radius (behind the lens: a little less in front) are lost.
+  EXPECT_FALSE(camera.trace_from_scene(Point3(0.0025f, 0, 2), Vector3(0, 0, -1)));
+  EXPECT_FALSE(camera.trace_from_film(Point3(0, 0, 0), Vector3(0.5f, 0, 1)));  // outside every aperture
+}
+
+// Rays from one film point through the whole pupil meet at one point at the focus distance.
+TEST(RealisticCamera, TheFocusDistanceImagesToAPoint) {
+  for (float distance : {0.5f, 1.0f, 3.0f}) {
+    const RealisticCamera camera = singlet(distance);
+    const auto b = camera.pupil_bounds(0.0f);
+    int passed = 0;
+    for (int i = 0; i < 16; ++i)
+      for (int j = 0; j < 16; ++j) {
+        const Point3 pupil(std::lerp(b[0], b[2], (i + 0.5f) / 16), std::lerp(b[1], b[3], (j + 0.5f) / 16), camera.rear_z());
+        const auto out = camera.trace_from_film(Point3(0, 0, 0), pupil - Point3(0, 0, 0));
+        if (!out) continue;
+        ++passed;
+        const auto [z, miss] = axis_crossing(*out);
+        EXPECT_LT(miss, 1e-5) << distance;
+        // Near the axis the rays cross at the distance; the marginal ones short of it (the
+        // singlet's spherical aberration), all within a small spot on the plane of focus.
+        if (std::hypot(pupil.x, pupil.y) < 0.0005f) {
+          EXPECT_NEAR(z, distance, 0.01 * distance) << distance;
+        }
+        const double t = (distance - out->origin.z) / out->direction.z;
+        EXPECT_LT(std::hypot(out->origin.x + t * out->direction.x, out->origin.y + t * out->direction.y), 2e-4 * distance);
+      }
+    EXPECT_GT(passed, 100) << distance;  // the pupil's bounds are tight about the stop's image
+    // An off-axis film point: its rays meet at one point of the plane z = distance, mirrored.
+    const Point3 film(0.002f, 0.001f, 0.0f);
+    const auto fb = camera.pupil_bounds(std::hypot(film.x, film.y));
+    double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
+    for (int i = 0; i < 8; ++i)
+      for (int j = 0; j < 8; ++j) {
+        const float c = film.x / std::hypot(film.x, film.y), s = film.y / std::hypot(film.x, film.y);
+        const float lx = std::lerp(fb[0], fb[2], (i + 0.5f) / 8), ly = std::lerp(fb[1], fb[3], (j + 0.5f) / 8);
+        const Point3 pupil(c * lx - s * ly, s * lx + c * ly, camera.rear_z());
+        const auto out = camera.trace_from_film(film, pupil - film);
+        if (!out) continue;
+        const double t = (distance - out->origin.z) / out->direction.z;
+        const double x = out->origin.x + t * out->direction.x, y = out->origin.y + t * out->direction.y;
+        x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+      }
+    EXPECT_LT(x0, 0.0);  // the image is inverted
+    EXPECT_LT(y0, 0.0);
+    EXPECT_LT(std::max(x1 - x0, y1 - y0), 0.002 * distance) << distance;
+  }
+  // Focused elsewhere, the same rays miss that spot at 1 m by far.
+  const RealisticCamera far = singlet(3.0f);
+  const auto out = far.trace_from_film(Point3(0, 0, 0), Vector3(0.0015f, 0, far.rear_z()));
+  ASSERT_TRUE(out);
+  EXPECT_GT(axis_crossing(*out).first, 2.0);
+  const double t = (1.0 - out->origin.z) / out->direction.z;
+  EXPECT_GT(std::abs(out->origin.x + t * out->direction.x), 4 * 2e-4);
+}
+
+// The ray weight (cos⁴θ · pupil area / z²) over the film: smooth, largest at the centre,
+// smaller toward the corners (cos⁴ falloff and vignetting), never NaN; a uniform environment's
+// image is this mean weight.
+TEST(RealisticCamera, WeightsFallOffTowardTheCorners) {
+  const RealisticCamera camera = singlet(2.0f, 8.0f);
+  const auto mean_weight = [&](float x, float y) {
+    double sum = 0.0;
+    for (int i = 0; i < 32; ++i)
+      for (int j = 0; j < 32; ++j) {
+        Ray r;
+        const float w = camera.generate_ray_weighted(x, y, {(i + 0.5f) / 32, (j + 0.5f) / 32}, r);
+        EXPECT_TRUE(std::isfinite(w) && w >= 0.0f);
+        if (w > 0.0f) {
+          EXPECT_GT(r.direction.z, 0.5f);
+        }
+        sum += w;
+      }
+    return sum / 1024.0;
+  };
+  const double centre = mean_weight(30, 20), edge = mean_weight(0, 20), corner = mean_weight(0, 0);
+  EXPECT_GT(centre, edge);
+  EXPECT_GT(edge, corner);
+  EXPECT_GT(corner, 0.3 * centre);  // a 35 mm diagonal behind a 51 mm lens: a gentle falloff
+  // At the centre the exit pupil is the stop itself (the rear element): the mean weight is its
+  // projected solid angle, π r²/(r² + z²) for the disk of radius r at distance z.
+  const double r = 0.004, z = camera.rear_z();
+  EXPECT_NEAR(centre, std::numbers::pi * r * r / (r * r + z * z), 0.04 * centre);
+  // Neighbouring pixels agree (no stripes from the 64 pupil intervals).
+  EXPECT_NEAR(mean_weight(10, 10), mean_weight(11, 10), 0.03 * centre);
+}
+
+TEST(RealisticCamera, RaysLeaveTheFrontOfTheLensIntoTheScene) {
+  const RealisticCamera camera = singlet(2.0f);
+  Ray r;
+  ASSERT_GT(camera.generate_ray_weighted(30, 20, {0.5f, 0.5f}, r), 0.0f);
+  EXPECT_NEAR(r.origin.z, camera.front_z(), 0.002f);
+  EXPECT_NEAR(r.direction.z, 1.0f, 1e-3f);
+  // Raster top left looks to the scene's top left (camera −x, +y), as the perspective camera's.
+  ASSERT_GT(camera.generate_ray_weighted(5, 5, {0.5f, 0.5f}, r), 0.0f);
+  EXPECT_LT(r.direction.x, 0.0f);
+  EXPECT_GT(r.direction.y, 0.0f);
+  // Same as a perspective camera of the same field of view would look.
+  PerspectiveCamera pinhole(Transform(), PerspectiveCameraSettings{}, 60, 40);
+  const Ray p = pinhole.generate_ray(5, 5, {0.5f, 0.5f});
+  EXPECT_LT(p.direction.x, 0.0f);
+  EXPECT_GT(p.direction.y, 0.0f);
+  // The cameras that have no lens weigh every ray 1.
+  EXPECT_EQ(pinhole.generate_ray_weighted(5, 5, {0.5f, 0.5f}, r), 1.0f);
+}
+
+// The double-Gauss 50 mm of pbrt-v4's example scenes (after Tronnier's patent, in Smith's
+// "Modern Lens Design", scaled to 50 mm): paraxially f = 50.36 mm, focused where asked.
+TEST(RealisticCamera, DoubleGaussFocuses) {
+  RealisticCameraSettings s;
+  s.elements = read_lens_file(write_lens("dgauss.dat", R"(# D-GAUSS F/2 22deg HFOV
+# radius  axpos  N      aperture
+29.475    3.76   1.67   25.2
+84.83     0.12   1      25.2
+19.275    4.025  1.67   23
+40.77     3.275  1.699  23
+12.75     5.705  1      18
+0         4.5    0      17.1
+-14.495   1.18   1.603  17
+40.77     6.065  1.658  20
+-20.385   0.19   1      20
+437.065   3.22   1.717  20
+-39.73    0      1      20
+)"));
+  ASSERT_EQ(s.elements.size(), 11u);
+  s.focus_distance = 1.0f, s.aperture_diameter_mm = 6.0f;
+  const RealisticCamera camera(Transform(), s, 30, 20);
+  EXPECT_NEAR(camera.thick_lens().focal_length, 0.050358, 1e-4);
+  int passed = 0;
+  for (float u : {0.45f, 0.5f, 0.55f}) {
+    Ray r;
+    if (!(camera.generate_ray_weighted(15, 10, {u, 0.5f}, r) > 0.0f)) continue;
+    ++passed;
+    const double t = (1.0 - r.origin.z) / r.direction.z;
+    EXPECT_LT(std::hypot(r.origin.x + t * r.direction.x, r.origin.y + t * r.direction.y), 2e-4);
+  }
+  EXPECT_EQ(passed, 3);
+  Ray r;
+  EXPECT_GT(camera.generate_ray_weighted(15, 10, {0.5f, 0.5f}, r), camera.generate_ray_weighted(0, 0, {0.5f, 0.5f}, r));
+}
+
+std::string lens_error(const std::string& text) {
+  try {
+    read_lens_file(write_lens("bad.dat", text));
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(RealisticCamera, BadLensFilesAreErrorsWithTheirLine) {
+  const std::string file = (std::filesystem::temp_directory_path() / "prism_camera_test_bad.dat").string();
+  EXPECT_EQ(lens_error("# ok\n50 5 1.5 20\n-50 2 1\n"),
+            file + ":3: lens description: expected 4 numbers a row (radius, thickness, index of refraction, aperture diameter), got 3");
+  EXPECT_EQ(lens_error("50 5 1.5 20\n-50 2 x1 20\n"), file + ":2: lens description: \"x1\" is not a number");
+  EXPECT_EQ(lens_error("50 5 1.5 20 -50 2 1 20\n"),
+            file + ":1: lens description: expected 4 numbers a row (radius, thickness, index of refraction, aperture diameter), got 8");
+  EXPECT_EQ(lens_error("50 5 1.5 0\n"), file + ":1: lens description: expected a positive aperture diameter");
+  EXPECT_EQ(lens_error("5 5 1.5 20\n"), file + ":1: lens description: the aperture is wider than the sphere of the interface's radius");
+  EXPECT_EQ(lens_error("# nothing\n"), file + ": lens description: no lens elements");
+  EXPECT_NE(lens_error("50 5 1.5 nan\n").find(":1: lens description: \"nan\" is not a number"), std::string::npos);
+  try {
+    read_lens_file(std::filesystem::temp_directory_path() / "prism_camera_test_missing.dat");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("prism_camera_test_missing.dat: cannot open the lens description file"), std::string::npos);
+  }
+  // A lens that cannot focus so close: an error, not a NaN film distance.
+  RealisticCameraSettings s;
+  s.elements = read_lens_file(write_lens("singlet.dat", kSinglet));
+  s.focus_distance = 0.1f;
+  EXPECT_THROW(RealisticCamera(Transform(), s, 10, 10), InputError);
 }
 
 }  // namespace

@@ -8,8 +8,11 @@
 #include <tbb/global_control.h>
 
 #include <cmath>
+#include <fstream>
+#include <filesystem>
 #include <numbers>
 
+#include "camera/camera.h"
 #include "scene/parser.h"
 #include "scene/scene_builder.h"
 #include "spectrum/cie.h"
@@ -44,6 +47,40 @@ std::pair<double, double> mean_luminance(const Film& film) {
     }
   const double mean = sum / n;
   return {mean, std::sqrt(std::max(0.0, sum2 / n - mean * mean) / n)};
+}
+
+// A uniform environment seen through the realistic camera (a singlet, its 8 mm stop at the
+// rear): each pixel is L times the mean ray weight, the projected solid angle of the exit pupil,
+// π r²/(r² + z²) at the centre, falling off smoothly toward the corners; no NaN.
+TEST(PathIntegrator, UniformEnvironmentThroughARealisticCamera) {
+  const auto lens = std::filesystem::temp_directory_path() / "prism_path_integrator_test_singlet.dat";
+  std::ofstream(lens) << "50 5 1.5 20\n-50 2 1 20\n0 45 0 8\n";
+  const auto scene = build(fmt::format(R"(
+    LookAt 0 0 0  0 0 1  0 1 0
+    Camera "realistic" "string lensfile" "{}" "float aperturediameter" 8 "float focusdistance" 2
+    Film "rgb" "integer xresolution" 24 "integer yresolution" 16
+    Integrator "path" "integer maxdepth" 5
+    WorldBegin
+    LightSource "infinite" "spectrum L" "stdillum-E"
+    Translate 0 0 -10
+    Shape "sphere" "float radius" 0.1)", lens.string()));  // behind the camera
+  const auto* camera = dynamic_cast<const RealisticCamera*>(scene->camera.get());
+  ASSERT_NE(camera, nullptr);
+  const Film film = render(*scene, 4096, 1, 5);
+  const auto Y = [&](int x, int y) { return double(film.mean(x, y).y); };
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 24; ++x) ASSERT_TRUE(std::isfinite(Y(x, y)) && Y(x, y) > 0.0) << x << " " << y;
+  const double r = 0.004, z = camera->rear_z();
+  const double centre = 0.25 * (Y(11, 7) + Y(12, 7) + Y(11, 8) + Y(12, 8));
+  EXPECT_NEAR(centre, std::numbers::pi * r * r / (r * r + z * z), 0.03 * centre);
+  const double corner = 0.25 * (Y(0, 0) + Y(23, 0) + Y(0, 15) + Y(23, 15));
+  EXPECT_LT(corner, 0.9 * centre);
+  EXPECT_GT(corner, 0.3 * centre);
+  // Smooth: along the middle row each pixel is within a few per cent of its neighbour, and the
+  // image falls off away from the centre.
+  for (int x = 1; x < 24; ++x) EXPECT_NEAR(Y(x, 8), Y(x - 1, 8), 0.05 * centre) << x;
+  EXPECT_GT(Y(12, 8), Y(4, 8));
+  EXPECT_GT(Y(4, 8), Y(0, 8));
 }
 
 // Inside a closed sphere of albedo ρ that emits Le uniformly, radiance is Le/(1 − ρ).

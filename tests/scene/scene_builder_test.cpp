@@ -1,8 +1,10 @@
 // Values that would poison a render or make no sense are errors naming the file and line.
 #include <gtest/gtest.h>
+#include <fmt/format.h>
 
 #include <cmath>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 
@@ -105,8 +107,9 @@ TEST(SceneBuilder, BadFilmFilterAndCameraParametersAreErrorsWithTheirLocation) {
       {"Camera \"orthographic\" \"float screenwindow\" [1 -1 -1 1]", "bad.pbrt:3:29: camera \"screenwindow\""},
       {"Camera \"orthographic\" \"float focaldistance\" 0", "bad.pbrt:3:29: camera \"focaldistance\""},
       {"Camera \"perspective\" \"float shutteropen\" 1 \"float shutterclose\" 0", "camera \"shutterclose\""},
-      {"Camera \"realistic\" \"string lensfile\" \"wide.dat\"", "bad.pbrt:3:7: camera \"realistic\" (lens description files) is not supported"},
-      {"Camera \"fisheye\"", "bad.pbrt:3:7: unsupported camera \"fisheye\": expected one of perspective, orthographic, spherical"},
+      {"Camera \"realistic\" \"string lensfile\" \"wide.dat\"", "bad.pbrt:3:26: realistic camera \"lensfile\": no such file"},
+      {"Camera \"realistic\"", "bad.pbrt:3:7: realistic camera: expected a \"string lensfile\""},
+      {"Camera \"fisheye\"", "bad.pbrt:3:7: unsupported camera \"fisheye\": expected one of perspective, orthographic, spherical, realistic"},
       {"ColorSpace \"adobe\"\n" + kCamera, "bad.pbrt:3:7: unknown colour space \"adobe\""},
   };
   for (const Case& c : cases) {
@@ -153,7 +156,7 @@ TEST(SceneBuilder, FilmParametersAsPbrtV4ReadsThem) {
   EXPECT_FLOAT_EQ(f.filter.settings().b, 0.5f);
   EXPECT_FLOAT_EQ(f.filter.settings().c, 0.25f);
   EXPECT_TRUE(has(warnings, "ok.pbrt:6:7: film \"sensor\" \"canon_eos_100d\": prism has no measured curves"));
-  EXPECT_TRUE(has(warnings, "film \"diagonal\" is read but unused"));
+  EXPECT_FALSE(has(warnings, "diagonal"));  // read for the realistic camera, silently
   EXPECT_FALSE(has(warnings, "unused parameter"));
   // The default filter is pbrt-v4's gaussian; pixel bounds win over a crop window (warned).
   warnings.clear();
@@ -201,6 +204,48 @@ TEST(SceneBuilder, CamerasOfEveryType) {
   scene = build(R"(Camera "spherical")", &warnings);  // equalarea on the default 1280×720 film
   EXPECT_EQ(dynamic_cast<const SphericalCamera*>(scene->camera.get())->mapping(), SphericalCameraMapping::equal_area);
   EXPECT_TRUE(has(warnings, "the square map is stretched"));
+}
+
+// The realistic camera reads its lens file (mm) and the film's diagonal; bad input names the
+// lens file's line, or the scene's parameter.
+TEST(SceneBuilder, RealisticCameraReadsItsLensFile) {
+  const auto folder = std::filesystem::temp_directory_path();
+  const auto write = [&](const std::string& name, const std::string& text) {
+    const auto path = folder / ("prism_scene_builder_test_" + name);
+    std::ofstream(path) << text;
+    return path.string();
+  };
+  const std::string singlet = write("singlet.dat", "# a singlet\n50 5 1.5 20\n-50 2 1 20\n0 45 0 8\n");
+  std::vector<std::string> warnings;
+  auto scene = build(fmt::format(R"(Camera "realistic" "string lensfile" "{}" "float aperturediameter" 10
+    "float focusdistance" 2 "string aperture" "pentagon"
+    Film "rgb" "integer xresolution" 30 "integer yresolution" 20 "float diagonal" 20)", singlet), &warnings);
+  const auto* camera = dynamic_cast<const RealisticCamera*>(scene->camera.get());
+  ASSERT_NE(camera, nullptr);
+  EXPECT_TRUE(has(warnings, "realistic camera \"aperturediameter\" 10 mm is wider than the lens's stop; clamped"));
+  EXPECT_TRUE(has(warnings, "realistic camera \"aperture\" \"pentagon\": prism's stop is always circular"));
+  EXPECT_FALSE(has(warnings, "unused parameter"));
+  // The film's diagonal: 20 mm at 3:2, so its corner is 10 mm from the centre.
+  const Point3 corner = camera->film_point(0, 0);
+  EXPECT_NEAR(std::hypot(corner.x, corner.y), 0.010f, 1e-6f);
+  // Focused at 2 m: the thick lens's 1/s + 1/s' = 1/f with s' = the film's distance from the rear
+  // principal plane (about 52.2 mm), s = 2 m less the front principal plane's.
+  const auto lens = camera->thick_lens();
+  const double s_object = 2.0 - lens.front_principal_z;
+  EXPECT_NEAR(lens.rear_principal_z, lens.focal_length * s_object / (s_object - lens.focal_length), 1e-6);
+  EXPECT_NEAR(lens.rear_principal_z, 0.05221, 2e-4);
+
+  const std::string bad = write("bad.dat", "50 5 1.5 20\n-50 2 1 oops\n");
+  const std::string no_stop = write("nostop.dat", "50 5 1.5 20\n-50 45 1 20\n");
+  const std::string e1 = error_of(fmt::format(R"(Camera "realistic" "string lensfile" "{}")", bad), kSphere);
+  EXPECT_NE(e1.find(bad + ":2: lens description: \"oops\" is not a number"), std::string::npos) << e1;
+  const std::string e2 = error_of(fmt::format(R"(Camera "realistic" "string lensfile" "{}" "float aperturediameter" 2)", no_stop), kSphere);
+  EXPECT_NE(e2.find(no_stop + ": lens description: no aperture stop"), std::string::npos) << e2;
+  EXPECT_EQ(error_of(fmt::format(R"(Camera "realistic" "string lensfile" "{}")", no_stop), kSphere), "");  // the rims limit it
+  const std::string e3 = error_of(fmt::format(R"(Camera "realistic" "string lensfile" "{}" "float focusdistance" 0.08)", singlet), kSphere);
+  EXPECT_NE(e3.find("bad.pbrt:3:26: realistic camera: the lens cannot focus at \"focusdistance\" 0.08 m"), std::string::npos) << e3;
+  const std::string e4 = error_of(fmt::format(R"(Camera "realistic" "string lensfile" "{}" "float focusdistance" -1)", singlet), kSphere);
+  EXPECT_NE(e4.find("realistic camera \"focusdistance\": expected a positive distance"), std::string::npos) << e4;
 }
 
 }  // namespace
