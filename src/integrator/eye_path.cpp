@@ -73,7 +73,7 @@ void EyeChain::add(int material_index, const TextureContext& texture, const Vect
 
 template <typename W>
 SpectrumOf<W> EyeChain::weight(const RenderScene& scene, const W& w) const {
-  SpectrumOf<W> weight(1.0f);
+  SpectrumOf<W> weight(scale);
   for (int i = 0; i < length; ++i) {
     const ChainVertex& v = vertex[i];
     const Bsdf<W> bsdf = make_bsdf(scene.materials[v.material], v.texture, ShadingFrame::identity(), w);

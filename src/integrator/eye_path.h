@@ -85,11 +85,14 @@ struct ChainVertex {
 
 struct EyeChain {
   std::uint8_t length = 0;
+  float scale = 1.0f;  // the camera ray's weight (Camera::generate_ray_weighted), in weight()
   ChainVertex vertex[kMaxEyeChain];
   bool full() const { return length == kMaxEyeChain; }
+  bool weighted() const { return length > 0 || scale != 1.0f; }  // weight() is not 1
   void add(int material_index, const TextureContext& texture, const Vector3& wo, const Vector3& wi, float pdf,
            bool specular);
-  // The chain's throughput f·|cos|/pdf at W's wavelengths (radiance: 1/η² on refraction).
+  // The chain's throughput f·|cos|/pdf at W's wavelengths (radiance: 1/η² on refraction), times
+  // scale.
   template <typename W>
   SpectrumOf<W> weight(const RenderScene& scene, const W& w) const;
 };
@@ -114,7 +117,9 @@ class EyeWalk {
   using Spectrum = SpectrumOf<W>;
   EyeWalk(const RenderScene& scene, const CameraSample<W>& camera, const EyeWalkOptions& options)
       : scene_(&scene), options_(options), ray_(camera.ray), wavelengths_(camera.wavelengths),
-        beta_(camera.camera_weight), camera_weight_(camera.camera_weight) {}
+        beta_(camera.camera_weight), camera_weight_(camera.camera_weight) {
+    chain_.scale = camera.camera_weight;  // photon estimates at the walk's visible points carry it
+  }
 
   // Traces the current ray and follows specular surfaces to the next non-specular vertex,
   // adding the emission seen. False when the path escapes, is absorbed, or ends at max_depth

@@ -44,7 +44,7 @@ std::optional<Xyz> PhotonContribution<W>::at(const VisiblePoint& vp, float bandw
   if (!prepared_) prepare();
   SpectrumOf<W> value = bsdf(vp) * weight_;
   if (value.is_black()) return Xyz{};
-  if (vp.chain.length > 0) value *= vp.chain.weight(scene_, w_);
+  if (vp.chain.weighted()) value *= vp.chain.weight(scene_, w_);
   if constexpr (!is_spectral_v<W>) {
     (void)spectral;
     return RgbColorSpace::srgb().xyz_from_rgb({value[0], value[1], value[2]});
@@ -103,7 +103,7 @@ Xyz PhotonContribution<W>::dispersed_value(const VisiblePoint& vp, double flux, 
       make_bsdf(scene_.materials[std::size_t(vp.material)], vp.texture(), vp.frame, we);
   float f = bsdf.f(vp.wo, photon_.wi, TransportMode::radiance)[0];
   if (!(f > 0.0f)) return Xyz{};
-  if (vp.chain.length > 0) f *= vp.chain.weight(scene_, we)[0];
+  if (vp.chain.weighted()) f *= vp.chain.weight(scene_, we)[0];
   const float value = float(double(f) * flux / double(vp.pdf_e));
   if (spectral) spectral->push_back({vp.lambda_e, value});
   return value * cie_cmf(vp.lambda_e);

@@ -1,6 +1,7 @@
 // Analytic scenes for the path tracer: the white furnace, a point light over a Lambertian
 // plane, and determinism across thread counts.
 #include "integrator/path_integrator.h"
+#include "integrator/integrator.h"
 #include "render_support.h"
 
 #include <gtest/gtest.h>
@@ -81,6 +82,36 @@ TEST(PathIntegrator, UniformEnvironmentThroughARealisticCamera) {
   for (int x = 1; x < 24; ++x) EXPECT_NEAR(Y(x, 8), Y(x - 1, 8), 0.05 * centre) << x;
   EXPECT_GT(Y(12, 8), Y(4, 8));
   EXPECT_GT(Y(4, 8), Y(0, 8));
+}
+
+// The photon mappers carry the realistic camera's weight too: inside a closed sphere of albedo
+// ½ that emits uniformly (radiance 2 everywhere) the image's centre is 2 × the pupil's projected
+// solid angle whichever integrator renders it (most of it by photons).
+TEST(PathIntegrator, PhotonMappersCarryTheRealisticCameraWeight) {
+  const auto lens = std::filesystem::temp_directory_path() / "prism_path_integrator_test_singlet.dat";
+  std::ofstream(lens) << "50 5 1.5 20\n-50 2 1 20\n0 45 0 8\n";
+  for (const char* integrator : {"path", "sppm", "photonmap"}) {
+    const SceneDescription d = parse_scene_string(fmt::format(R"(
+      LookAt 0 0 0  0 0 1  0 1 0
+      Camera "realistic" "string lensfile" "{}" "float aperturediameter" 8 "float focusdistance" 2
+      Film "rgb" "integer xresolution" 12 "integer yresolution" 8
+      Sampler "independent" "integer pixelsamples" 64
+      Integrator "{}" "integer maxdepth" 30
+      WorldBegin
+      AreaLightSource "diffuse" "spectrum L" "stdillum-E" "bool twosided" true
+      Material "diffuse" "float reflectance" 0.5
+      Shape "sphere" "float radius" 5)", lens.string(), integrator), "test.pbrt");
+    const auto scene = build_render_scene(d, [](const std::string&) {});
+    const auto renderer = create_integrator(d, *scene, [](const std::string&) {});
+    Film film(scene->film.width, scene->film.height);
+    RenderStats stats;
+    renderer->render(film, stats, RenderControl{});
+    const auto* camera = dynamic_cast<const RealisticCamera*>(scene->camera.get());
+    ASSERT_NE(camera, nullptr);
+    const double r = 0.004, z = camera->rear_z(), expected = 2.0 * std::numbers::pi * r * r / (r * r + z * z);
+    const double centre = 0.25 * (film.mean(5, 3).y + film.mean(6, 3).y + film.mean(5, 4).y + film.mean(6, 4).y);
+    EXPECT_NEAR(centre, expected, 0.1 * expected) << integrator;
+  }
 }
 
 // Inside a closed sphere of albedo ρ that emits Le uniformly, radiance is Le/(1 − ρ).
