@@ -47,6 +47,7 @@ struct CameraSample {
   Ray ray;
   W wavelengths;
   float filter_weight = 1.0f;  // the pixel filter's f/pdf, normalised so that its mean is 1
+  float camera_weight = 1.0f;  // the camera's weight of the ray's radiance (0: blocked by a lens)
 };
 // A camera ray through film pixel (x, y) (offset by the film's pixel bounds into the full
 // image), its position drawn from the pixel filter about the pixel's centre, and a lens point;
@@ -84,11 +85,14 @@ struct ChainVertex {
 
 struct EyeChain {
   std::uint8_t length = 0;
+  float scale = 1.0f;  // the camera ray's weight (Camera::generate_ray_weighted), in weight()
   ChainVertex vertex[kMaxEyeChain];
   bool full() const { return length == kMaxEyeChain; }
+  bool weighted() const { return length > 0 || scale != 1.0f; }  // weight() is not 1
   void add(int material_index, const TextureContext& texture, const Vector3& wo, const Vector3& wi, float pdf,
            bool specular);
-  // The chain's throughput f·|cos|/pdf at W's wavelengths (radiance: 1/η² on refraction).
+  // The chain's throughput f·|cos|/pdf at W's wavelengths (radiance: 1/η² on refraction), times
+  // scale.
   template <typename W>
   SpectrumOf<W> weight(const RenderScene& scene, const W& w) const;
 };
@@ -112,7 +116,10 @@ class EyeWalk {
  public:
   using Spectrum = SpectrumOf<W>;
   EyeWalk(const RenderScene& scene, const CameraSample<W>& camera, const EyeWalkOptions& options)
-      : scene_(&scene), options_(options), ray_(camera.ray), wavelengths_(camera.wavelengths) {}
+      : scene_(&scene), options_(options), ray_(camera.ray), wavelengths_(camera.wavelengths),
+        beta_(camera.camera_weight), camera_weight_(camera.camera_weight) {
+    chain_.scale = camera.camera_weight;  // photon estimates at the walk's visible points carry it
+  }
 
   // Traces the current ray and follows specular surfaces to the next non-specular vertex,
   // adding the emission seen. False when the path escapes, is absorbed, or ends at max_depth
@@ -162,6 +169,7 @@ class EyeWalk {
   bool specular_bounce_ = true;  // the last bounce was specular (or there was none)
   float previous_pdf_ = 1.0f;
   float eta_scale_ = 1.0f;  // Π η² of the refractions taken (BsdfSample::eta)
+  float camera_weight_ = 1.0f;  // in beta_ from the start; roulette leaves it out, as pbrt-v4 does
   Point3 previous_p_;
   EyeChain chain_;
   GBufferSample gbuffer_;
