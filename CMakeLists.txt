@@ -36,6 +36,9 @@ find_package(embree 3 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(tinyobjloader REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
+# Open MPI: distributed renders (docs/distributed.md); its C interface only.
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI REQUIRED COMPONENTS CXX)
 # OpenImageIO through pkg-config: Debian's CMake package config also requires its command-line
 # tools (openimageio-tools, which pulls in Qt), which prism does not use.
 find_package(PkgConfig REQUIRED)

@@ -91,11 +91,14 @@ add_library(prism_core STATIC
   integrator/photon_map_integrator.cpp
   integrator/checkpoint.cpp
   film/film_output.cpp
+  film/exact_film_sums.cpp
+  distributed/cluster.cpp
+  distributed/pass_scheduler.cpp
 )
 target_include_directories(prism_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(prism_core
   PUBLIC prism_options fmt::fmt embree TBB::tbb
-  PRIVATE OpenEXR::OpenEXR PNG::PNG ZLIB::ZLIB tinyobjloader::tinyobjloader ${CMAKE_DL_LIBS})
+  PRIVATE OpenEXR::OpenEXR PNG::PNG ZLIB::ZLIB tinyobjloader::tinyobjloader MPI::MPI_CXX ${CMAKE_DL_LIBS})
 
 # OpenImageIO sits in a module that prism_core loads on the first image it reads
 # (texture/oiio_reader_module.cpp says why); it lands beside the prism binary.

@@ -9,6 +9,9 @@
 // boundary in FILE (every --checkpoint-every seconds, at the end and when stopped), --resume FILE
 // continues from one, and --pass-range A B renders passes [A, B) alone into FILE, a partial
 // result for `prism merge`.
+//
+// Under mpirun (docs/distributed.md) every rank runs this command: all of them render, rank 0
+// alone prints, and writes the images, the stats and the checkpoints.
 #include <sys/resource.h>
 #include <tbb/global_control.h>
 #include <unistd.h>
@@ -22,6 +25,9 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "distributed/cluster.h"
+#include "distributed/pass_scheduler.h"
+#include "film/exact_film_sums.h"
 #include "film/film_output.h"
 #include "film/image_io.h"
 #include "integrator/checkpoint.h"
@@ -72,15 +78,17 @@ std::string format_seconds(double s) {
 
 // Progress of passes first…total, `first` of them done before this run (resumed): the ETA is
 // from this run's pace.
-std::function<void(int, int, double)> progress_printer(bool quiet, bool json, int first) {
+std::function<void(int, int, double)> progress_printer(bool quiet, bool json, int first, int ranks) {
   const auto eta_of = [first](int done, int total, double elapsed) {
     return done > first ? elapsed * (total - done) / (done - first) : 0.0;
   };
   if (json)  // one line per pass, for schedulers and dashboards (even with --quiet)
-    return [eta_of](int done, int total, double elapsed) {
+    return [eta_of, ranks](int done, int total, double elapsed) {
       const double eta = eta_of(done, total, elapsed);
-      fmt::print(stderr, "{{\"passes_done\": {}, \"passes_planned\": {}, \"elapsed_seconds\": {:.3f}, \"eta_seconds\": {:.3f}}}\n",
-                 done, total, elapsed, eta);
+      fmt::print(stderr,
+                 "{{\"passes_done\": {}, \"passes_planned\": {}, \"elapsed_seconds\": {:.3f}, \"eta_seconds\": {:.3f}, "
+                 "\"ranks\": {}}}\n",
+                 done, total, elapsed, eta, ranks);
       std::fflush(stderr);
     };
   if (quiet) return {};
@@ -117,6 +125,16 @@ CheckpointHeader identify_render(const SceneDescription& description, const std:
   h.pass_kind = integrator.pass_kind();
   h.passes_planned = integrator.planned_passes();
   return h;
+}
+
+// The checkpoint to resume: read by rank 0, its bytes sent to every rank (the file need not be
+// on every machine).
+Checkpoint read_resumed(const std::string& path, const Cluster& cluster) {
+  if (!cluster.distributed()) return read_checkpoint(path);
+  std::string bytes;
+  if (cluster.is_root()) bytes = encode_checkpoint(read_checkpoint(path));
+  cluster.broadcast(bytes);
+  return decode_checkpoint(bytes, path);
 }
 
 }  // namespace
@@ -179,9 +197,11 @@ Command add_render_command(CLI::App& app) {
             if (o->threads > 0)
               threads = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
                                                               std::size_t(o->threads));
+            const Cluster& cluster = Cluster::world();
+            const bool root = cluster.is_root();
             const SceneDescription description = parse_scene_file(o->scene);
             const auto warn = [&](const std::string& w) {
-              if (!o->quiet) fmt::print(stderr, "prism: warning: {}\n", w);
+              if (!o->quiet && root) fmt::print(stderr, "prism: warning: {}\n", w);
             };
             SceneOverrides scene_overrides{transport_of(description, o->mode), 0, 0};
             if (o->resolution.size() == 2) {
@@ -247,7 +267,7 @@ Command add_render_command(CLI::App& app) {
               }
             };
             if (!o->resume.empty()) {
-              resumed = read_checkpoint(o->resume);
+              resumed = read_resumed(o->resume, cluster);
               check_same_render(o->resume, resumed.header, render_header, o->scene);
               const CheckpointHeader& h = resumed.header;
               if (h.pass_begin != range_begin || h.pass_end > range_end)
@@ -258,12 +278,15 @@ Command add_render_command(CLI::App& app) {
               control.resume = &resumed.state;
               stats.passes = h.pass_end;
             }
-            control.progress = progress_printer(o->quiet, o->progress == "json", control.first_pass);
+            if (root) control.progress = progress_printer(o->quiet, o->progress == "json", control.first_pass, cluster.size());
+            // Independent passes on several ranks: shared out pass by pass (distributed/pass_scheduler.h).
+            const bool share_passes = cluster.distributed() && integrator->pass_kind() == PassKind::independent;
             std::optional<PeriodicCheckpoint> checkpoint;
-            if (!o->checkpoint.empty()) {
+            if (!o->checkpoint.empty() && root) {
               CheckpointHeader header = render_header;
               header.pass_begin = range_begin;
-              checkpoint.emplace(o->checkpoint, header, o->checkpoint_every,
+              // (Shared passes reach rank 0 at reductions, every --checkpoint-every: each is written.)
+              checkpoint.emplace(o->checkpoint, header, share_passes ? 0.0 : o->checkpoint_every,
                                  [&](RenderState& state) {
                                    film.save_state(state);
                                    film_output.save_state(state);
@@ -276,9 +299,52 @@ Command add_render_command(CLI::App& app) {
                 checkpoint->pass_complete(done, save);
               };
             }
+            RankFigures figures;
+            const auto render_start = std::chrono::steady_clock::now();
             {
               const StopSignals stop_signals;
-              in_resumed([&] { integrator->render(film, stats, control); });
+              if (share_passes) {
+                ExactFilmSums sums(film);
+                if (root && !o->resume.empty()) {
+                  if (resumed.state.has("film.exact_sums")) in_resumed([&] { sums.restore_state(resumed.state); });
+                  else sums.add(film);  // (a checkpoint of one process: its doubles)
+                }
+                PassSchedule schedule;
+                if (checkpoint) {
+                  schedule.reduce_every_seconds = o->checkpoint_every;
+                  schedule.on_reduced = [&](int done, bool, bool prefix, const RenderState& state) {
+                    if (!prefix) return;  // interrupted with passes missing: the last checkpoint stays
+                    checkpoint->pass_complete(done, [&](RenderState& saved) {
+                      for (const auto& [name, bytes] : state.sections())
+                        if (name.rfind("film.", 0) != 0) saved.sections()[name] = bytes;
+                      sums.save_state(saved);
+                    });
+                  };
+                }
+                in_resumed([&] { figures = render_independent_passes(cluster, *integrator, film, sums, stats, control, schedule); });
+              } else {
+                control.cluster = &cluster;
+                const double wait_before = cluster.wait_seconds();
+                in_resumed([&] { integrator->render(film, stats, control); });
+                figures.passes = stats.passes - control.first_pass;
+                figures.wait_seconds = cluster.wait_seconds() - wait_before;
+              }
+            }
+            if (!share_passes)
+              figures.render_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - render_start).count();
+            // Several ranks: the totals, and each rank's figures, on rank 0; the others are done.
+            std::int64_t totals[3] = {std::int64_t(stats.camera_rays.load()), std::int64_t(stats.rays.load()),
+                                      std::int64_t(stats.nonfinite.load())};
+            std::string ranks_json;
+            if (cluster.distributed()) {
+              cluster.sum(totals);
+              const std::vector<std::string> per_rank = cluster.gather_to_root(fmt::format(
+                  "{{\"rank\": {}, \"host\": \"{}\", \"passes\": {}, \"blocks\": {}, \"render_seconds\": {}, "
+                  "\"wait_seconds\": {}, \"bytes_sent\": {}, \"camera_rays\": {}, \"rays\": {}}}",
+                  cluster.rank(), json_escape(cluster.host()), figures.passes, figures.blocks, json_number(figures.render_seconds),
+                  json_number(figures.wait_seconds), cluster.bytes_sent(), stats.camera_rays.load(), stats.rays.load()));
+              if (!root) return;
+              for (std::size_t k = 0; k < per_rank.size(); ++k) ranks_json += (k ? ", " : "") + per_rank[k];
             }
             // The checkpoint first: it is what the next run continues from.
             if (checkpoint && checkpoint->finish() && !o->quiet)
@@ -286,7 +352,7 @@ Command add_render_command(CLI::App& app) {
                          checkpoint->passes());
             if (film.empty())
               throw InterruptedError(fmt::format("{}: stopped before any work was complete; nothing written", output.string()));
-            const std::uint64_t nonfinite = film.nonfinite_samples() + stats.nonfinite.load();
+            const std::uint64_t nonfinite = film.nonfinite_samples() + std::uint64_t(totals[2]);
             if (nonfinite > 0)
               warn(fmt::format("{} non-finite samples or photon contributions (NaN or infinite) were counted as zero",
                                nonfinite));
@@ -308,12 +374,12 @@ Command add_render_command(CLI::App& app) {
                   "{{\"integrator\": \"{}\", \"mode\": \"{}\", \"resolution\": [{}, {}], \"samples_per_pixel\": {}, "
                   "\"stopped_early\": {}, \"resumed_passes\": {}, \"seed\": {}, \"camera_rays\": {}, \"rays\": {}, \"wall_seconds\": {}, "
                   "\"peak_memory_bytes\": {}, \"nonfinite_samples\": {}, \"clamped_samples\": {}, \"half_clamped_values\": {}, "
-                  "\"film\": {{{}}}, \"settings\": {{{}}}{}{}}}\n",
+                  "\"ranks\": {}, \"film\": {{{}}}, \"settings\": {{{}}}{}{}{}}}\n",
                   integrator->name(), scene->rgb() ? "rgb" : "spectral", film.width(), film.height(), stats.passes,
-                  stats.stopped_early, resumed.header.pass_end, o->seed, stats.camera_rays.load(), stats.rays.load(), json_number(seconds),
-                  std::int64_t(usage.ru_maxrss) * 1024, nonfinite, film.clamped_samples(), half_clamped,
-                  film_settings_json(scene->film), integrator->settings_json(), own.empty() ? "" : ", ",
-                  own);
+                  stats.stopped_early, resumed.header.pass_end, o->seed, totals[0], totals[1], json_number(seconds),
+                  std::int64_t(usage.ru_maxrss) * 1024, nonfinite, film.clamped_samples(), half_clamped, cluster.size(),
+                  film_settings_json(scene->film), integrator->settings_json(), own.empty() ? "" : ", ", own,
+                  ranks_json.empty() ? "" : fmt::format(", \"per_rank\": [{}]", ranks_json));
               write_text_atomically(o->stats, json);
             }
           }};

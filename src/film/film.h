@@ -112,6 +112,7 @@ class Film {
   void clear();
 
  private:
+  friend class ExactFilmSums;
   struct Pixel {
     double x = 0, y = 0, z = 0;
     double weight = 0;

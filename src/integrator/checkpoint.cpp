@@ -124,6 +124,10 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
   if (!in) throw InputError(fmt::format("{}: cannot read the checkpoint: {}", path.string(), std::strerror(errno)));
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw InputError(fmt::format("{}: cannot read the checkpoint: {}", path.string(), std::strerror(errno)));
+  return decode_checkpoint(bytes, path);
+}
+
+Checkpoint decode_checkpoint(const std::string& bytes, const std::filesystem::path& path) {
   const auto truncated = [&] {
     return InputError(fmt::format("{}: truncated checkpoint ({} bytes, ends before its data does)", path.string(), bytes.size()));
   };

@@ -41,6 +41,9 @@ struct Checkpoint {
 std::string encode_checkpoint(const Checkpoint& checkpoint);
 void write_checkpoint(const std::filesystem::path& path, const std::string& bytes);
 Checkpoint read_checkpoint(const std::filesystem::path& path);
+// The same from the file's bytes (read elsewhere: rank 0 reads, the other ranks get its bytes);
+// `path` names it in errors.
+Checkpoint decode_checkpoint(const std::string& bytes, const std::filesystem::path& path);
 
 // InputError naming `path` when `found` is a checkpoint of another scene or other settings than
 // `expected` (its integrator included), scene first; `than` names what it was compared with.

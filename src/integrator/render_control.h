@@ -18,6 +18,8 @@
 
 namespace prism {
 
+class Cluster;
+
 struct RenderStats {
   std::atomic<std::uint64_t> camera_rays{0}, rays{0};
   // Photon contributions (and other values that bypass the film) that were NaN or infinite and
@@ -43,6 +45,11 @@ struct RenderControl {
   // integrator's state beyond the film (empty when it has none).
   using SaveState = std::function<void(RenderState&)>;
   std::function<void(int, const SaveState&)> pass_complete;
+  // Several processes render this image together (distributed/cluster.h): an integrator whose
+  // passes depend on each other (sppm with the local radius, ppm, photonmap) shares the work
+  // within them; independent passes are shared out by the command line (distributed/
+  // pass_scheduler.h) and never see it. Null, or a cluster of one: this process alone.
+  const Cluster* cluster = nullptr;
 
   // The last pass to render for an integrator whose budget is `planned` passes.
   int last_pass(int planned) const { return end_pass > 0 ? std::min(end_pass, planned) : planned; }

@@ -1,0 +1,193 @@
+#include "distributed/pass_scheduler.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <thread>
+
+#include "integrator/checkpoint.h"
+
+namespace prism {
+namespace {
+
+// The work queue's messages: a rank asks (saying how many passes of its last block it
+// completed, and whether it was interrupted); rank 0 answers with passes to render, a reduction
+// to take part in, or the end (after which it asks no more).
+enum Kind : std::int64_t { kAsk = 1, kWork = 2, kReduce = 3, kFinish = 4 };
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// Rank 0's side of the queue, run on its own thread: it assigns passes in order, so that the
+// passes before any reduction are exactly those assigned before it was declared.
+class PassQueue {
+ public:
+  PassQueue(const Cluster& cluster, const RenderControl& control, int first, int end, const PassSchedule& schedule)
+      : cluster_(cluster), control_(control), first_(first), end_(end), next_(first), schedule_(schedule),
+        told_(std::size_t(cluster.size()), 0), assigned_at_(std::size_t(cluster.size())),
+        last_reduce_(Clock::now()), start_(Clock::now()) {}
+
+  void serve() {
+    cluster_.serve([this](int rank, const Cluster::Message& m) { return answer(rank, m); },
+                   [this] { return finished_ == cluster_.size(); });
+  }
+  int completed() const { return completed_.load(); }
+  bool holes() const { return holes_.load(); }
+
+ private:
+  Cluster::Message answer(int rank, const Cluster::Message& ask) {
+    const std::size_t r = std::size_t(rank);
+    if (ask.value > 0 || ask.begin) {  // the report on its last block
+      completed_ += int(ask.value);
+      block_seconds_ += seconds_since(assigned_at_[r]);
+      block_passes_ += int(ask.value);
+      if (control_.progress) control_.progress(first_ + completed_.load(), end_, seconds_since(start_));
+    }
+    if (ask.begin) holes_ = true, stopping_ = true;  // a block cut short by a signal
+    if (control_.stop_requested()) stopping_ = true;
+    if (told_[r] < reductions_.size()) return {kReduce, 0, 0, reductions_[told_[r]++]};
+    if (!stopping_ && next_ < end_ && schedule_.reduce_every_seconds >= 0.0 && schedule_.on_reduced &&
+        seconds_since(last_reduce_) >= schedule_.reduce_every_seconds && next_ > first_ + reduced_passes_) {
+      reductions_.push_back(next_);
+      reduced_passes_ = next_ - first_;
+      last_reduce_ = Clock::now();
+      return {kReduce, 0, 0, reductions_[told_[r]++]};
+    }
+    int n = 0;
+    if (!stopping_ && next_ < end_) {
+      // Guided self-scheduling: a quarter of each rank's share of what is left.
+      n = std::max(1, (end_ - next_) / (4 * cluster_.size()));
+      if (control_.time_budget_seconds > 0.0) {  // within the budget, at the mean pass time so far
+        if (block_passes_ == 0) n = 1;
+        else n = std::min(n, int((control_.time_budget_seconds - seconds_since(start_)) / (block_seconds_ / block_passes_)));
+      }
+      n = std::min(n, end_ - next_);
+    }
+    if (n <= 0) {
+      stopping_ = true;
+      ++finished_;
+      return {kFinish, 0, 0, next_};
+    }
+    assigned_at_[r] = Clock::now();
+    const Cluster::Message work{kWork, next_, next_ + n, 0};
+    next_ += n;
+    return work;
+  }
+
+  const Cluster& cluster_;
+  const RenderControl& control_;
+  const int first_, end_;
+  int next_;
+  const PassSchedule& schedule_;
+  std::vector<std::int64_t> reductions_;  // the pass each declared reduction ends at
+  std::vector<std::size_t> told_;         // per rank: the reductions it was told of
+  std::vector<Clock::time_point> assigned_at_;
+  Clock::time_point last_reduce_, start_;
+  int reduced_passes_ = 0, block_passes_ = 0, finished_ = 0;
+  double block_seconds_ = 0.0;
+  bool stopping_ = false;
+  std::atomic<int> completed_{0};
+  std::atomic<bool> holes_{false};
+};
+
+// The integrator's state beyond the film, as bytes (to give rank 0 a state it did not make).
+std::string encode_state(const RenderState& state) {
+  Checkpoint c;
+  c.header.pass_end = c.header.passes_planned = 1;  // (a valid header: only the state is read)
+  c.state = state;
+  return encode_checkpoint(c);
+}
+
+}  // namespace
+
+RankFigures render_independent_passes(const Cluster& cluster, Integrator& integrator, Film& film, ExactFilmSums& sums,
+                                      RenderStats& stats, const RenderControl& control, const PassSchedule& schedule) {
+  const int first = control.first_pass;
+  int end = control.last_pass(integrator.planned_passes());
+  if (control.stop_after_passes > 0) end = std::min(end, first + control.stop_after_passes);
+  RankFigures figures;
+  const double wait_before = cluster.wait_seconds();
+  const std::uint64_t sent_before = cluster.bytes_sent();
+
+  std::optional<PassQueue> queue;
+  std::thread server;
+  if (cluster.is_root()) {
+    queue.emplace(cluster, control, first, end, schedule);
+    server = std::thread([&] { queue->serve(); });
+  }
+  // On the way out by an exception the queue is left running: the exception ends the whole job
+  // (main's MPI_Abort), while joining would wait for ranks that wait for this one.
+  struct Join {
+    std::thread& t;
+    ~Join() {
+      if (!t.joinable()) return;
+      if (std::uncaught_exceptions() > 0) t.detach();
+      else t.join();
+    }
+  } join{server};
+
+  Film pass_film = film;  // one pass at a time, added to the sums when complete
+  pass_film.clear();
+  // The integrator's state beyond the film (sppm's r₁): the resumed one, or what its first
+  // complete pass saved (the same for every pass of a render of independent passes).
+  RenderState state;
+  bool has_state = control.resume != nullptr;
+  if (control.resume) state = *control.resume;
+  std::int64_t last_done = 0;
+  bool cut_short = false;
+  for (;;) {
+    const Cluster::Message reply = cluster.request({kAsk, cut_short ? 1 : 0, 0, last_done});
+    last_done = 0;
+    if (reply.kind == kWork) {
+      const auto block_start = Clock::now();
+      RenderControl block;
+      block.interrupted = control.interrupted;
+      block.first_pass = int(reply.begin), block.end_pass = int(reply.end);
+      block.resume = has_state ? &state : nullptr;
+      block.pass_complete = [&](int, const RenderControl::SaveState& save) {
+        sums.add(pass_film);
+        pass_film.clear();
+        ++last_done;
+        if (!has_state && save) save(state);
+        has_state = true;
+      };
+      integrator.render(pass_film, stats, block);
+      pass_film.clear();  // a pass cut short by a signal does not count
+      cut_short = last_done < reply.end - reply.begin;
+      figures.passes += int(last_done), ++figures.blocks;
+      figures.render_seconds += seconds_since(block_start);
+      continue;
+    }
+    // A reduction: every rank's sums move to rank 0.
+    cluster.sum_exactly_to_root(sums.values());
+    if (!cluster.is_root()) std::fill(sums.values().begin(), sums.values().end(), Int128(0));
+    // Rank 0 may have rendered no pass yet, and so have no state of its own: one that has gives it.
+    std::string root_needs = cluster.is_root() && !has_state ? "1" : "0";
+    cluster.broadcast(root_needs);
+    if (root_needs == "1") {
+      const std::vector<std::string> states = cluster.gather_to_root(has_state ? encode_state(state) : std::string());
+      for (std::size_t k = 1; k < states.size() && !has_state; ++k)
+        if (!states[k].empty()) {
+          state = decode_checkpoint(states[k], "(a rank's state)").state;
+          has_state = true;
+        }
+    }
+    const bool last = reply.kind == kFinish;
+    if (cluster.is_root()) {
+      if (last && server.joinable()) server.join();  // every rank has reported its last block
+      sums.write_to(film);
+      const int done = last ? first + queue->completed() : int(reply.value);
+      stats.passes = done;
+      if (schedule.on_reduced) schedule.on_reduced(done, last, !queue->holes(), state);
+    }
+    if (last) break;
+  }
+  if (cluster.is_root()) stats.stopped_early = first + queue->completed() < control.last_pass(integrator.planned_passes());
+  figures.wait_seconds = cluster.wait_seconds() - wait_before;
+  figures.bytes_sent = cluster.bytes_sent() - sent_before;
+  return figures;
+}
+
+}  // namespace prism
