@@ -34,6 +34,10 @@ prism_test(cli_test unit cli/cli_test.cpp)
 add_dependencies(cli_test prism)
 prism_test(checkpoint_test render cli/checkpoint_test.cpp)
 add_dependencies(checkpoint_test prism)
+# Renders under mpirun (Open MPI's launcher, found by CMake's FindMPI).
+prism_test(distributed_test render cli/distributed_test.cpp)
+add_dependencies(distributed_test prism)
+target_compile_definitions(distributed_test PRIVATE PRISM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 prism_test(geometry_test unit geometry/embree_scene_test.cpp geometry/quadric_test.cpp geometry/loop_subdivision_test.cpp
   geometry/animated_transform_test.cpp
   geometry/bilinear_patch_test.cpp)

@@ -126,6 +126,17 @@ void Cluster::sum(std::span<double> values) const {
   }
 }
 
+void Cluster::sum(std::span<float> values) const {
+  if (!distributed()) return;
+  for (std::size_t at = 0; at < values.size(); at += kSlice) {
+    const int n = int(std::min(kSlice, values.size() - at));
+    MPI_Request r;
+    check(MPI_Iallreduce(MPI_IN_PLACE, values.data() + at, n, MPI_FLOAT, MPI_SUM, g_collective, &r), "MPI_Iallreduce");
+    wait(&r);
+    bytes_sent_ += std::uint64_t(n) * sizeof(float);
+  }
+}
+
 void Cluster::sum(std::span<std::int64_t> values) const {
   if (!distributed()) return;
   for (std::size_t at = 0; at < values.size(); at += kSlice) {

@@ -38,6 +38,7 @@ class Cluster {
   // Element-wise sums over the ranks, in place, the result on every rank (deterministic for a
   // given size). sum_exactly_to_root sums 128-bit integers (exact, in any order) onto rank 0.
   void sum(std::span<double> values) const;
+  void sum(std::span<float> values) const;
   void sum(std::span<std::int64_t> values) const;
   void sum_exactly_to_root(std::span<Int128> values) const;
   // Rank 0's bytes on every rank.

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fmt/format.h>
 
+#include "distributed/cluster.h"
 #include "util/error.h"
 #include "util/memory.h"
 
@@ -268,6 +269,17 @@ void Film::add(const Film& other) {
   }
   nonfinite_.n.fetch_add(other.nonfinite_.load());
   clamped_.n.fetch_add(other.clamped_.load());
+}
+
+void Film::sum_disjoint_over(const Cluster& cluster) {
+  static_assert(sizeof(Pixel) == 4 * sizeof(double) && sizeof(Aux) % sizeof(double) == 0);
+  cluster.sum(std::span<double>(&pixels_.data()->x, 4 * pixels_.size()));
+  cluster.sum(std::span<float>(buckets_));
+  cluster.sum(std::span<double>(aux_.empty() ? nullptr : aux_.data()->albedo, aux_.size() * (sizeof(Aux) / sizeof(double))));
+  std::int64_t counters[2] = {std::int64_t(nonfinite_.load()), std::int64_t(clamped_.load())};
+  cluster.sum(std::span<std::int64_t>(counters));
+  nonfinite_.n.store(std::uint64_t(counters[0]));
+  clamped_.n.store(std::uint64_t(counters[1]));
 }
 
 void Film::clear() {

@@ -19,6 +19,8 @@
 
 namespace prism {
 
+class Cluster;
+
 struct SpectralBuckets {
   int count = 16;
   float lambda_min = 360.0f, lambda_max = 830.0f;
@@ -108,6 +110,10 @@ class Film {
   // Merging independent runs of one film: adds other's sums and weights to this film's (the
   // gbuffer's running variances combined by Chan et al.'s formula). Same configuration required.
   void add(const Film& other);
+  // Several ranks rendering disjoint sets of pixels (docs/distributed.md): every rank's film
+  // becomes the element-wise sum of all of theirs, which is then exactly the film of the one
+  // rank that rendered each pixel (x + 0 = x).
+  void sum_disjoint_over(const Cluster& cluster);
   // Back to no samples, keeping the configuration.
   void clear();
 

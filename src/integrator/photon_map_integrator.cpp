@@ -8,11 +8,14 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstring>
 #include <fmt/format.h>
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <stdexcept>
 
+#include "distributed/cluster.h"
 #include "integrator/eye_path.h"
 #include "integrator/photon_tracer.h"
 #include "spectrum/wavelength_range.h"
@@ -101,6 +104,28 @@ struct PhotonMap {
     lambda.insert(lambda.end(), r.lambda, r.lambda + r.count);
     weight.insert(weight.end(), r.weight, r.weight + r.count);
     line.insert(line.end(), r.is_line, r.is_line + r.count);
+  }
+  // The photons as bytes and back (the distributed render's exchange of photons).
+  void write(std::string& out) const {
+    const auto put = [&](const auto& v) {
+      const std::uint64_t n = v.size();
+      out.append(reinterpret_cast<const char*>(&n), sizeof n);
+      out.append(reinterpret_cast<const char*>(v.data()), n * sizeof v[0]);
+    };
+    put(photons), put(lambda), put(weight), put(line);
+  }
+  void read(const std::string& in, std::size_t& at) {
+    const auto get = [&](auto& v) {
+      std::uint64_t n = 0;
+      if (in.size() - at < sizeof n) throw std::runtime_error("photon exchange: truncated");
+      std::memcpy(&n, in.data() + at, sizeof n);
+      at += sizeof n;
+      if ((in.size() - at) / sizeof v[0] < n) throw std::runtime_error("photon exchange: truncated");
+      v.resize(std::size_t(n));
+      std::memcpy(v.data(), in.data() + at, std::size_t(n) * sizeof v[0]);
+      at += std::size_t(n) * sizeof v[0];
+    };
+    get(photons), get(lambda), get(weight), get(line);
   }
   void append(PhotonMap&& other) {
     const auto offset = std::uint32_t(lambda.size());
@@ -365,6 +390,13 @@ void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const Rend
   const auto start = std::chrono::steady_clock::now();
   const PhotonWavelengths wavelengths(scene, settings.photons);
   PhotonMap direct_map, indirect_map, caustic_map;
+  // Several ranks (docs/distributed.md): rank r traces the photon chunks c ≡ r (mod ranks), the
+  // ranks exchange them, and each builds the same maps as one process would; then each renders
+  // the pixel tiles t ≡ r (mod ranks), and the films are summed. Where a rank stops they all
+  // agree first.
+  const Cluster* cluster = control.cluster && control.cluster->distributed() ? control.cluster : nullptr;
+  const auto agree = [&](bool stop) { return cluster ? cluster->any(stop) : stop; };
+  const auto mine = [&](int unit) { return !cluster || unit % cluster->size() == cluster->rank(); };
 
   // Pass 1: photons, in fixed chunks merged in order (deterministic for any thread count).
   const auto shoot = [&](int count, std::uint64_t pass, bool caustic_only) {
@@ -373,7 +405,7 @@ void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const Rend
     std::vector<std::array<PhotonMap, 3>> parts(static_cast<std::size_t>(chunks));
     std::vector<PhotonTraceStats> part_stats(static_cast<std::size_t>(chunks));
     tbb::parallel_for(0, chunks, [&](int c) {
-      if (control.stop_requested()) return;
+      if (control.stop_requested() || !mine(c)) return;
       auto& maps = parts[std::size_t(c)];
       const std::function<void(const PhotonHit&)> deposit = [&](const PhotonHit& h) {
         if (caustic_only) {
@@ -389,6 +421,16 @@ void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const Rend
         trace_photon(scene, settings.photons, wavelengths, settings.seed, pass, std::uint64_t(i), deposit,
                      part_stats[std::size_t(c)]);
     });
+    if (cluster) {  // every rank's chunks, in chunk order
+      std::string own;
+      for (int c = cluster->rank(); c < chunks; c += cluster->size())
+        for (const PhotonMap& m : parts[std::size_t(c)]) m.write(own);
+      const std::vector<std::string> all = cluster->all_gather(own);
+      std::vector<std::size_t> at(all.size(), 0);
+      for (int c = 0; c < chunks; ++c)
+        if (!mine(c))
+          for (PhotonMap& m : parts[std::size_t(c)]) m.read(all[std::size_t(c % cluster->size())], at[std::size_t(c % cluster->size())]);
+    }
     for (int c = 0; c < chunks; ++c) {
       auto& maps = parts[std::size_t(c)];
       direct_map.append(std::move(maps[0]));
@@ -400,11 +442,11 @@ void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const Rend
   };
   shoot(settings.photons_global, 0, false);
   shoot(settings.photons_caustic, 1, true);
-  if (control.stop_requested()) return control.stop_within_pass(0, stats);  // incomplete maps: nothing to render
+  if (agree(control.stop_requested())) return control.stop_within_pass(0, stats);  // incomplete maps: nothing to render
   direct_map.emitted = indirect_map.emitted = std::max(1, settings.photons_global);
   caustic_map.emitted = std::max(1, settings.photons_caustic);
   for (PhotonMap* m : {&direct_map, &indirect_map, &caustic_map}) {
-    if (control.stop_requested()) return control.stop_within_pass(0, stats);  // between the kd-tree builds
+    if (agree(control.stop_requested())) return control.stop_within_pass(0, stats);  // between the kd-tree builds
     m->build();
   }
   stats_.stored_photons = direct_map.photons.size() + indirect_map.photons.size();
@@ -425,13 +467,18 @@ void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const Rend
   if (use_cache) {
     const auto cache_start = std::chrono::steady_clock::now();
     build_irradiance_cache(cache, scene, {&direct_map, &indirect_map, &caustic_map}, settings, max_distance, control);
-    if (control.stop_requested()) return control.stop_within_pass(0, stats);
+    if (agree(control.stop_requested())) return control.stop_within_pass(0, stats);
     stats_.cache_points = cache.points.size();
     stats_.cache_seconds = seconds_since(cache_start);
   }
   const EyeWalkOptions eye_options{settings.photons.max_depth, EmissionAfterScatter::none, -1, true, film.has_gbuffer()};
 
-  // Pass 2: the eye pass, one sample per pixel per pass.
+  // Pass 2: the eye pass, one sample per pixel per pass; with several ranks, each renders its
+  // tiles of kTile pixels (interleaved, so that each has a share of every part of the image).
+  constexpr int kTile = 64;
+  std::uint64_t own_pixels = 0;
+  for (int t = 0; t * kTile < width * height; ++t)
+    if (mine(t)) own_pixels += std::uint64_t(std::min(kTile, width * height - t * kTile));
   std::atomic<std::uint64_t> cached_gathers{0}, estimated_gathers{0};
   for (int s = 0; s < settings.samples_per_pixel; ++s) {
     tbb::parallel_for(tbb::blocked_range<int>(0, width * height, 16), [&](const tbb::blocked_range<int>& range) {
@@ -440,6 +487,7 @@ void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const Rend
       SpectralValues spectral;
       PixelSampler sampler(scene.sampler, settings.seed, settings.samples_per_pixel);
       for (int i = range.begin(); i < range.end(); ++i) {
+        if (!mine(i / kTile)) continue;
         const int x = i % width, y = i / width;
         sampler.start(x, y, std::uint64_t(s));
         const CameraSample<W> camera = sample_camera<W>(scene, x, y, sampler);
@@ -488,14 +536,15 @@ void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const Rend
       stats.rays += rays;
     });
     stats_.cached_gathers = cached_gathers.load(), stats_.estimated_gathers = estimated_gathers.load();
-    stats.camera_rays += std::uint64_t(width) * std::uint64_t(height);
-    if (control.stop_requested()) {
+    stats.camera_rays += own_pixels;
+    if (agree(control.stop_requested())) {
       control.stop_within_pass(s, stats);
       break;
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (control.finish_pass(s + 1, settings.samples_per_pixel, seconds, stats)) break;
+    if (agree(control.finish_pass(s + 1, settings.samples_per_pixel, seconds, stats))) break;
   }
+  if (cluster) film.sum_disjoint_over(*cluster);
 }
 
 void PhotonMapIntegrator::render(Film& film, RenderStats& stats, const RenderControl& control) {

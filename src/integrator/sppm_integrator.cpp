@@ -11,6 +11,7 @@
 #include <limits>
 #include <numbers>
 
+#include "distributed/cluster.h"
 #include "integrator/photon_tracer.h"
 #include "integrator/visible_point_grid.h"
 #include "util/error.h"
@@ -164,6 +165,14 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
   const bool needs_initial_radius = !control.resume && control.first_pass > 0 && !(settings.initial_radius > 0.0f);
   if (!control.resume && control.first_pass > 0 && !needs_initial_radius) sppm_stats.initial_radius = settings.initial_radius;
 
+  // Several ranks (local radius: docs/distributed.md): every rank makes every visible point, and
+  // traces the photon chunks c ≡ rank (mod ranks); the flux is summed over ranks before the
+  // statistics are updated, alike on every rank. Where a rank stops (a signal, a budget) they
+  // all agree first, or they would wait for each other for ever.
+  const Cluster* cluster = control.cluster && control.cluster->distributed() ? control.cluster : nullptr;
+  const auto agree = [&](bool stop) { return cluster ? cluster->any(stop) : stop; };
+  const auto traced_here = [&](int chunk) { return !cluster || chunk % cluster->size() == cluster->rank(); };
+
   double phase_start = 0.0;
   const auto phase_seconds = [&] {
     const double now = elapsed(), d = now - phase_start;
@@ -221,7 +230,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
       }
       stats.rays.fetch_add(rays, std::memory_order_relaxed);
     });
-    if (control.stop_requested()) {  // an incomplete eye pass: this pass is dropped
+    if (agree(control.stop_requested())) {  // an incomplete eye pass: this pass is dropped
       control.stop_within_pass(pass, stats);
       break;
     }
@@ -342,6 +351,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
       tbb::parallel_for(tbb::blocked_range<int>(0, count, 1), [&](const tbb::blocked_range<int>& range) {
         for (int j = range.begin(); j < range.end(); ++j) {
           if (control.stop_requested()) return;
+          if (!traced_here(first + j)) continue;
           trace_chunk(first + j, wave_deposits[std::size_t(j)], buckets ? &wave_spectral[std::size_t(j)] : nullptr);
         }
       });
@@ -368,9 +378,18 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
         if (buckets) wave_spectral[std::size_t(j)].clear();
       }
     }
+    if (cluster) {  // every rank's flux, and which chunks were traced
+      cluster->sum(std::span<double>(flux.front().data(), 3 * flux.size()));
+      cluster->sum(std::span<double>(flux_buckets));
+      std::vector<std::int64_t> counts(photon_hits.begin(), photon_hits.end());
+      counts.insert(counts.end(), chunk_done.begin(), chunk_done.end());
+      cluster->sum(std::span<std::int64_t>(counts));
+      std::copy(counts.begin(), counts.begin() + std::ptrdiff_t(pixel_count), photon_hits.begin());
+      std::copy(counts.begin() + std::ptrdiff_t(pixel_count), counts.end(), chunk_done.begin());
+    }
     sppm_stats.photon_seconds += phase_seconds();
     // Interrupted within the photon pass: the pass is estimated from the chunks traced whole.
-    const bool stopped = control.stop_requested();
+    const bool stopped = agree(control.stop_requested());
     int photon_count = settings.photons_per_iteration;
     std::int64_t fixed_count = fixed_total;  // of them, at the pass wavelength
     if (stopped) {
@@ -451,7 +470,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
       control.stop_within_pass(pass + 1, stats);  // a pass with fewer photons, complete as an estimate
       break;
     }
-    if (control.finish_pass(pass + 1, end_pass, elapsed(), stats, save_state)) break;
+    if (agree(control.finish_pass(pass + 1, end_pass, elapsed(), stats, save_state))) break;
   }
   if (local) {
     const int passes = std::max(stats.passes, 1);
