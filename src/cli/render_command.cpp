@@ -312,8 +312,7 @@ Command add_render_command(CLI::App& app) {
                 PassSchedule schedule;
                 if (checkpoint) {
                   schedule.reduce_every_seconds = o->checkpoint_every;
-                  schedule.on_reduced = [&](int done, bool, bool prefix, const RenderState& state) {
-                    if (!prefix) return;  // interrupted with passes missing: the last checkpoint stays
+                  schedule.on_reduced = [&](int done, bool, const RenderState& state) {
                     checkpoint->pass_complete(done, [&](RenderState& saved) {
                       for (const auto& [name, bytes] : state.sections())
                         if (name.rfind("film.", 0) != 0) saved.sections()[name] = bytes;

@@ -12,10 +12,14 @@
 namespace prism {
 namespace {
 
-// The work queue's messages: a rank asks (saying how many passes of its last block it
-// completed, and whether it was interrupted); rank 0 answers with passes to render, a reduction
-// to take part in, or the end (after which it asks no more).
+// The work queue's messages: a rank asks (saying how many passes its last block had, and
+// whether a signal asked it to stop); rank 0 answers with passes to render, a reduction to take
+// part in, or the end (after which it asks no more).
 enum Kind : std::int64_t { kAsk = 1, kWork = 2, kReduce = 3, kFinish = 4 };
+
+// A block is at most about this much work (at the mean pass time so far), so that a signal,
+// which lets every rank finish its block, is obeyed within it.
+constexpr double kMaxBlockSeconds = 2.0;
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
@@ -34,19 +38,17 @@ class PassQueue {
                    [this] { return finished_ == cluster_.size(); });
   }
   int completed() const { return completed_.load(); }
-  bool holes() const { return holes_.load(); }
 
  private:
   Cluster::Message answer(int rank, const Cluster::Message& ask) {
     const std::size_t r = std::size_t(rank);
-    if (ask.value > 0 || ask.begin) {  // the report on its last block
+    if (ask.value > 0) {  // the report on its last block
       completed_ += int(ask.value);
       block_seconds_ += seconds_since(assigned_at_[r]);
       block_passes_ += int(ask.value);
       if (control_.progress) control_.progress(first_ + completed_.load(), end_, seconds_since(start_));
     }
-    if (ask.begin) holes_ = true, stopping_ = true;  // a block cut short by a signal
-    if (control_.stop_requested()) stopping_ = true;
+    if (ask.begin || control_.stop_requested()) stopping_ = true;  // a signal, on that rank or this one
     if (told_[r] < reductions_.size()) return {kReduce, 0, 0, reductions_[told_[r]++]};
     if (!stopping_ && next_ < end_ && schedule_.reduce_every_seconds >= 0.0 && schedule_.on_reduced &&
         seconds_since(last_reduce_) >= schedule_.reduce_every_seconds && next_ > first_ + reduced_passes_) {
@@ -57,11 +59,17 @@ class PassQueue {
     }
     int n = 0;
     if (!stopping_ && next_ < end_) {
-      // Guided self-scheduling: a quarter of each rank's share of what is left.
+      // Guided self-scheduling: a quarter of each rank's share of what is left, at most
+      // kMaxBlockSeconds of work, and within the budget (at the mean pass time so far; single
+      // passes until there is one).
       n = std::max(1, (end_ - next_) / (4 * cluster_.size()));
-      if (control_.time_budget_seconds > 0.0) {  // within the budget, at the mean pass time so far
-        if (block_passes_ == 0) n = 1;
-        else n = std::min(n, int((control_.time_budget_seconds - seconds_since(start_)) / (block_seconds_ / block_passes_)));
+      if (block_passes_ == 0) {
+        n = 1;
+      } else {
+        const double pass_seconds = block_seconds_ / block_passes_;
+        n = std::min(n, std::max(1, int(kMaxBlockSeconds / pass_seconds)));
+        if (control_.time_budget_seconds > 0.0)
+          n = std::min(n, int((control_.time_budget_seconds - seconds_since(start_)) / pass_seconds));
       }
       n = std::min(n, end_ - next_);
     }
@@ -89,7 +97,6 @@ class PassQueue {
   double block_seconds_ = 0.0;
   bool stopping_ = false;
   std::atomic<int> completed_{0};
-  std::atomic<bool> holes_{false};
 };
 
 // The integrator's state beyond the film, as bytes (to give rank 0 a state it did not make).
@@ -136,14 +143,14 @@ RankFigures render_independent_passes(const Cluster& cluster, Integrator& integr
   bool has_state = control.resume != nullptr;
   if (control.resume) state = *control.resume;
   std::int64_t last_done = 0;
-  bool cut_short = false;
   for (;;) {
-    const Cluster::Message reply = cluster.request({kAsk, cut_short ? 1 : 0, 0, last_done});
+    const Cluster::Message reply = cluster.request({kAsk, control.stop_requested() ? 1 : 0, 0, last_done});
     last_done = 0;
     if (reply.kind == kWork) {
       const auto block_start = Clock::now();
+      // A block is rendered whole, signals or not: the passes complete are then always those
+      // assigned, passes [first, n) at every reduction, which a checkpoint can hold.
       RenderControl block;
-      block.interrupted = control.interrupted;
       block.first_pass = int(reply.begin), block.end_pass = int(reply.end);
       block.resume = has_state ? &state : nullptr;
       block.pass_complete = [&](int, const RenderControl::SaveState& save) {
@@ -154,8 +161,6 @@ RankFigures render_independent_passes(const Cluster& cluster, Integrator& integr
         has_state = true;
       };
       integrator.render(pass_film, stats, block);
-      pass_film.clear();  // a pass cut short by a signal does not count
-      cut_short = last_done < reply.end - reply.begin;
       figures.passes += int(last_done), ++figures.blocks;
       figures.render_seconds += seconds_since(block_start);
       continue;
@@ -180,7 +185,7 @@ RankFigures render_independent_passes(const Cluster& cluster, Integrator& integr
       sums.write_to(film);
       const int done = last ? first + queue->completed() : int(reply.value);
       stats.passes = done;
-      if (schedule.on_reduced) schedule.on_reduced(done, last, !queue->holes(), state);
+      if (schedule.on_reduced) schedule.on_reduced(done, last, state);
     }
     if (last) break;
   }

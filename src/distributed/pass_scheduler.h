@@ -8,7 +8,9 @@
 //
 // Block sizes shrink as the passes run out (a share of what is left per rank, guided
 // self-scheduling), so that a slower machine is given less work and the ranks finish together.
-// The image does not depend on which rank rendered which pass.
+// A signal stops the handing out; every rank finishes its block (at most about 2 s of work, or
+// one pass), so the passes done are always a prefix. The image does not depend on which rank
+// rendered which pass.
 #include <functional>
 #include <string>
 
@@ -20,10 +22,9 @@ namespace prism {
 
 struct PassSchedule {
   double reduce_every_seconds = -1.0;  // negative: reduce only at the end; 0: whenever passes were added
-  // On rank 0 after each reduction, with `film` holding passes [control.first_pass, done) (or,
-  // when `prefix` is false — interrupted with passes missing — only some of them) and the
-  // integrator's state beyond the film in `state`.
-  std::function<void(int done, bool last, bool prefix, const RenderState& state)> on_reduced;
+  // On rank 0 after each reduction, with `film` holding passes [control.first_pass, done) and
+  // the integrator's state beyond the film in `state`.
+  std::function<void(int done, bool last, const RenderState& state)> on_reduced;
 };
 
 // What one rank did, for the stats.

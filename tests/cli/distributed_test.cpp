@@ -14,7 +14,9 @@
 #include <fmt/format.h>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
+#include <map>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -172,57 +174,101 @@ TEST(DistributedErrors, BadSceneIsOneLine) {
   EXPECT_FALSE(fs::exists(scene.folder() / "out.exr"));
 }
 
-// A rank killed mid-render: the run stops, the message names the rank, the last checkpoint is
-// whole and resumes to the uninterrupted image.
-TEST(DistributedErrors, KilledRankStopsTheRunAndTheCheckpointStays) {
-  prism::testing::TemporaryFile scene("box.pbrt", box_scene("Integrator \"path\" \"integer maxdepth\" [ 5 ]"));
-  const fs::path folder = scene.folder(), ckpt = folder / "run.ckpt";
-  const std::string base = std::string(PRISM_BINARY) + " render " + scene.path().string() + " --seed 3 --threads 1 --quiet ";
-  const Result whole = run(mpirun(2) + base + "--spp 2000 -o " + (folder / "whole.exr").string());
-  ASSERT_EQ(whole.status, 0) << whole.err;
-
-  // The run, in the background: its mpirun's pid in a file, its status in another.
-  const std::string command = mpirun(3) + base + "--spp 2000 --checkpoint " + ckpt.string() + " --checkpoint-every 0 -o " +
-                              (folder / "run.exr").string();
-  const std::string script = "(" + command + " 2>" + (folder / "err").string() + " & echo $! > " + (folder / "pid").string() +
-                             "; wait $!; echo $? > " + (folder / "status").string() + ") &";
-  ASSERT_EQ(std::system(script.c_str()), 0);
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (!fs::exists(ckpt) && !fs::exists(folder / "status") && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  ASSERT_TRUE(fs::exists(ckpt)) << "no checkpoint appeared";
-  // Rank 1: the child of mpirun whose environment says so.
-  while (read_text(folder / "pid").find('\n') == std::string::npos) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  const std::string mpirun_pid = read_text(folder / "pid").substr(0, read_text(folder / "pid").find('\n'));
-  int victim = 0;
+// The ranks' pids by rank: the children of the mpirun whose pid is in `pid_file`, by the rank
+// their environment names (empty when they are gone).
+std::map<int, int> ranks_of(const fs::path& pid_file) {
+  while (read_text(pid_file).find('\n') == std::string::npos) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  const std::string mpirun_pid = read_text(pid_file).substr(0, read_text(pid_file).find('\n'));
+  std::map<int, int> ranks;
   for (const auto& entry : fs::directory_iterator("/proc")) {
     const std::string name = entry.path().filename().string();
     if (name.find_first_not_of("0123456789") != std::string::npos) continue;  // not a process
     const std::string stat = read_text(entry.path() / "stat");
-    if (stat.find(") ") == std::string::npos) continue;  // (not a process, or one that just ended)
+    if (stat.find(") ") == std::string::npos) continue;  // (one that just ended)
     std::istringstream fields(stat.substr(stat.rfind(')') + 2));
     std::string state, parent;
     fields >> state >> parent;
     if (parent != mpirun_pid) continue;
     const std::string environment = read_text(entry.path() / "environ");
-    if (environment.find(std::string("OMPI_COMM_WORLD_RANK=1") + '\0') != std::string::npos)
-      victim = std::stoi(name);
+    const std::string key = "OMPI_COMM_WORLD_RANK=";
+    const std::size_t at = environment.find(key);
+    if (at != std::string::npos) ranks[std::stoi(environment.substr(at + key.size()))] = std::stoi(name);
   }
-  if (victim == 0 && fs::exists(folder / "status")) GTEST_SKIP() << "the render finished before a rank could be killed";
-  ASSERT_NE(victim, 0) << "rank 1 not found among mpirun " << mpirun_pid << "'s children";
-  kill(victim, SIGKILL);
-  while (!fs::exists(folder / "status") && std::chrono::steady_clock::now() < deadline)
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // (the status file written whole)
-  ASSERT_TRUE(fs::exists(folder / "status"));
-  EXPECT_NE(std::stoi(read_text(folder / "status")), 0);
-  const std::string err = read_text(folder / "err");
-  EXPECT_NE(err.find("rank 1"), std::string::npos) << err;
-  EXPECT_FALSE(fs::exists(folder / "run.exr"));
+  return ranks;
+}
 
-  const Result resumed = run(mpirun(2) + base + "--spp 2000 --resume " + ckpt.string() + " -o " + (folder / "resumed.exr").string());
-  ASSERT_EQ(resumed.status, 0) << resumed.err;
-  EXPECT_EQ(read_text(folder / "resumed.exr"), read_text(folder / "whole.exr"));
+// A 3-rank checkpointed path render of the box in the background, stopped by `stop` once its
+// first checkpoint is there; then resumed by 2 ranks, which must give the uninterrupted image.
+// Returns the stopped run's exit status and stderr.
+class StoppedRender {
+ public:
+  StoppedRender() : scene_("box.pbrt", box_scene("Integrator \"path\" \"integer maxdepth\" [ 5 ]")) {}
+  std::string base() const {
+    return std::string(PRISM_BINARY) + " render " + scene_.path().string() + " --seed 3 --threads 1 --quiet --spp 2000 ";
+  }
+  fs::path file(const std::string& name) const { return scene_.folder() / name; }
+
+  // False (and a skipped test) when the render ended before it could be stopped.
+  bool run_and_stop(const std::function<void(const std::map<int, int>&)>& stop) {
+    const std::string command = mpirun(3) + base() + "--checkpoint " + file("run.ckpt").string() + " --checkpoint-every 0 -o " +
+                                file("run.exr").string();
+    const std::string script = "(" + command + " 2>" + file("err").string() + " & echo $! > " + file("pid").string() +
+                               "; wait $!; echo $? > " + file("status.tmp").string() + "; mv " + file("status.tmp").string() +
+                               " " + file("status").string() + ") &";
+    EXPECT_EQ(std::system(script.c_str()), 0);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (!fs::exists(file("run.ckpt")) && !fs::exists(file("status")) && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    const std::map<int, int> ranks = ranks_of(file("pid"));
+    if (ranks.size() != 3 || fs::exists(file("status"))) return false;
+    stop(ranks);
+    while (!fs::exists(file("status")) && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    EXPECT_TRUE(fs::exists(file("status")));
+    status_ = std::stoi(read_text(file("status")));
+    return true;
+  }
+  int status() const { return status_; }
+  std::string err() const { return read_text(file("err")); }
+  void expect_resumes_to_the_whole_image() const {
+    const Result whole = run(mpirun(2) + base() + "-o " + file("whole.exr").string());
+    ASSERT_EQ(whole.status, 0) << whole.err;
+    const Result resumed = run(mpirun(2) + base() + "--resume " + file("run.ckpt").string() + " -o " + file("resumed.exr").string());
+    ASSERT_EQ(resumed.status, 0) << resumed.err;
+    EXPECT_EQ(read_text(file("resumed.exr")), read_text(file("whole.exr")));
+  }
+
+ private:
+  prism::testing::TemporaryFile scene_;
+  int status_ = -1;
+};
+
+// A rank killed mid-render: the run stops, the message names the rank, the last checkpoint is
+// whole and resumes to the uninterrupted image.
+TEST(DistributedErrors, KilledRankStopsTheRunAndTheCheckpointStays) {
+  StoppedRender render;
+  if (!render.run_and_stop([](const std::map<int, int>& ranks) { kill(ranks.at(1), SIGKILL); }))
+    GTEST_SKIP() << "the render finished before a rank could be killed";
+  EXPECT_NE(render.status(), 0);
+  EXPECT_NE(render.err().find("rank 1"), std::string::npos) << render.err();
+  EXPECT_FALSE(fs::exists(render.file("run.exr")));
+  render.expect_resumes_to_the_whole_image();
+}
+
+// SIGTERM to every rank (what SLURM sends at a time limit): each finishes the block of passes it
+// has, then the image and a checkpoint of every pass done are written, with status 0.
+TEST(DistributedSignals, TermToTheRanksWritesTheImageAndTheCheckpoint) {
+  StoppedRender render;
+  if (!render.run_and_stop([](const std::map<int, int>& ranks) {
+        for (const auto& [rank, pid] : ranks) kill(pid, SIGTERM);
+      }))
+    GTEST_SKIP() << "the render finished before it could be stopped";
+  EXPECT_EQ(render.status(), 0) << render.err();
+  EXPECT_TRUE(fs::exists(render.file("run.exr")));
+  const int passes = prism::read_checkpoint(render.file("run.ckpt")).header.pass_end;
+  EXPECT_GT(passes, 0);
+  EXPECT_LT(passes, 2000) << "stopped early";
+  render.expect_resumes_to_the_whole_image();
 }
 
 }  // namespace
