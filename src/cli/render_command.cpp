@@ -274,6 +274,10 @@ Command add_render_command(CLI::App& app) {
                 throw InputError(fmt::format("{}: holds passes {}–{}; this run renders {}–{} (resume a pass range with the "
                                              "same --pass-range)", o->resume, h.pass_begin, h.pass_end, range_begin, range_end));
               in_resumed([&] { film.restore_state(resumed.state); });
+              // Exact sums continue only where passes are shared out: elsewhere the film moves on
+              // without them, and a later run must not find them stale.
+              if (!(cluster.distributed() && integrator->pass_kind() == PassKind::independent))
+                resumed.state.sections().erase("film.exact_sums");
               control.first_pass = h.pass_end;
               control.resume = &resumed.state;
               stats.passes = h.pass_end;

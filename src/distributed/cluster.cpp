@@ -24,10 +24,17 @@ bool g_mpi = false;
 MPI_Comm g_collective = MPI_COMM_NULL, g_work = MPI_COMM_NULL;
 constexpr int kRequestTag = 1, kReplyTag = 2;
 
+// Whether an MPI launcher started this process as one of several: the job sizes launchers set
+// (Open MPI's, PMI's, SLURM's step). A launcher's single task, or a child of a rank, renders
+// alone without touching MPI; PRISM_NO_MPI=1 says so too.
 bool launched_by_mpi() {
-  for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE", "MPI_LOCALNRANKS"})
-    if (std::getenv(name)) return true;
-  return false;
+  if (const char* no = std::getenv("PRISM_NO_MPI"); no && std::string(no) == "1") return false;
+  const auto more_than_one = [](const char* name) {
+    const char* v = std::getenv(name);
+    return v && std::atoi(v) > 1;
+  };
+  if (more_than_one("OMPI_COMM_WORLD_SIZE") || more_than_one("PMI_SIZE")) return true;
+  return (std::getenv("PMIX_RANK") || std::getenv("PMI_RANK")) && more_than_one("SLURM_STEP_NUM_TASKS");
 }
 
 void check(int code, const char* what) {
@@ -38,8 +45,10 @@ void check(int code, const char* what) {
   throw std::runtime_error(fmt::format("MPI: {} failed: {}", what, std::string(message, std::size_t(length))));
 }
 
-// Messages are counted in ints: larger buffers go in slices.
-constexpr std::size_t kSlice = std::size_t(1) << 28;
+// Messages are counted in ints, and some transports have had trouble past 2 GiB: larger buffers
+// go in slices of at most 1 GiB.
+template <typename T>
+constexpr std::size_t kSlice = (std::size_t(1) << 30) / sizeof(T);
 
 void add_int128(void* in, void* inout, int* count, MPI_Datatype*) {
   const auto* a = static_cast<const Int128*>(in);
@@ -117,8 +126,8 @@ void Cluster::wait(void* request) const {
 
 void Cluster::sum(std::span<double> values) const {
   if (!distributed()) return;
-  for (std::size_t at = 0; at < values.size(); at += kSlice) {
-    const int n = int(std::min(kSlice, values.size() - at));
+  for (std::size_t at = 0; at < values.size(); at += kSlice<double>) {
+    const int n = int(std::min(kSlice<double>, values.size() - at));
     MPI_Request r;
     check(MPI_Iallreduce(MPI_IN_PLACE, values.data() + at, n, MPI_DOUBLE, MPI_SUM, g_collective, &r), "MPI_Iallreduce");
     wait(&r);
@@ -128,8 +137,8 @@ void Cluster::sum(std::span<double> values) const {
 
 void Cluster::sum(std::span<float> values) const {
   if (!distributed()) return;
-  for (std::size_t at = 0; at < values.size(); at += kSlice) {
-    const int n = int(std::min(kSlice, values.size() - at));
+  for (std::size_t at = 0; at < values.size(); at += kSlice<float>) {
+    const int n = int(std::min(kSlice<float>, values.size() - at));
     MPI_Request r;
     check(MPI_Iallreduce(MPI_IN_PLACE, values.data() + at, n, MPI_FLOAT, MPI_SUM, g_collective, &r), "MPI_Iallreduce");
     wait(&r);
@@ -139,8 +148,8 @@ void Cluster::sum(std::span<float> values) const {
 
 void Cluster::sum(std::span<std::int64_t> values) const {
   if (!distributed()) return;
-  for (std::size_t at = 0; at < values.size(); at += kSlice) {
-    const int n = int(std::min(kSlice, values.size() - at));
+  for (std::size_t at = 0; at < values.size(); at += kSlice<std::int64_t>) {
+    const int n = int(std::min(kSlice<std::int64_t>, values.size() - at));
     MPI_Request r;
     check(MPI_Iallreduce(MPI_IN_PLACE, values.data() + at, n, MPI_INT64_T, MPI_SUM, g_collective, &r), "MPI_Iallreduce");
     wait(&r);
@@ -155,8 +164,8 @@ void Cluster::sum_exactly_to_root(std::span<Int128> values) const {
     check(MPI_Op_create(add_int128, 1, &o), "MPI_Op_create");
     return o;
   }();
-  for (std::size_t at = 0; at < values.size(); at += kSlice) {
-    const int n = int(std::min(kSlice, values.size() - at));
+  for (std::size_t at = 0; at < values.size(); at += kSlice<Int128>) {
+    const int n = int(std::min(kSlice<Int128>, values.size() - at));
     MPI_Request r;
     void* data = values.data() + at;
     check(MPI_Ireduce(is_root() ? MPI_IN_PLACE : data, is_root() ? data : nullptr, n, int128_type(), op, 0, g_collective, &r),
@@ -173,8 +182,8 @@ void Cluster::broadcast(std::string& bytes) const {
   check(MPI_Ibcast(&size, 1, MPI_UINT64_T, 0, g_collective, &r), "MPI_Ibcast");
   wait(&r);
   bytes.resize(std::size_t(size));
-  for (std::size_t at = 0; at < bytes.size(); at += kSlice) {
-    const int n = int(std::min(kSlice, bytes.size() - at));
+  for (std::size_t at = 0; at < bytes.size(); at += kSlice<char>) {
+    const int n = int(std::min(kSlice<char>, bytes.size() - at));
     check(MPI_Ibcast(bytes.data() + at, n, MPI_BYTE, 0, g_collective, &r), "MPI_Ibcast");
     wait(&r);
     if (is_root()) bytes_sent_ += std::uint64_t(n);
@@ -193,8 +202,8 @@ std::vector<std::string> Cluster::all_gather(const std::string& mine) const {
     check(MPI_Ibcast(&size, 1, MPI_UINT64_T, from, g_collective, &r), "MPI_Ibcast");
     wait(&r);
     bytes.resize(std::size_t(size));
-    for (std::size_t at = 0; at < bytes.size(); at += kSlice) {
-      const int n = int(std::min(kSlice, bytes.size() - at));
+    for (std::size_t at = 0; at < bytes.size(); at += kSlice<char>) {
+      const int n = int(std::min(kSlice<char>, bytes.size() - at));
       check(MPI_Ibcast(bytes.data() + at, n, MPI_BYTE, from, g_collective, &r), "MPI_Ibcast");
       wait(&r);
       if (from == rank_) bytes_sent_ += std::uint64_t(n);
@@ -218,8 +227,8 @@ std::vector<std::string> Cluster::gather_to_root(const std::string& mine) const 
     if (rank_ == from) {
       check(MPI_Isend(&size, 1, MPI_UINT64_T, 0, 0, g_collective, &r), "MPI_Isend");
       wait(&r);
-      for (std::size_t at = 0; at < mine.size(); at += kSlice) {
-        const int n = int(std::min(kSlice, mine.size() - at));
+      for (std::size_t at = 0; at < mine.size(); at += kSlice<char>) {
+        const int n = int(std::min(kSlice<char>, mine.size() - at));
         check(MPI_Isend(mine.data() + at, n, MPI_BYTE, 0, 0, g_collective, &r), "MPI_Isend");
         wait(&r);
         bytes_sent_ += std::uint64_t(n);
@@ -229,8 +238,8 @@ std::vector<std::string> Cluster::gather_to_root(const std::string& mine) const 
       wait(&r);
       std::string& bytes = all[std::size_t(from)];
       bytes.resize(std::size_t(size));
-      for (std::size_t at = 0; at < bytes.size(); at += kSlice) {
-        const int n = int(std::min(kSlice, bytes.size() - at));
+      for (std::size_t at = 0; at < bytes.size(); at += kSlice<char>) {
+        const int n = int(std::min(kSlice<char>, bytes.size() - at));
         check(MPI_Irecv(bytes.data() + at, n, MPI_BYTE, from, 0, g_collective, &r), "MPI_Irecv");
         wait(&r);
       }

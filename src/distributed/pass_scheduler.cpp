@@ -4,6 +4,8 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <memory>
 #include <exception>
 #include <thread>
 
@@ -25,13 +27,16 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // Rank 0's side of the queue, run on its own thread: it assigns passes in order, so that the
-// passes before any reduction are exactly those assigned before it was declared.
+// passes before any reduction are exactly those assigned before it was declared. It holds
+// copies of what it reads (and the thread shares it), so that it outlives the render when an
+// exception ends the render first (the exception then ends the job).
 class PassQueue {
  public:
   PassQueue(const Cluster& cluster, const RenderControl& control, int first, int end, const PassSchedule& schedule)
-      : cluster_(cluster), control_(control), first_(first), end_(end), next_(first), schedule_(schedule),
-        told_(std::size_t(cluster.size()), 0), assigned_at_(std::size_t(cluster.size())),
-        last_reduce_(Clock::now()), start_(Clock::now()) {}
+      : cluster_(cluster), progress_(control.progress), interrupted_(control.interrupted),
+        budget_seconds_(control.time_budget_seconds), first_(first), end_(end), next_(first),
+        reduce_every_(schedule.on_reduced ? schedule.reduce_every_seconds : -1.0), told_(std::size_t(cluster.size()), 0),
+        assigned_at_(std::size_t(cluster.size())), last_reduce_(Clock::now()), start_(Clock::now()) {}
 
   void serve() {
     cluster_.serve([this](int rank, const Cluster::Message& m) { return answer(rank, m); },
@@ -46,12 +51,13 @@ class PassQueue {
       completed_ += int(ask.value);
       block_seconds_ += seconds_since(assigned_at_[r]);
       block_passes_ += int(ask.value);
-      if (control_.progress) control_.progress(first_ + completed_.load(), end_, seconds_since(start_));
+      if (progress_) progress_(first_ + completed_.load(), end_, seconds_since(start_));
     }
-    if (ask.begin || control_.stop_requested()) stopping_ = true;  // a signal, on that rank or this one
+    // A signal, on that rank or this one.
+    if (ask.begin || (interrupted_ && interrupted_->load(std::memory_order_relaxed))) stopping_ = true;
     if (told_[r] < reductions_.size()) return {kReduce, 0, 0, reductions_[told_[r]++]};
-    if (!stopping_ && next_ < end_ && schedule_.reduce_every_seconds >= 0.0 && schedule_.on_reduced &&
-        seconds_since(last_reduce_) >= schedule_.reduce_every_seconds && next_ > first_ + reduced_passes_) {
+    if (!stopping_ && next_ < end_ && reduce_every_ >= 0.0 && seconds_since(last_reduce_) >= reduce_every_ &&
+        next_ > first_ + reduced_passes_) {
       reductions_.push_back(next_);
       reduced_passes_ = next_ - first_;
       last_reduce_ = Clock::now();
@@ -67,9 +73,9 @@ class PassQueue {
         n = 1;
       } else {
         const double pass_seconds = block_seconds_ / block_passes_;
-        n = std::min(n, std::max(1, int(kMaxBlockSeconds / pass_seconds)));
-        if (control_.time_budget_seconds > 0.0)
-          n = std::min(n, int((control_.time_budget_seconds - seconds_since(start_)) / pass_seconds));
+        const auto passes_in = [&](double seconds) { return int(std::clamp(seconds / pass_seconds, -1.0, double(end_))); };
+        n = std::min(n, std::max(1, passes_in(kMaxBlockSeconds)));
+        if (budget_seconds_ > 0.0) n = std::min(n, passes_in(budget_seconds_ - seconds_since(start_)));
       }
       n = std::min(n, end_ - next_);
     }
@@ -85,10 +91,12 @@ class PassQueue {
   }
 
   const Cluster& cluster_;
-  const RenderControl& control_;
+  const std::function<void(int, int, double)> progress_;
+  const std::atomic<bool>* interrupted_;  // (a static flag: it outlives the render)
+  const double budget_seconds_;
   const int first_, end_;
   int next_;
-  const PassSchedule& schedule_;
+  const double reduce_every_;
   std::vector<std::int64_t> reductions_;  // the pass each declared reduction ends at
   std::vector<std::size_t> told_;         // per rank: the reductions it was told of
   std::vector<Clock::time_point> assigned_at_;
@@ -118,11 +126,18 @@ RankFigures render_independent_passes(const Cluster& cluster, Integrator& integr
   const double wait_before = cluster.wait_seconds();
   const std::uint64_t sent_before = cluster.bytes_sent();
 
-  std::optional<PassQueue> queue;
+  std::shared_ptr<PassQueue> queue;
   std::thread server;
   if (cluster.is_root()) {
-    queue.emplace(cluster, control, first, end, schedule);
-    server = std::thread([&] { queue->serve(); });
+    queue = std::make_shared<PassQueue>(cluster, control, first, end, schedule);
+    server = std::thread([queue] {
+      try {
+        queue->serve();
+      } catch (const std::exception& e) {  // (MPI failed: nothing else can go on)
+        std::fprintf(stderr, "prism: internal error: rank 0's work queue: %s\n", e.what());
+        Cluster::abort(1);
+      }
+    });
   }
   // On the way out by an exception the queue is left running: the exception ends the whole job
   // (main's MPI_Abort), while joining would wait for ranks that wait for this one.
@@ -154,8 +169,7 @@ RankFigures render_independent_passes(const Cluster& cluster, Integrator& integr
       block.first_pass = int(reply.begin), block.end_pass = int(reply.end);
       block.resume = has_state ? &state : nullptr;
       block.pass_complete = [&](int, const RenderControl::SaveState& save) {
-        sums.add(pass_film);
-        pass_film.clear();
+        sums.add_and_clear(pass_film);
         ++last_done;
         if (!has_state && save) save(state);
         has_state = true;
@@ -185,7 +199,8 @@ RankFigures render_independent_passes(const Cluster& cluster, Integrator& integr
       sums.write_to(film);
       const int done = last ? first + queue->completed() : int(reply.value);
       stats.passes = done;
-      if (schedule.on_reduced) schedule.on_reduced(done, last, state);
+      // (Stopped before any pass: nothing to checkpoint, as a single process.)
+      if (schedule.on_reduced && (done > first || control.resume)) schedule.on_reduced(done, last, state);
     }
     if (last) break;
   }

@@ -542,7 +542,10 @@ void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const Rend
       break;
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (agree(control.finish_pass(s + 1, settings.samples_per_pixel, seconds, stats))) break;
+    if (agree(control.finish_pass(s + 1, settings.samples_per_pixel, seconds, stats))) {
+      stats.stopped_early = s + 1 < settings.samples_per_pixel;  // (another rank may have stopped)
+      break;
+    }
   }
   if (cluster) film.sum_disjoint_over(*cluster);
 }

@@ -470,7 +470,10 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
       control.stop_within_pass(pass + 1, stats);  // a pass with fewer photons, complete as an estimate
       break;
     }
-    if (agree(control.finish_pass(pass + 1, end_pass, elapsed(), stats, save_state))) break;
+    if (agree(control.finish_pass(pass + 1, end_pass, elapsed(), stats, save_state))) {
+      stats.stopped_early = pass + 1 < end_pass;  // (another rank may have stopped: a signal, its clock)
+      break;
+    }
   }
   if (local) {
     const int passes = std::max(stats.passes, 1);

@@ -157,6 +157,24 @@ TEST_P(DistributedCheckpoints, ResumeWithAnotherNumberOfRanks) {
 INSTANTIATE_TEST_SUITE_P(Integrators, DistributedCheckpoints, ::testing::Values(kCases[0], kCases[2], kCases[3], kCases[4]),
                          [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.name); });
 
+// Two ranks, then one process, then three ranks, each continuing the last one's checkpoint: the
+// uninterrupted image (the one process's passes are not lost to stale exact sums).
+TEST(DistributedResume, OneProcessBetweenTwoDistributedRuns) {
+  prism::testing::TemporaryFile scene("box.pbrt", box_scene("Integrator \"path\" \"integer maxdepth\" [ 5 ]"));
+  const auto file = [&](const std::string& name) { return (scene.folder() / name).string(); };
+  const std::string base = std::string(PRISM_BINARY) + " render " + scene.path().string() + " --seed 2 --threads 1 --quiet ";
+  const Result whole = run(base + "-o " + file("whole.exr"));
+  ASSERT_EQ(whole.status, 0) << whole.err;
+  const std::string ckpt = " --checkpoint " + file("run.ckpt") + " ";
+  for (const std::string& step : {mpirun(2) + base + "--stop-after 3" + ckpt, base + "--stop-after 4 --resume " + file("run.ckpt") + ckpt,
+                                  mpirun(3) + base + "--resume " + file("run.ckpt") + ckpt + "-o " + file("end.exr")}) {
+    const Result r = run(step);
+    ASSERT_EQ(r.status, 0) << step << "\n" << r.err;
+  }
+  EXPECT_EQ(prism::read_checkpoint(file("run.ckpt")).header.pass_end, 12);
+  EXPECT_LE(max_relative_difference(pixels(file("end.exr")), pixels(file("whole.exr"))), 1e-5);
+}
+
 // A scene every rank fails on: one line from rank 0, status 2.
 TEST(DistributedErrors, BadSceneIsOneLine) {
   prism::testing::TemporaryFile scene("bad.pbrt", "Camera \"perspective\"\nWorldBegin\nFoo\n");
