@@ -182,7 +182,7 @@ LightEmission sample_le(const Light& light, std::array<float, 2> u_position, std
                         float u_extra) {
   constexpr float pi = std::numbers::pi_v<float>;
   if (const auto* point = std::get_if<PointLight>(&light))
-    return {{point->position, sample_uniform_sphere(u_direction)}, 4.0f * pi};  // 1 / (1 · 1/4π)
+    return {{point->position, sample_uniform_sphere(u_direction)}, 4.0f * pi, {}};  // 1 / (1 · 1/4π)
   if (const auto* spot = std::get_if<SpotLight>(&light)) {
     // Uniform in the cone of cos θ_end, the falloff as a weight.
     const float cos_theta = 1.0f - u_direction[0] * (1.0f - spot->cos_falloff_end);
@@ -190,32 +190,32 @@ LightEmission sample_le(const Light& light, std::array<float, 2> u_position, std
     const float phi = 2.0f * pi * u_direction[1];
     const Vector3 w = from_frame(spot->axis, {sin_theta * std::cos(phi), sin_theta * std::sin(phi), cos_theta});
     const float pdf_dir = 1.0f / (2.0f * pi * (1.0f - spot->cos_falloff_end));
-    return {{spot->position, w}, spot->falloff(w) / pdf_dir};
+    return {{spot->position, w}, spot->falloff(w) / pdf_dir, {}};
   }
   if (const auto* gonio = std::get_if<GoniometricLight>(&light)) {
     // By the image: the intensity's factor is in emitted_spectrum, 1/pdf_dir here.
     const EnvironmentMap::DirectionSample s = gonio->image->sample(u_direction, false);
     if (!(s.pdf > 0.0f)) return {};
     return {{gonio->position, normalize(gonio->render_from_light(s.w))},
-            1.0f / render_direction_pdf(gonio->render_from_light, s.w, s.pdf)};
+            1.0f / render_direction_pdf(gonio->render_from_light, s.w, s.pdf), {}};
   }
   if (const auto* projection = std::get_if<ProjectionLight>(&light)) {
     const ProjectionImage::DirectionSample s = projection->image->sample(u_direction);
     if (!(s.pdf > 0.0f)) return {};
     return {{projection->position, normalize(projection->render_from_light(s.w))},
-            1.0f / render_direction_pdf(projection->render_from_light, s.w, s.pdf)};
+            1.0f / render_direction_pdf(projection->render_from_light, s.w, s.pdf), {}};
   }
   if (const auto* distant = std::get_if<DistantLight>(&light)) {
     // From a disk covering the scene, perpendicular to the light's direction.
     const float r = distant->scene_radius;
     const Point3 o = disk_point(distant->scene_centre, distant->w_to_light, r, u_position) + r * distant->w_to_light;
-    return {{o, -distant->w_to_light}, pi * r * r};
+    return {{o, -distant->w_to_light}, pi * r * r, {}};
   }
   if (const auto* infinite = std::get_if<UniformInfiniteLight>(&light)) {
     const float r = infinite->scene_radius;
     const Vector3 w = sample_uniform_sphere(u_direction);  // towards the light
     const Point3 o = disk_point(infinite->scene_centre, w, r, u_position) + r * w;
-    return {{o, -w}, 4.0f * pi * pi * r * r};  // 1 / (1/(πr²) · 1/(4π))
+    return {{o, -w}, 4.0f * pi * pi * r * r, {}};  // 1 / (1/(πr²) · 1/(4π))
   }
   if (const auto* image = std::get_if<ImageInfiniteLight>(&light)) {
     const EnvironmentMap::DirectionSample s = image->map->sample(u_direction, false);
@@ -227,11 +227,11 @@ LightEmission sample_le(const Light& light, std::array<float, 2> u_position, std
       // those whose way back to the sky is blocked (pointing out of the room, or shaded outside).
       const LightPortal& portal = *image->portal;
       const Point3 o = portal.corner + u_position[0] * portal.edge_u + u_position[1] * portal.edge_v;
-      return {{o, -w}, portal.area * std::abs(dot(w, to_vector(portal.n))) / pdf_dir};
+      return {{o, -w}, portal.area * std::abs(dot(w, to_vector(portal.n))) / pdf_dir, {}};
     }
     const float r = image->scene_radius;
     const Point3 o = disk_point(image->scene_centre, w, r, u_position) + r * w;
-    return {{o, -w}, pi * r * r / pdf_dir};  // 1 / (1/(πr²) · pdf_dir)
+    return {{o, -w}, pi * r * r / pdf_dir, {}};  // 1 / (1/(πr²) · pdf_dir)
   }
   const auto& area = std::get<DiffuseAreaLight>(light);
   const AreaPoint a = sample_area(area, u_position, u_extra);
