@@ -110,7 +110,7 @@ struct PhotonMap {
     const auto put = [&](const auto& v) {
       const std::uint64_t n = v.size();
       out.append(reinterpret_cast<const char*>(&n), sizeof n);
-      out.append(reinterpret_cast<const char*>(v.data()), n * sizeof v[0]);
+      if (n > 0) out.append(reinterpret_cast<const char*>(v.data()), n * sizeof v[0]);
     };
     put(photons), put(lambda), put(weight), put(line);
   }
@@ -122,7 +122,7 @@ struct PhotonMap {
       at += sizeof n;
       if ((in.size() - at) / sizeof v[0] < n) throw std::runtime_error("photon exchange: truncated");
       v.resize(std::size_t(n));
-      std::memcpy(v.data(), in.data() + at, std::size_t(n) * sizeof v[0]);
+      if (n > 0) std::memcpy(v.data(), in.data() + at, std::size_t(n) * sizeof v[0]);
       at += std::size_t(n) * sizeof v[0];
     };
     get(photons), get(lambda), get(weight), get(line);
