@@ -63,6 +63,7 @@ add_library(prism_core STATIC
   geometry/quadric.cpp
   geometry/loop_subdivision.cpp
   geometry/bilinear_patch.cpp
+  geometry/curves.cpp
   geometry/embree_scene.cpp
   scene/tokenizer.cpp
   scene/parameters.cpp

@@ -40,7 +40,7 @@ add_dependencies(distributed_test prism)
 target_compile_definitions(distributed_test PRIVATE PRISM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 prism_test(geometry_test unit geometry/embree_scene_test.cpp geometry/quadric_test.cpp geometry/loop_subdivision_test.cpp
   geometry/animated_transform_test.cpp
-  geometry/bilinear_patch_test.cpp)
+  geometry/bilinear_patch_test.cpp geometry/curves_test.cpp)
 prism_test(fuzz_regressions_test unit fuzz/regressions_test.cpp)
 prism_test(scene_test unit scene/tokenizer_test.cpp scene/parameters_test.cpp scene/parser_test.cpp scene/ply_test.cpp
   scene/scene_builder_test.cpp scene/shapes_test.cpp)

@@ -295,6 +295,52 @@ unsigned EmbreeScene::add_bilinear_mesh(std::shared_ptr<const BilinearMesh> mesh
   return id;
 }
 
+unsigned EmbreeScene::add_curves(std::shared_ptr<const CurveSet> curves, int prototype) {
+  Shape shape;
+  Bounds3& bounds = prototype >= 0 ? prototypes_.at(std::size_t(prototype)).bounds : bounds_;
+  const RTCGeometryType type = curves->type == CurveType::flat     ? RTC_GEOMETRY_TYPE_FLAT_BEZIER_CURVE
+                               : curves->type == CurveType::ribbon ? RTC_GEOMETRY_TYPE_NORMAL_ORIENTED_BEZIER_CURVE
+                                                                   : RTC_GEOMETRY_TYPE_ROUND_BEZIER_CURVE;
+  RTCGeometry geometry = rtcNewGeometry(device_, type);
+  const std::size_t n = curves->segment_count();
+  // Four vertices (x, y, z, radius) per segment; the index is each segment's first vertex.
+  auto* vertices = static_cast<float*>(
+      rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4, 4 * sizeof(float), 4 * n));
+  auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT, sizeof(unsigned), n));
+  float* normals = curves->type == CurveType::ribbon
+                       ? static_cast<float*>(rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_NORMAL, 0, RTC_FORMAT_FLOAT3,
+                                                                     3 * sizeof(float), 4 * n))
+                       : nullptr;
+  if (!vertices || !indices || (curves->type == CurveType::ribbon && !normals)) {
+    rtcReleaseGeometry(geometry);
+    check_errors();
+    throw std::runtime_error("Embree: no memory for the curves' buffers");
+  }
+  for (std::size_t s = 0; s < n; ++s) {
+    indices[s] = unsigned(4 * s);
+    for (std::size_t k = 0; k < 4; ++k) {
+      // A radius and a normal linear along the segment have these Bézier control values.
+      const float f = float(k) / 3.0f;
+      const Point3& p = curves->segments[s][k];
+      const float r = curves->radius(s, f);
+      float* v = vertices + 4 * (4 * s + k);
+      v[0] = p.x, v[1] = p.y, v[2] = p.z, v[3] = r;
+      bounds.extend(p - Vector3(r, r, r));  // the control points' hull, widened, holds the curve
+      bounds.extend(p + Vector3(r, r, r));
+      if (normals) {
+        const Normal3 m = (1.0f - f) * curves->normals[s][0] + f * curves->normals[s][1];
+        float* o = normals + 3 * (4 * s + k);
+        o[0] = m.x, o[1] = m.y, o[2] = m.z;
+      }
+    }
+  }
+  shape.curves = std::move(curves);
+  const unsigned id = unsigned(shapes_.size());
+  shapes_.push_back(std::move(shape));
+  attach(geometry, id, prototype);
+  return id;
+}
+
 int EmbreeScene::create_prototype() {
   Prototype p;
   p.scene = rtcNewScene(device_);
@@ -377,9 +423,65 @@ const BilinearMesh* EmbreeScene::bilinear_mesh(unsigned shape) const {
   return shape < shapes_.size() ? shapes_[shape].bilinear.get() : nullptr;
 }
 
+const CurveSet* EmbreeScene::curves(unsigned shape) const {
+  return shape < shapes_.size() ? shapes_[shape].curves.get() : nullptr;
+}
+
 const Quadric* EmbreeScene::quadric(unsigned shape) const {
   return shape < shapes_.size() ? shapes_[shape].quadric.get() : nullptr;
 }
+
+namespace {
+
+// Embree's curve hit: the segment, u along it, v across it (flat: −1 to 1, ribbon: 0 to 1,
+// round: 0) and Ng (flat: the tangent; otherwise the unnormalised surface normal).
+SurfaceHit curve_hit(const CurveSet& c, const RTCRayHit& rh, const Ray& ray) {
+  SurfaceHit hit;
+  hit.t = rh.ray.tfar;
+  hit.primitive = rh.hit.primID;
+  const std::size_t segment = rh.hit.primID;
+  const CubicBezier& b = c.segments[segment];
+  const float u = std::clamp(rh.hit.u, 0.0f, 1.0f), n = float(c.segment_count());
+  hit.p = ray.at(hit.t);
+  const float radius = c.radius(segment, u);
+  Vector3 tangent = bezier_derivative(b, u);
+  if (!(length_squared(tangent) > 0.0f)) tangent = b[3] - b[0];  // coincident control points at an end
+  const Vector3 unit_tangent = length_squared(tangent) > 0.0f ? normalize(tangent) : Vector3(1, 0, 0);
+  Vector3 ng(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
+  if (c.type == CurveType::flat) ng = -(ray.direction - dot(ray.direction, unit_tangent) * unit_tangent);  // faces the ray
+  if (!(length_squared(ng) > 0.0f)) ng = -ray.direction;
+  hit.ng = normalize(Normal3(ng));
+  if (c.type == CurveType::ribbon)
+    hit.ng = face_forward(hit.ng, to_vector((1.0f - u) * c.normals[segment][0] + u * c.normals[segment][1]));
+  hit.ns = hit.ng;
+  float v = 0.5f;
+  if (c.type == CurveType::flat) v = 0.5f * (rh.hit.v + 1.0f);
+  if (c.type == CurveType::ribbon) v = rh.hit.v;
+  if (c.type == CurveType::cylinder) {
+    // Embree gives no v on round curves: across the tube as seen along the ray, as pbrt-v4's.
+    const Vector3 side = cross(ray.direction, unit_tangent);
+    if (length_squared(side) > 0.0f) v = 0.5f + 0.5f * dot(to_vector(hit.ng), normalize(side));
+  }
+  hit.uv = {(float(segment) + u) / n, std::clamp(v, 0.0f, 1.0f)};
+  hit.dpdu = n * tangent;  // ∂p/∂u for the curve's u: each segment spans 1/n of it
+  const Vector3 across = cross(to_vector(hit.ng), hit.dpdu);
+  hit.dpdv = length_squared(across) > 0.0f ? (2.0f * radius) * normalize(across) : Vector3(0, 0, 0);
+  if (c.type == CurveType::cylinder) {
+    // Embree's round curves are solved iteratively in float: a few ulps of the position and a
+    // small fraction of the radius.
+    const float e = 1e-3f * radius;
+    hit.p_error = Vector3(gamma(16) * (std::abs(ray.origin.x) + std::abs(hit.t * ray.direction.x)) + e,
+                          gamma(16) * (std::abs(ray.origin.y) + std::abs(hit.t * ray.direction.y)) + e,
+                          gamma(16) * (std::abs(ray.origin.z) + std::abs(hit.t * ray.direction.z)) + e);
+  } else {
+    // A flat curve turns to face every ray, so a ray leaving it must start clear of the whole
+    // ribbon's width, as pbrt-v4 bounds its curve hits by their width; ribbons alike.
+    hit.p_error = Vector3(2.0f * radius, 2.0f * radius, 2.0f * radius);
+  }
+  return hit;
+}
+
+}  // namespace
 
 Point2 sphere_uv(const Sphere& s, const Vector3& direction) {
   constexpr float pi = 3.14159265358979323846f;
@@ -391,8 +493,9 @@ Point2 sphere_uv(const Sphere& s, const Vector3& direction) {
   return {phi / (2.0f * pi), 1.0f - std::acos(z) / pi};
 }
 
-SurfaceHit EmbreeScene::object_space_hit(const Shape& shape, const RTCRayHit& rh) const {
+SurfaceHit EmbreeScene::object_space_hit(const Shape& shape, const RTCRayHit& rh, const Ray& object_ray) const {
   SurfaceHit hit;
+  if (shape.curves) return curve_hit(*shape.curves, rh, object_ray);
   if (shape.quadric || shape.bilinear) {
     hit = shape.quadric ? quadric_hit(*shape.quadric, Point3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z))
                         : bilinear_patch_hit(*shape.bilinear, rh.hit.primID, rh.hit.u, rh.hit.v);
@@ -477,7 +580,7 @@ std::optional<SurfaceHit> EmbreeScene::intersect(const Ray& ray, float t_max) co
 
   if (rh.hit.instID[0] == RTC_INVALID_GEOMETRY_ID) {
     const unsigned shape = unsigned(shape_of_geometry_[rh.hit.geomID]);
-    SurfaceHit hit = object_space_hit(shapes_[shape], rh);
+    SurfaceHit hit = object_space_hit(shapes_[shape], rh, ray);
     hit.geometry = shape;
     hit.time = ray.time;
     return hit;
@@ -489,8 +592,10 @@ std::optional<SurfaceHit> EmbreeScene::intersect(const Ray& ray, float t_max) co
   const int instance = instance_of_geometry_[rh.hit.instID[0]];
   const Instance& inst = instances_[std::size_t(instance)];
   const unsigned shape = prototypes_[std::size_t(inst.prototype)].shape_of_geometry[rh.hit.geomID];
-  SurfaceHit local = object_space_hit(shapes_[shape], rh);
   const Transform T = instance_transform(inst, rh.ray.time);
+  // Only curves read the ray: the others need no inverse.
+  const Ray local_ray = shapes_[shape].curves ? Ray{T.inverse()(ray.origin), T.inverse()(ray.direction), ray.time} : ray;
+  SurfaceHit local = object_space_hit(shapes_[shape], rh, local_ray);
   SurfaceHit hit = local;
   hit.geometry = shape;
   hit.instance = instance;

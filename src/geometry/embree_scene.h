@@ -1,13 +1,13 @@
 #pragma once
 // The render scene's ray queries, all through Embree 3: triangle meshes (Embree reads prism's
 // vertex and index buffers in place, no copies), exact spheres, the other quadrics (partial
-// spheres, cylinders, disks) and bilinear patches (user geometry intersected in double
-// precision) and instances of prototypes (Embree instances: one copy of the prototype's
-// geometry whatever the number of instances). Built once, then immutable and safe to query from
-// many threads.
+// spheres, cylinders, disks), bilinear patches (user geometry intersected in double
+// precision), curves (Embree's cubic Bézier curves: flat, normal-oriented, round) and
+// instances of prototypes (Embree instances: one copy of the prototype's geometry whatever the
+// number of instances). Built once, then immutable and safe to query from many threads.
 //
-// Every mesh, sphere, quadric or bilinear mesh gets a shape id, in the order added; a hit names the shape it hit (for an
-// instance, the prototype's shape) and the instance, if any.
+// Every mesh, sphere, quadric, bilinear mesh or curve set gets a shape id, in the order added; a
+// hit names the shape it hit (for an instance, the prototype's shape) and the instance, if any.
 //
 // Self-intersection policy: a hit carries a conservative bound on its position's floating-point
 // error; spawn_ray() offsets the origin along the geometric normal by that bound, to the side the
@@ -24,6 +24,7 @@
 
 #include "geometry/animated_transform.h"
 #include "geometry/bilinear_patch.h"
+#include "geometry/curves.h"
 #include "geometry/quadric.h"
 #include "geometry/transform.h"
 #include "geometry/vector.h"
@@ -86,6 +87,10 @@ class EmbreeScene {
   unsigned add_quadric(const Quadric& quadric, int prototype = -1);
   // Exact bilinear patches (geometry/bilinear_patch.h), one Embree primitive each.
   unsigned add_bilinear_mesh(std::shared_ptr<const BilinearMesh> mesh, int prototype = -1);
+  // Curves (geometry/curves.h), one Embree primitive per segment. A hit's u runs along the whole
+  // curve set's segments in order (segment i of n covers [i/n, (i + 1)/n]), its v across the
+  // width in [0, 1].
+  unsigned add_curves(std::shared_ptr<const CurveSet> curves, int prototype = -1);
   int create_prototype();
   // Places the prototype in the scene, moving when `render_from_instance` does (motion blur:
   // Embree's matrix motion with the transform's linear_steps()); returns the instance index hits
@@ -108,6 +113,7 @@ class EmbreeScene {
   const Sphere* sphere(unsigned shape) const;
   const Quadric* quadric(unsigned shape) const;
   const BilinearMesh* bilinear_mesh(unsigned shape) const;
+  const CurveSet* curves(unsigned shape) const;
   std::size_t shape_count() const { return shapes_.size(); }
 
   // An error Embree reported from inside a call (see check_errors).
@@ -127,6 +133,7 @@ class EmbreeScene {
     std::unique_ptr<Sphere> sphere;
     std::unique_ptr<Quadric> quadric;
     std::shared_ptr<const BilinearMesh> bilinear;
+    std::shared_ptr<const CurveSet> curves;
     std::vector<float> padded_positions;  // Embree reads 16 bytes at the last vertex
   };
   struct Prototype {
@@ -145,7 +152,9 @@ class EmbreeScene {
   Transform instance_transform(const Instance& instance, float tau) const;
   // Attaches g to the scene or prototype and records which shape its Embree id stands for.
   void attach(RTCGeometry g, unsigned shape, int prototype);
-  SurfaceHit object_space_hit(const Shape& shape, const RTCRayHit& rh) const;
+  // `object_ray` is the ray in the shape's space (curves need it: Embree returns neither a point
+  // nor, for flat curves, a normal).
+  SurfaceHit object_space_hit(const Shape& shape, const RTCRayHit& rh, const Ray& object_ray) const;
 
   // Throws the error Embree recorded during the calls since the last check, if any.
   void check_errors();

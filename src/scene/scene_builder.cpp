@@ -5,12 +5,14 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <tuple>
 #include <utility>
 #include <fmt/format.h>
 
 #include "film/filter.h"
 #include "geometry/bilinear_patch.h"
+#include "geometry/curves.h"
 #include "geometry/loop_subdivision.h"
 #include "scene/obj.h"
 #include "scene/ply.h"
@@ -147,6 +149,53 @@ CoatedDiffuseMaterial subsurface_substitute(const MaterialEntity& m, TextureBuil
   return c;
 }
 
+// pbrt-v4's "hair" BSDF (its Sec. 9.9 model of fibres) is not built: hair renders as a rough
+// dielectric-coated diffuse surface of the fibre's "eta", the coat's GGX α being the longitudinal
+// roughness "beta_m". The diffuse reflectance is "reflectance", else the albedo exp(−2σ_a) per
+// wavelength (light absorbed across a fibre of unit diameter, in and out) of "sigma_a", else of
+// the melanin concentrations: σ_a = eumelanin·(0.419, 0.697, 1.37) + pheomelanin·(0.187, 0.4,
+// 1.05) (pbrt-v4's coefficients, its default eumelanin 1.3), lifted as an RGB reflectance.
+// Textured coefficients, which a substitute of one colour cannot follow, take their defaults.
+CoatedDiffuseMaterial hair_substitute(const MaterialEntity& m, TextureBuilder& textures, bool rgb, const Warn& warn) {
+  const ParameterList& p = m.params;
+  const auto constant = [&](const char* name, float fallback) {
+    const FloatTexture t = textures.float_parameter(p, name, fallback);
+    return t.is_constant() ? t.constant_value() : fallback;
+  };
+  CoatedDiffuseMaterial c;
+  const float eta = p.get_float("eta", 1.55f);
+  if (!(eta > 0.0f)) throw InputError(where_of(m, "eta"), "hair \"eta\": expected an index of refraction above 0");
+  c.eta = Spectrum::constant(eta);
+  const float beta_m = std::clamp(constant("beta_m", 0.3f), 0.0f, 1.0f);
+  c.roughness = Roughness::alpha(beta_m, beta_m);
+  constant("beta_n", 0.3f);  // azimuthal roughness and scale tilt: no counterpart on a surface
+  constant("alpha", 2.0f);
+  const float eumelanin = constant("eumelanin", 0.0f), pheomelanin = constant("pheomelanin", 0.0f);
+  const auto albedo = [](float sigma_a) { return std::exp(-2.0f * std::max(sigma_a, 0.0f)); };
+  std::optional<Spectrum> sigma_a;
+  if (p.has("sigma_a")) {
+    const SpectrumTexture t = textures.spectrum_parameter(p, "sigma_a", SpectrumKind::unbounded, Spectrum::constant(0.0f));
+    if (t.is_constant()) sigma_a = t.constant_value();
+  }
+  if (p.has("reflectance")) {
+    c.reflectance = textures.spectrum_parameter(p, "reflectance", SpectrumKind::reflectance, Spectrum::constant(0.5f));
+  } else if (sigma_a) {
+    std::vector<float> values;
+    for (float lambda = 360.0f; lambda <= 830.0f; lambda += 5.0f) values.push_back(albedo((*sigma_a)(lambda)));
+    c.reflectance = spectrum_for_transport(Spectrum::tabulated(360.0f, 5.0f, std::move(values), Extrapolation::clamp),
+                                           SpectrumUsage::reflectance, rgb);
+  } else {
+    const bool given = p.has("eumelanin") || p.has("pheomelanin");
+    const float ce = given ? eumelanin : 1.3f, cp = given ? pheomelanin : 0.0f;
+    const Rgb rgb_albedo{albedo(ce * 0.419f + cp * 0.187f), albedo(ce * 0.697f + cp * 0.4f), albedo(ce * 1.37f + cp * 1.05f)};
+    c.reflectance = spectrum_for_transport(rgb_reflectance_spectrum(rgb_albedo), SpectrumUsage::reflectance, rgb);
+  }
+  warn(fmt::format("{}: material \"hair\": prism has no hair scattering model; rendered as a rough coated diffuse surface "
+                   "of the fibre's colour (an approximation)",
+                   m.where.to_string()));
+  return c;
+}
+
 Material make_material(const MaterialEntity& m, TextureBuilder& textures, bool rgb, const Warn& warn) {
   const ParameterList& p = m.params;
   const auto reflectance = [&](const char* name, float fallback) {
@@ -192,10 +241,10 @@ Material make_material(const MaterialEntity& m, TextureBuilder& textures, bool r
                      m.where.to_string()));
     return DiffuseMaterial{Spectrum::constant(0.5f)};
   }
-  if (m.type == "hair") throw InputError(m.where, "material \"hair\" is not supported yet (nor are the curves it is made for)");
+  if (m.type == "hair") return hair_substitute(m, textures, rgb, warn);
   unsupported(m, "material",
               "diffuse, conductor, dielectric, thindielectric, diffusetransmission, coateddiffuse, coatedconductor, mix, "
-              "interface");
+              "interface, and the substitutes subsurface, measured, hair");
 }
 
 // "float displacement" (a bump map) and "string normalmap", which every pbrt-v4 material takes.
@@ -315,6 +364,74 @@ std::shared_ptr<BilinearMesh> make_bilinear_mesh(const ShapeEntity& shape, const
   mesh->uvs = b.uv;
   mesh->flip_normal = shape.reverse_orientation != render_from_object.swaps_handedness();
   return mesh;
+}
+
+// pbrt-v4's "curve" (PBR 4th ed. Sec. 6.7, and its curve creation): control points "P" of a
+// Bézier or B-spline of degree 2 or 3, as cubic Bézier segments in render space; the width runs
+// linearly from "width0" to "width1" over the whole curve, its radius scaled by the transform's
+// uniform scale. Ribbons take one normal "N" per segment end.
+std::shared_ptr<CurveSet> make_curves(const ShapeEntity& shape, const Transform& render_from_object, bool flip_normal) {
+  const ParameterList& p = shape.params;
+  const std::string basis_name = p.get_string("basis", "bezier");
+  if (basis_name != "bezier" && basis_name != "bspline")
+    throw InputError(where_of(shape, "basis"), fmt::format("curve \"basis\": expected \"bezier\" or \"bspline\", got \"{}\"", basis_name));
+  const CurveBasis basis = basis_name == "bezier" ? CurveBasis::bezier : CurveBasis::bspline;
+  const int degree = p.get_int("degree", 3);
+  if (degree != 2 && degree != 3)
+    throw InputError(where_of(shape, "degree"), fmt::format("curve \"degree\": expected 2 or 3, got {}", degree));
+  const std::string type_name = p.get_string("type", "flat");
+  auto curves = std::make_shared<CurveSet>();
+  if (type_name == "flat") curves->type = CurveType::flat;
+  else if (type_name == "ribbon") curves->type = CurveType::ribbon;
+  else if (type_name == "cylinder") curves->type = CurveType::cylinder;
+  else
+    throw InputError(where_of(shape, "type"),
+                     fmt::format("curve \"type\": expected \"flat\", \"ribbon\" or \"cylinder\", got \"{}\"", type_name));
+  const std::vector<Point3> points = p.get_point3s("P");
+  const std::size_t n = curve_segment_count(points.size(), basis, degree);
+  if (n == 0)
+    throw InputError(where_of(shape, "P"),
+                     basis == CurveBasis::bezier
+                         ? fmt::format("curve: a Bézier curve of degree {0} needs 1 + {0}·k control points \"P\" (k ≥ 1), got {1}",
+                                       degree, points.size())
+                         : fmt::format("curve: a B-spline of degree {} needs more than {} control points \"P\", got {}", degree,
+                                       degree, points.size()));
+  for (const Point3& q : points)
+    if (!std::isfinite(q.x) || !std::isfinite(q.y) || !std::isfinite(q.z))
+      throw InputError(where_of(shape, "P"), "curve: a control point is not finite (NaN or infinite)");
+  const float width = p.get_float("width", 1.0f);
+  const float width0 = p.get_float("width0", width), width1 = p.get_float("width1", width);
+  for (const auto& [name, w] : {std::pair{"width", width}, std::pair{"width0", width0}, std::pair{"width1", width1}})
+    if (!(w > 0.0f && std::isfinite(w)))
+      throw InputError(where_of(shape, name), fmt::format("curve \"{}\": expected a positive width, got {}", name, w));
+  p.get_int("splitdepth", 3);  // pbrt-v4 splits segments for its own intersection; Embree needs no split
+  std::vector<Normal3> normals;
+  if (curves->type == CurveType::ribbon) {
+    normals = p.get_normals("N");
+    if (normals.size() != n + 1)
+      throw InputError(where_of(shape, "N"),
+                       fmt::format("curve \"ribbon\": expected one normal \"N\" per segment end ({}), got {}", n + 1, normals.size()));
+    for (Normal3& m : normals) {
+      m = render_from_object(m);
+      if (!(dot(m, m) > 0.0f) || !std::isfinite(dot(m, m)))
+        throw InputError(where_of(shape, "N"), "curve \"N\": expected non-zero, finite normals");
+      m = flip_normal ? -normalize(m) : normalize(m);
+    }
+  }
+  const Matrix4& t = render_from_object.matrix();
+  const double det = t.m[0][0] * (t.m[1][1] * t.m[2][2] - t.m[1][2] * t.m[2][1]) -
+                     t.m[0][1] * (t.m[1][0] * t.m[2][2] - t.m[1][2] * t.m[2][0]) +
+                     t.m[0][2] * (t.m[1][0] * t.m[2][1] - t.m[1][1] * t.m[2][0]);
+  const float radius_scale = float(std::cbrt(std::abs(det))) * 0.5f;
+  for (std::size_t i = 0; i < n; ++i) {
+    CubicBezier b = bezier_segment(points, basis, degree, i);
+    for (Point3& q : b) q = render_from_object(q);
+    curves->segments.push_back(b);
+    const float u0 = float(i) / float(n), u1 = float(i + 1) / float(n);
+    curves->radii.push_back({radius_scale * ((1.0f - u0) * width0 + u0 * width1), radius_scale * ((1.0f - u1) * width0 + u1 * width1)});
+    if (!normals.empty()) curves->normals.push_back({normals[i], normals[i + 1]});
+  }
+  return curves;
 }
 
 // A mesh's vertices and triangles as the shape gives them (object space).
@@ -514,6 +631,10 @@ void add_shape(RenderScene& scene, const SceneDescription& d, const ShapeEntity&
       throw InputError(where_of(shape, "innerradius"), "disk \"innerradius\": expected 0 or more and less than \"radius\"");
     const float phi = phi_max();
     geometry = scene.geometry.add_quadric(make_disk(height, radius, inner, phi, flip_normal, render_from_object), prototype);
+  } else if (shape.type == "curve") {
+    no_alpha();
+    if (shape.area_light >= 0) throw InputError(shape.where, "an area light on a curve is not supported");
+    geometry = scene.geometry.add_curves(make_curves(shape, render_from_object, flip_normal), prototype);
   } else if (shape.type == "bilinearmesh" && !params.has("alpha")) {
     geometry = scene.geometry.add_bilinear_mesh(make_bilinear_mesh(shape, render_from_object), prototype);
   } else if (shape.type == "trianglemesh" || shape.type == "plymesh" || shape.type == "objmesh" ||
@@ -521,7 +642,7 @@ void add_shape(RenderScene& scene, const SceneDescription& d, const ShapeEntity&
     geometry = scene.geometry.add_triangle_mesh(make_mesh(shape, render_from_object), prototype,
                                                 textures.float_parameter(shape.params, "alpha", 1.0f));
   } else {
-    unsupported(shape, "shape", "sphere, cylinder, disk, trianglemesh, plymesh, objmesh, loopsubdiv, bilinearmesh");
+    unsupported(shape, "shape", "sphere, cylinder, disk, trianglemesh, plymesh, objmesh, loopsubdiv, bilinearmesh, curve");
   }
   if (const Quadric* q = scene.geometry.quadric(geometry); q && shape.area_light >= 0 && !quadric_area_sampling_exact(*q))
     throw InputError(shape.where, fmt::format("{}: an area light on a non-uniformly scaled {} is not supported", shape.type,

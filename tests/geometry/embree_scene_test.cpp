@@ -137,3 +137,112 @@ TEST(Transform, ComposesAndInverts) {
 
 }  // namespace
 }  // namespace prism
+
+namespace prism {
+namespace {
+
+// A straight curve along x from −1 to 1 (control points evenly spaced: u is linear in x).
+std::shared_ptr<CurveSet> straight_curve(CurveType type, float r0, float r1, Normal3 n = {0, 0, 1}) {
+  auto c = std::make_shared<CurveSet>();
+  c->type = type;
+  c->segments.push_back({Point3(-1, 0, 0), Point3(-1.0f / 3.0f, 0, 0), Point3(1.0f / 3.0f, 0, 0), Point3(1, 0, 0)});
+  c->radii.push_back({r0, r1});
+  if (type == CurveType::ribbon) c->normals.push_back({n, n});
+  return c;
+}
+
+TEST(EmbreeSceneCurves, CylinderHitFromTheSideAtTheAnalyticDistance) {
+  EmbreeScene scene;
+  const unsigned id = scene.add_curves(straight_curve(CurveType::cylinder, 0.5f, 0.5f));
+  scene.commit();
+  const auto hit = scene.intersect({{0.2f, 5, 0}, {0, -1, 0}});
+  ASSERT_TRUE(hit);
+  EXPECT_EQ(hit->geometry, id);
+  EXPECT_NEAR(hit->t, 4.5f, 1e-3f);
+  EXPECT_NEAR(hit->ng.y, 1.0f, 1e-3f);  // outward
+  EXPECT_NEAR(hit->uv.x, 0.6f, 1e-3f);
+  EXPECT_NEAR(hit->dpdu.x, 2.0f, 1e-3f);
+  EXPECT_NEAR(length(hit->dpdv), 1.0f, 1e-3f);  // the width at the hit
+  EXPECT_NEAR(dot(to_vector(hit->ng), hit->dpdv), 0.0f, 1e-4f);
+  // Oblique, off the axis: still on the tube of radius 0.5.
+  const auto side = scene.intersect({{0, 0.3f, 5}, {0, 0, -1}});
+  ASSERT_TRUE(side);
+  EXPECT_NEAR(side->t, 5.0f - 0.4f, 1e-3f);
+  EXPECT_NEAR(side->ng.y, 0.6f, 1e-3f);
+  EXPECT_NEAR(side->ng.z, 0.8f, 1e-3f);
+  EXPECT_FALSE(scene.intersect({{0, 0.6f, 5}, {0, 0, -1}}));
+  EXPECT_FALSE(scene.intersect({{1.2f, 0, 5}, {0, 0, -1}}));  // past the end
+}
+
+TEST(EmbreeSceneCurves, FlatCurveFacesTheRay) {
+  EmbreeScene scene;
+  scene.add_curves(straight_curve(CurveType::flat, 0.5f, 0.5f));
+  scene.commit();
+  const Vector3 d = normalize(Vector3(0, -4, -3));
+  const auto hit = scene.intersect({{0.3f, 4, 3}, d});
+  ASSERT_TRUE(hit);
+  EXPECT_NEAR(hit->t, 5.0f, 1e-3f);  // the ribbon through the axis, square to the ray
+  EXPECT_NEAR(hit->ng.x, 0.0f, 1e-4f);
+  EXPECT_NEAR(hit->ng.y, 0.8f, 1e-4f);
+  EXPECT_NEAR(hit->ng.z, 0.6f, 1e-4f);
+  EXPECT_LT(dot(to_vector(hit->ng), d), 0.0f);
+  EXPECT_GE(hit->uv.y, 0.0f);
+  EXPECT_LE(hit->uv.y, 1.0f);
+  // A ray leaving it never finds it again.
+  for (const Vector3 w : {Vector3(0, 1, 0), Vector3(0.3f, 0.1f, 0.9f), Vector3(-0.5f, 0.8f, -0.2f), -d, d}) {
+    const auto again = scene.intersect(spawn_ray(*hit, normalize(w)));
+    EXPECT_FALSE(again) << w.x << " " << w.y << " " << w.z;
+  }
+}
+
+TEST(EmbreeSceneCurves, RibbonNormalFollowsN) {
+  EmbreeScene scene;
+  const Normal3 n = normalize(Normal3(0, 1, 1));
+  scene.add_curves(straight_curve(CurveType::ribbon, 0.5f, 0.5f, n));
+  scene.commit();
+  // The ribbon is the plane y = −z near the axis: the ray down z meets it at z = −0.2.
+  const auto hit = scene.intersect({{0.1f, 0.2f, 5}, {0, 0, -1}});
+  ASSERT_TRUE(hit);
+  EXPECT_NEAR(hit->t, 5.2f, 1e-2f);
+  EXPECT_NEAR(hit->ng.y, n.y, 1e-2f);
+  EXPECT_NEAR(hit->ng.z, n.z, 1e-2f);
+  EXPECT_GE(hit->uv.y, 0.0f);
+  EXPECT_LE(hit->uv.y, 1.0f);
+  // From below the normal still follows N (it does not face the ray).
+  const auto below = scene.intersect({{0.1f, -0.2f, -5}, {0, 0, 1}});
+  ASSERT_TRUE(below);
+  EXPECT_NEAR(below->ng.z, n.z, 1e-2f);
+  // Edge-on, past its half width: a miss.
+  EXPECT_FALSE(scene.intersect({{0.1f, 0.5f, 5}, {0, 0, -1}}));
+}
+
+TEST(EmbreeSceneCurves, RadiusRunsFromTheFirstToTheLastWidth) {
+  EmbreeScene scene;
+  const unsigned id = scene.add_curves(straight_curve(CurveType::cylinder, 0.5f, 0.25f));
+  scene.commit();
+  ASSERT_TRUE(scene.curves(id));
+  const auto start = scene.intersect({{-0.99f, 5, 0}, {0, -1, 0}});
+  const auto end = scene.intersect({{0.99f, 5, 0}, {0, -1, 0}});
+  ASSERT_TRUE(start && end);
+  EXPECT_NEAR(start->p.y, 0.5f, 5e-3f);
+  EXPECT_NEAR(end->p.y, 0.25f, 5e-3f);
+}
+
+TEST(EmbreeSceneCurves, CurvesInsideInstances) {
+  EmbreeScene scene;
+  const int prototype = scene.create_prototype();
+  scene.add_curves(straight_curve(CurveType::flat, 0.5f, 0.5f), prototype);
+  scene.add_instance(prototype, AnimatedTransform(Transform::translate({0, 0, -2}) * Transform::scale(2, 2, 2),
+                                                  Transform::translate({0, 0, -2}) * Transform::scale(2, 2, 2)));
+  scene.commit();
+  const auto hit = scene.intersect({{1.0f, 0.5f, 5}, {0, 0, -1}});
+  ASSERT_TRUE(hit);
+  EXPECT_EQ(hit->instance, 0);
+  EXPECT_NEAR(hit->t, 7.0f, 1e-3f);
+  EXPECT_NEAR(hit->p.z, -2.0f, 1e-3f);
+  EXPECT_NEAR(hit->ng.z, 1.0f, 1e-4f);
+  EXPECT_FALSE(scene.intersect({{1.0f, 1.1f, 5}, {0, 0, -1}}));  // the radius, scaled, is 1
+}
+
+}  // namespace
+}  // namespace prism

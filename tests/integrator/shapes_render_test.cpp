@@ -87,5 +87,60 @@ TEST(ShapesRender, WhiteFurnaceInsideQuadricsAndPatches) {
   }
 }
 
+// A horizontal white-ish cylinder curve (ρ = 0.5, convex: it sees only the sky) under a uniform
+// sky of radiance 1, seen by an orthographic camera: the pixel rows it covers read 0.5, the
+// others the sky.
+TEST(ShapesRender, CylinderCurveCoversItsPixelRows) {
+  const auto scene = build(R"(
+    LookAt 0 0 5  0 0 0  0 1 0
+    Camera "orthographic"
+    Film "rgb" "integer xresolution" 16 "integer yresolution" 16
+    PixelFilter "box"
+    WorldBegin
+    LightSource "infinite" "spectrum L" "stdillum-E"
+    Material "diffuse" "float reflectance" 0.5
+    Shape "curve" "point3 P" [-2 0 0  -0.6666667 0 0  0.6666667 0 0  2 0 0] "string type" "cylinder" "float width" 0.5
+  )");
+  Film film(scene->film.width, scene->film.height);
+  RenderStats stats;
+  testing::render_path(*scene, {.samples_per_pixel = 64, .seed = 3, .max_depth = 5}, film, stats);
+  // The screen spans y ∈ [−1, 1] over 16 rows: the tube (|y| ≤ 0.25) covers rows 6 to 9.
+  for (int y = 0; y < film.height(); ++y) {
+    double sum = 0.0;
+    for (int x = 0; x < film.width(); ++x) sum += film.mean(x, y).y;
+    const double mean = sum / film.width();
+    if (y >= 6 && y <= 9) EXPECT_NEAR(mean, 0.5, 0.05) << "row " << y;
+    else EXPECT_NEAR(mean, 1.0, 1e-3) << "row " << y;
+  }
+}
+
+// Hair (flat curves with the "hair" material) renders, with the substitute's one warning.
+TEST(ShapesRender, HairRendersWithItsSubstitute) {
+  std::vector<std::string> warnings;
+  const auto scene = build_render_scene(parse_scene_string(R"(
+    LookAt 0 0 5  0 0 0  0 1 0
+    Camera "perspective" "float fov" 30
+    Film "rgb" "integer xresolution" 16 "integer yresolution" 16
+    WorldBegin
+    LightSource "infinite" "spectrum L" "stdillum-E"
+    Material "hair" "float eumelanin" 0.3 "float beta_m" 0.3
+    Shape "curve" "point3 P" [-1 -0.2 0  -0.3 0.3 0  0.3 -0.3 0  1 0.2 0] "float width0" 0.1 "float width1" 0.02
+    Shape "curve" "point3 P" [-1 0.3 0  -0.3 0.5 0  0.3 0.1 0  1 0.4 0] "float width" 0.05 "string type" "cylinder"
+  )", "hair.pbrt"), [&](const std::string& w) { warnings.push_back(w); }, Transport::spectral);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("hair.pbrt:7:5: material \"hair\""), std::string::npos) << warnings[0];
+  Film film(scene->film.width, scene->film.height);
+  RenderStats stats;
+  testing::render_path(*scene, {.samples_per_pixel = 16, .seed = 3, .max_depth = 5}, film, stats);
+  double darkest = 1.0;
+  for (int y = 0; y < film.height(); ++y)
+    for (int x = 0; x < film.width(); ++x) {
+      const double v = film.mean(x, y).y;
+      ASSERT_TRUE(std::isfinite(v));
+      darkest = std::min(darkest, v);
+    }
+  EXPECT_LT(darkest, 0.9);  // the hair shows against the sky
+}
+
 }  // namespace
 }  // namespace prism

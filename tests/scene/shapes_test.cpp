@@ -142,6 +142,107 @@ TEST(Shapes, BadParametersAreErrorsWithTheirLocation) {
   }
 }
 
+// pbrt-v4's curves: bases, degrees, types and widths as it reads them, through Embree's curves.
+TEST(Shapes, CurvesFromTheFile) {
+  std::vector<std::string> warnings;
+  const auto scene = build(R"(
+    Shape "curve" "point3 P" [-1 0 0  -0.3333333 0 0  0.3333333 0 0  1 0 0] "string type" "cylinder" "float width0" 1 "float width1" 0.5
+      "integer splitdepth" 2
+    AttributeBegin Translate 0 3 0 Scale 2 2 2
+      Shape "curve" "point3 P" [-2 0 0  -1 0 0  0 0 0  1 0 0  2 0 0] "string basis" "bspline" "string type" "cylinder" "float width" 0.5
+    AttributeEnd
+    AttributeBegin Translate 0 -3 0
+      Shape "curve" "point3 P" [-1 0 0  0 0 0  1 0 0] "integer degree" 2 "string type" "ribbon" "normal N" [0 0 1  0 0 1]
+    AttributeEnd
+    AttributeBegin Translate 0 6 0
+      Shape "curve" "point3 P" [-1 0 0  -0.5 0 0  0 0 0  0.5 0 0  1 0 0]  "integer degree" 2 "float width" 0.2
+    AttributeEnd
+  )", &warnings);
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+  const EmbreeScene& g = scene->geometry;
+  // The width runs from width0 to width1 over u: radii 0.5 and 0.25 at the ends.
+  const CurveSet* c = g.curves(0);
+  ASSERT_TRUE(c);
+  ASSERT_EQ(c->segment_count(), 1u);
+  EXPECT_FLOAT_EQ(c->radii[0][0], 0.5f);
+  EXPECT_FLOAT_EQ(c->radii[0][1], 0.25f);
+  const auto tube = g.intersect({{0, 0, 5}, {0, 0, -1}});
+  ASSERT_TRUE(tube);
+  EXPECT_NEAR(tube->p.z, 0.375f, 2e-3f);  // the radius at u = ½
+  EXPECT_NEAR(tube->ng.z, 1.0f, 1e-3f);
+  // A cubic B-spline of 5 points has 2 segments; scaled by 2, its radius is 0.5, and it runs
+  // from x = −2 to 2 (the B-spline of evenly spaced points on a line is the middle of it).
+  const CurveSet* b = g.curves(1);
+  ASSERT_TRUE(b);
+  EXPECT_EQ(b->segment_count(), 2u);
+  EXPECT_FLOAT_EQ(b->radii[0][0], 0.5f);
+  const auto spline = g.intersect({{1.5f, 3, 5}, {0, 0, -1}});
+  ASSERT_TRUE(spline);
+  EXPECT_NEAR(spline->p.z, 0.5f, 2e-3f);
+  EXPECT_NEAR(spline->uv.x, 0.875f, 2e-3f);  // x from −2 to 2 over u
+  EXPECT_FALSE(g.intersect({{2.2f, 3, 5}, {0, 0, -1}}));
+  // The quadratic ribbon faces +z by its normals, seen from either side.
+  const auto ribbon = g.intersect({{0.5f, -3, -5}, {0, 0, 1}});
+  ASSERT_TRUE(ribbon);
+  EXPECT_NEAR(ribbon->p.z, 0.0f, 1e-3f);
+  EXPECT_NEAR(ribbon->ng.z, 1.0f, 1e-3f);
+  // The flat quadratic Bézier of two segments: radius 0.1.
+  EXPECT_TRUE(g.intersect({{0.7f, 6.09f, 5}, {0, 0, -1}}));
+  EXPECT_FALSE(g.intersect({{0.7f, 6.11f, 5}, {0, 0, -1}}));
+}
+
+TEST(Shapes, CurvesInsideObjectInstancesAndMoving) {
+  const auto scene = build(R"(
+    ObjectBegin "hair" Shape "curve" "point3 P" [-1 0 0  -0.3 0 0  0.3 0 0  1 0 0] "string type" "cylinder" "float width" 0.2 ObjectEnd
+    AttributeBegin Translate 3 0 0 ObjectInstance "hair" AttributeEnd
+    AttributeBegin Translate -3 0 0 Scale 2 2 2 ObjectInstance "hair" AttributeEnd
+    AttributeBegin Translate 0 3 0 ActiveTransform EndTime Translate 0 1 0 ActiveTransform All
+      Shape "curve" "point3 P" [-1 0 0  -0.3 0 0  0.3 0 0  1 0 0] "float width" 0.2
+    AttributeEnd
+  )");
+  const auto small = scene->geometry.intersect({{3, 0, 5}, {0, 0, -1}});
+  ASSERT_TRUE(small);
+  EXPECT_NEAR(small->p.z, 0.1f, 1e-3f);
+  const auto large = scene->geometry.intersect({{-3, 0, 5}, {0, 0, -1}});
+  ASSERT_TRUE(large);
+  EXPECT_NEAR(large->p.z, 0.2f, 2e-3f);
+  EXPECT_NEAR(large->ng.z, 1.0f, 1e-3f);
+  EXPECT_TRUE(scene->geometry.intersect({{0, 3, 5}, {0, 0, -1}, 0.0f}));
+  EXPECT_FALSE(scene->geometry.intersect({{0, 3, 5}, {0, 0, -1}, 1.0f}));
+  EXPECT_TRUE(scene->geometry.intersect({{0, 4, 5}, {0, 0, -1}, 1.0f}));
+}
+
+TEST(Shapes, BadCurvesAreErrorsWithTheirLocation) {
+  struct Case {
+    std::string world, expected;
+  } cases[] = {
+      {R"(Shape "curve" "point3 P" [0 0 0 1 0 0 2 0 0 3 0 0 4 0 0])",
+       "shapes.pbrt:4:15: curve: a Bézier curve of degree 3 needs 1 + 3·k control points \"P\" (k ≥ 1), got 5"},
+      {R"(Shape "curve" "point3 P" [0 0 0 1 0 0] "integer degree" 2)", "shapes.pbrt:4:15: curve: a Bézier curve of degree 2"},
+      {R"(Shape "curve" "point3 P" [0 0 0 1 0 0 2 0 0] "string basis" "bspline")",
+       "shapes.pbrt:4:15: curve: a B-spline of degree 3 needs more than 3 control points \"P\", got 3"},
+      {R"(Shape "curve")", "shapes.pbrt:4:1: curve: a Bézier curve of degree 3"},
+      {R"(Shape "curve" "point3 P" [0 0 0 1 0 0 2 0 0 3 0 0] "string basis" "hermite")",
+       "shapes.pbrt:4:52: curve \"basis\": expected \"bezier\" or \"bspline\", got \"hermite\""},
+      {R"(Shape "curve" "point3 P" [0 0 0 1 0 0 2 0 0 3 0 0] "integer degree" 4)", "shapes.pbrt:4:52: curve \"degree\": expected 2 or 3"},
+      {R"(Shape "curve" "point3 P" [0 0 0 1 0 0 2 0 0 3 0 0] "string type" "tube")", "shapes.pbrt:4:52: curve \"type\""},
+      {R"(Shape "curve" "point3 P" [0 0 0 1 0 0 2 0 0 3 0 0] "float width1" 0)",
+       "shapes.pbrt:4:52: curve \"width1\": expected a positive width, got 0"},
+      {R"(Shape "curve" "point3 P" [0 0 0 1 0 0 2 0 0 3 0 0] "float width" -1)", "shapes.pbrt:4:52: curve \"width\""},
+      {R"(Shape "curve" "point3 P" [0 0 0 1 0 0 2 0 0 3 0 0] "string type" "ribbon")",
+       "shapes.pbrt:4:1: curve \"ribbon\": expected one normal \"N\" per segment end (2), got 0"},
+      {R"(Shape "curve" "point3 P" [0 0 0 1 0 0 2 0 0 3 0 0] "string type" "ribbon" "normal N" [0 0 1])",
+       "shapes.pbrt:4:75: curve \"ribbon\": expected one normal"},
+      {R"(Shape "curve" "point3 P" [0 0 0 1 0 0 2 0 0 3 0 0] "float alpha" 0.5)", "curve \"alpha\" is not supported yet"},
+      {R"(AreaLightSource "diffuse" Shape "curve" "point3 P" [0 0 0 1 0 0 2 0 0 3 0 0])",
+       "an area light on a curve is not supported"},
+  };
+  for (const Case& c : cases) {
+    const std::string e = error_of(c.world);
+    EXPECT_NE(e.find(c.expected), std::string::npos) << c.world << ": \"" << e << "\"";
+  }
+}
+
 TEST(Shapes, LoopSubdivisionFromTheFile) {
   // A tetrahedron wound outwards, three levels by default: 4·64 triangles with per-vertex normals, inside the
   // hull of the control points.
