@@ -244,5 +244,33 @@ TEST(EmbreeSceneCurves, CurvesInsideInstances) {
   EXPECT_FALSE(scene.intersect({{1.0f, 1.1f, 5}, {0, 0, -1}}));  // the radius, scaled, is 1
 }
 
+// Rays leaving a tube outwards, grazing or not, near the origin or far from it, never hit it
+// again at the point they leave.
+TEST(EmbreeSceneCurves, SpawnedRaysLeaveCylinderCurves) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  for (const float offset : {0.0f, 1e3f}) {
+    EmbreeScene scene;
+    auto c = straight_curve(CurveType::cylinder, 0.05f, 0.05f);
+    for (Point3& p : c->segments[0]) p = p + Vector3(offset, offset, 0);
+    scene.add_curves(c);
+    scene.commit();
+    int trials = 0, self_hits = 0;
+    for (int i = 0; i < 5000; ++i) {
+      const Point3 from(offset + 0.8f * u(rng), offset + 3 * u(rng), 3);
+      const auto hit = scene.intersect({from, normalize(Point3(offset + 0.8f * u(rng), offset + 0.04f * u(rng), 0) - from)});
+      if (!hit) continue;
+      Vector3 s, t;
+      coordinate_system(to_vector(hit->ng), s, t);
+      const float phi = 3.14159f * u(rng), lift = 1e-3f + 0.999f * std::abs(u(rng));
+      const Vector3 w = normalize(std::cos(phi) * s + std::sin(phi) * t + lift * to_vector(hit->ng));
+      ++trials;
+      if (scene.intersect(spawn_ray(*hit, w))) ++self_hits;
+    }
+    EXPECT_GT(trials, 1000);
+    EXPECT_EQ(self_hits, 0) << "offset " << offset;
+  }
+}
+
 }  // namespace
 }  // namespace prism

@@ -169,7 +169,9 @@ TEST(Shapes, CurvesFromTheFile) {
   const auto tube = g.intersect({{0, 0, 5}, {0, 0, -1}});
   ASSERT_TRUE(tube);
   EXPECT_NEAR(tube->p.z, 0.375f, 2e-3f);  // the radius at u = ½
-  EXPECT_NEAR(tube->ng.z, 1.0f, 1e-3f);
+  // The cone's normal leans along x by the taper dr/dx = −1/8.
+  EXPECT_NEAR(tube->ng.x, 0.125f / std::sqrt(1.015625f), 1e-3f);
+  EXPECT_NEAR(tube->ng.z, 1.0f / std::sqrt(1.015625f), 1e-3f);
   // A cubic B-spline of 5 points has 2 segments; scaled by 2, its radius is 0.5, and it runs
   // from x = −2 to 2 (the B-spline of evenly spaced points on a line is the middle of it).
   const CurveSet* b = g.curves(1);
