@@ -466,18 +466,14 @@ SurfaceHit curve_hit(const CurveSet& c, const RTCRayHit& rh, const Ray& ray) {
   hit.dpdu = n * tangent;  // ∂p/∂u for the curve's u: each segment spans 1/n of it
   const Vector3 across = cross(to_vector(hit.ng), hit.dpdu);
   hit.dpdv = length_squared(across) > 0.0f ? (2.0f * radius) * normalize(across) : Vector3(0, 0, 0);
-  if (c.type == CurveType::cylinder) {
-    // Embree's round curves are solved iteratively in float: a few ulps of the position and a
-    // small fraction of the radius.
-    const float e = 1e-3f * radius;
-    hit.p_error = Vector3(gamma(16) * (std::abs(ray.origin.x) + std::abs(hit.t * ray.direction.x)) + e,
-                          gamma(16) * (std::abs(ray.origin.y) + std::abs(hit.t * ray.direction.y)) + e,
-                          gamma(16) * (std::abs(ray.origin.z) + std::abs(hit.t * ray.direction.z)) + e);
-  } else {
-    // A flat curve turns to face every ray, so a ray leaving it must start clear of the whole
-    // ribbon's width, as pbrt-v4 bounds its curve hits by their width; ribbons alike.
-    hit.p_error = Vector3(2.0f * radius, 2.0f * radius, 2.0f * radius);
-  }
+  // Embree's round curves are solved iteratively in float: a few ulps of the position and a
+  // small fraction of the radius. A flat curve turns to face every ray, so a ray leaving it must
+  // start clear of the whole ribbon's width, as pbrt-v4 bounds its curve hits by their width;
+  // ribbons alike (the ulps too, for a tip of zero width).
+  const float e = c.type == CurveType::cylinder ? 1e-3f * radius : 2.0f * radius;
+  hit.p_error = Vector3(gamma(16) * (std::abs(ray.origin.x) + std::abs(hit.t * ray.direction.x)) + e,
+                        gamma(16) * (std::abs(ray.origin.y) + std::abs(hit.t * ray.direction.y)) + e,
+                        gamma(16) * (std::abs(ray.origin.z) + std::abs(hit.t * ray.direction.z)) + e);
   return hit;
 }
 

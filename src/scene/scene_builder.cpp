@@ -402,8 +402,8 @@ std::shared_ptr<CurveSet> make_curves(const ShapeEntity& shape, const Transform&
   const float width = p.get_float("width", 1.0f);
   const float width0 = p.get_float("width0", width), width1 = p.get_float("width1", width);
   for (const auto& [name, w] : {std::pair{"width", width}, std::pair{"width0", width0}, std::pair{"width1", width1}})
-    if (!(w > 0.0f && std::isfinite(w)))
-      throw InputError(where_of(shape, name), fmt::format("curve \"{}\": expected a positive width, got {}", name, w));
+    if (!(w >= 0.0f && std::isfinite(w)))  // (0 allowed: hair tapers to a tip)
+      throw InputError(where_of(shape, name), fmt::format("curve \"{}\": expected a width of 0 or more, got {}", name, w));
   p.get_int("splitdepth", 3);  // pbrt-v4 splits segments for its own intersection; Embree needs no split
   std::vector<Normal3> normals;
   if (curves->type == CurveType::ribbon) {

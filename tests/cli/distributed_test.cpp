@@ -121,7 +121,9 @@ TEST_P(Distributed, ThreeRanksGiveTheOneProcessImage) {
   EXPECT_LE(max_relative_difference(pixels(file("three.exr")), pixels(file("one.exr"))), 1e-5);
   EXPECT_LE(max_relative_difference(pixels(file("two.exr")), pixels(file("one.exr"))), 1e-5);
   EXPECT_EQ(read_text(file("three.exr")), read_text(file("again.exr"))) << "the same number of ranks: the same bits";
-  if (GetParam().independent) EXPECT_EQ(read_text(file("three.exr")), read_text(file("two.exr"))) << "exact sums: any K";
+  if (GetParam().independent) {
+    EXPECT_EQ(read_text(file("three.exr")), read_text(file("two.exr"))) << "exact sums: any K";
+  }
   // The stats say how many ranks there were and what each did.
   const std::string json = read_text(file("three.json"));
   EXPECT_NE(json.find("\"ranks\": 3"), std::string::npos) << json;
@@ -131,7 +133,7 @@ TEST_P(Distributed, ThreeRanksGiveTheOneProcessImage) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Integrators, Distributed, ::testing::ValuesIn(kCases),
-                         [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.name); });
+                         [](const ::testing::TestParamInfo<Case>& p) { return std::string(p.param.name); });
 
 class DistributedCheckpoints : public Distributed {};
 
@@ -149,13 +151,15 @@ TEST_P(DistributedCheckpoints, ResumeWithAnotherNumberOfRanks) {
   ASSERT_EQ(resumed.status, 0) << resumed.err;
   const Result single = run(render("--resume " + file("copy.ckpt").string() + " -o " + file("single.exr").string()));
   ASSERT_EQ(single.status, 0) << single.err;
-  if (GetParam().independent) EXPECT_EQ(read_text(file("resumed.exr")), read_text(file("whole.exr")));
+  if (GetParam().independent) {
+    EXPECT_EQ(read_text(file("resumed.exr")), read_text(file("whole.exr")));
+  }
   EXPECT_LE(max_relative_difference(pixels(file("resumed.exr")), pixels(file("whole.exr"))), 1e-5);
   EXPECT_LE(max_relative_difference(pixels(file("single.exr")), pixels(file("whole.exr"))), 1e-5);
 }
 
 INSTANTIATE_TEST_SUITE_P(Integrators, DistributedCheckpoints, ::testing::Values(kCases[0], kCases[2], kCases[3], kCases[4]),
-                         [](const ::testing::TestParamInfo<Case>& info) { return std::string(info.param.name); });
+                         [](const ::testing::TestParamInfo<Case>& p) { return std::string(p.param.name); });
 
 // Two ranks, then one process, then three ranks, each continuing the last one's checkpoint: the
 // uninterrupted image (the one process's passes are not lost to stale exact sums).

@@ -13,6 +13,12 @@
 namespace prism {
 namespace {
 
+IntegratorOverrides overrides(int samples_per_pixel) {
+  IntegratorOverrides o;
+  o.samples_per_pixel = samples_per_pixel, o.seed = 2;
+  return o;
+}
+
 using testing::build_with_integrator;
 
 // The square, half-size ½, slides from x = −1 to x = +1 over the shutter [0, 1]: the share of the
@@ -61,7 +67,7 @@ TEST(MotionBlur, SlidingSquareInFrontOfTheSky) {
       WorldBegin
       LightSource "infinite" "spectrum L" "stdillum-E"
     )", camera_moves ? camera_motion : "") + (camera_moves ? still_square : fmt::format(kSlidingSquare, fmt::arg("z", 0)));
-    const auto built = build_with_integrator(parse_scene_string(text, "motion.pbrt"), "", {.samples_per_pixel = 1024, .seed = 2});
+    const auto built = build_with_integrator(parse_scene_string(text, "motion.pbrt"), "", overrides(1024));
     EXPECT_NE(built.scene->geometry.has_motion(), camera_moves);
     EXPECT_EQ(built.scene->camera->moves(), camera_moves);
     RenderStats stats;
@@ -116,7 +122,7 @@ void expect_soft_shadow(const Film& film, double tolerance, const char* what) {
 TEST(MotionBlur, SoftShadowOfTheSlidingSquare) {
   {
     const auto built = build_with_integrator(parse_scene_string(shadow_scene("\"path\" \"integer maxdepth\" 1"), "motion.pbrt"), "",
-                                             {.samples_per_pixel = 4096, .seed = 2});
+                                             overrides(4096));
     RenderStats stats;
     expect_soft_shadow(built.render(stats), 0.03, "path");
   }

@@ -38,7 +38,7 @@ const Vector3 kWo = normalize(Vector3(0.3f, 0.2f, 0.9f));
 
 TEST(Material, IsSpecular) {
   EXPECT_FALSE(is_specular(DiffuseMaterial{Spectrum::constant(0.5f)}));
-  EXPECT_TRUE(is_specular(ConductorMaterial{Spectrum::constant(0.2f), Spectrum::constant(3.0f)}));
+  EXPECT_TRUE(is_specular(ConductorMaterial{Spectrum::constant(0.2f), Spectrum::constant(3.0f), {}}));
   EXPECT_TRUE(is_specular(DielectricMaterial{Spectrum::constant(1.5f)}));
   EXPECT_FALSE(DielectricMaterial{Spectrum::constant(1.5f)}.dispersive());
   EXPECT_TRUE(DielectricMaterial{named_spectrum("glass-BK7")}.dispersive());
@@ -82,7 +82,7 @@ TEST(Diffuse, SampleAgreesWithEvaluateAndPdf) {
 
 TEST(Conductor, GoldMirrorTintsEachWavelengthByItsOwnFresnel) {
   const Spectrum eta = named_spectrum("metal-Au-eta"), k = named_spectrum("metal-Au-k");
-  const Material gold = ConductorMaterial{eta, k};
+  const Material gold = ConductorMaterial{eta, k, {}};
   auto w = wavelengths<4>({450.0f, 650.0f, 550.0f, 600.0f});
   const auto before = w;
   const auto s = sample(gold, kWo, 0.5f, {0.5f, 0.5f}, w, TransportMode::radiance);

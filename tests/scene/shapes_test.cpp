@@ -142,6 +142,17 @@ TEST(Shapes, BadParametersAreErrorsWithTheirLocation) {
   }
 }
 
+// Hair tapers to a tip of width 0: accepted, hit where it is thick, missed at the tip.
+TEST(Shapes, CurveTaperingToZeroWidth) {
+  std::vector<std::string> warnings;
+  const auto scene = build(R"(
+    Shape "curve" "point3 P" [-1 0 0  -0.3333333 0 0  0.3333333 0 0  1 0 0] "float width0" 0.2 "float width1" 0
+  )", &warnings);
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
+  EXPECT_TRUE(scene->geometry.intersect({{-0.8f, 0, 5}, {0, 0, -1}}));
+  EXPECT_FALSE(scene->geometry.intersect({{0.999f, 0.01f, 5}, {0, 0, -1}}));
+}
+
 // pbrt-v4's curves: bases, degrees, types and widths as it reads them, through Embree's curves.
 TEST(Shapes, CurvesFromTheFile) {
   std::vector<std::string> warnings;
@@ -228,8 +239,8 @@ TEST(Shapes, BadCurvesAreErrorsWithTheirLocation) {
        "shapes.pbrt:4:52: curve \"basis\": expected \"bezier\" or \"bspline\", got \"hermite\""},
       {R"(Shape "curve" "point3 P" [0 0 0 1 0 0 2 0 0 3 0 0] "integer degree" 4)", "shapes.pbrt:4:52: curve \"degree\": expected 2 or 3"},
       {R"(Shape "curve" "point3 P" [0 0 0 1 0 0 2 0 0 3 0 0] "string type" "tube")", "shapes.pbrt:4:52: curve \"type\""},
-      {R"(Shape "curve" "point3 P" [0 0 0 1 0 0 2 0 0 3 0 0] "float width1" 0)",
-       "shapes.pbrt:4:52: curve \"width1\": expected a positive width, got 0"},
+      {R"(Shape "curve" "point3 P" [0 0 0 1 0 0 2 0 0 3 0 0] "float width1" -0.5)",
+       "shapes.pbrt:4:52: curve \"width1\": expected a width of 0 or more, got -0.5"},
       {R"(Shape "curve" "point3 P" [0 0 0 1 0 0 2 0 0 3 0 0] "float width" -1)", "shapes.pbrt:4:52: curve \"width\""},
       {R"(Shape "curve" "point3 P" [0 0 0 1 0 0 2 0 0 3 0 0] "string type" "ribbon")",
        "shapes.pbrt:4:1: curve \"ribbon\": expected one normal \"N\" per segment end (2), got 0"},
