@@ -301,9 +301,14 @@ void build_irradiance_cache(IrradianceCache& cache, const RenderScene& scene, co
     for (std::size_t i = 0; i < m->photons.size(); i += kCacheStride)
       cache.points.push_back({m->photons[i].p, m->photons[i].ng});
   cache.values.assign(cache.points.size() * std::size_t(cache.values_per_point), 0.0f);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cache.points.size(), 256), [&](const tbb::blocked_range<std::size_t>& r) {
+  // Several ranks: each computes the points of its blocks of kBlock (interleaved), and the
+  // values are summed, which for points computed by one rank alone is exact (x + 0 = x).
+  const Cluster* cluster = control.cluster && control.cluster->distributed() ? control.cluster : nullptr;
+  constexpr std::size_t kBlock = 256;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cache.points.size(), kBlock), [&](const tbb::blocked_range<std::size_t>& r) {
     if (control.stop_requested()) return;
     for (std::size_t i = r.begin(); i < r.end(); ++i) {
+      if (cluster && (i / kBlock) % std::size_t(cluster->size()) != std::size_t(cluster->rank())) continue;
       const IrradianceCache::Point& point = cache.points[i];
       float* out = &cache.values[i * std::size_t(cache.values_per_point)];
       for (const PhotonMap* m : maps) {
@@ -331,6 +336,7 @@ void build_irradiance_cache(IrradianceCache& cache, const RenderScene& scene, co
       }
     }
   });
+  if (cluster) cluster->sum(std::span<float>(cache.values));
   cache.tree = std::make_unique<IrradianceCache::Tree>(3, cache, nanoflann::KDTreeSingleIndexAdaptorParams(16));
   cache.tree->buildIndex();
 }
