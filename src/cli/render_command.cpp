@@ -1,7 +1,8 @@
 // `prism render SCENE.pbrt`: parse, build, render with the scene's integrator, write the image.
-// SIGINT (Ctrl-C), SIGTERM and SIGHUP (what batch schedulers send) stop the render at the next
-// unit of work (a tile or a chunk of photons) and write the image of what is complete; a second
-// signal exits at once, leaving the last image file as it was. --time stops at a wall-clock
+// SIGINT (Ctrl-C), SIGTERM and SIGHUP (what batch schedulers send), and SIGUSR1 (what mpirun
+// passes on to its ranks) stop the render at the next unit of work (a tile or a chunk of
+// photons) and write the image of what is complete; a second signal exits at once, leaving the
+// last image file as it was. --time stops at a wall-clock
 // budget. Progress goes to stderr: a bar with elapsed time and ETA on a terminal, otherwise a
 // plain line every few seconds; --progress json prints one JSON object per pass instead.
 //
@@ -47,7 +48,8 @@ extern "C" void on_stop_signal(int) {
   if (g_interrupted.exchange(true)) _exit(130);  // the second signal: at once, writing nothing
 }
 
-constexpr int kStopSignals[] = {SIGINT, SIGTERM, SIGHUP};
+// SIGUSR1 too: mpirun kills its ranks on SIGINT and SIGTERM, but passes SIGUSR1 on to them.
+constexpr int kStopSignals[] = {SIGINT, SIGTERM, SIGHUP, SIGUSR1};
 
 // Installs the stop handler for the render's lifetime and restores the previous handlers on
 // every way out, exceptions included.

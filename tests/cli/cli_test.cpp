@@ -228,9 +228,10 @@ prism::testing::TemporaryFile box_with(const std::string& integrator) {
   return prism::testing::TemporaryFile("box.pbrt", text);
 }
 
-// What batch schedulers send (SIGTERM, SIGHUP) stops a render as Ctrl-C does: the image so far.
+// What batch schedulers send (SIGTERM, SIGHUP), and what mpirun passes on (SIGUSR1), stops a
+// render as Ctrl-C does: the image so far.
 TEST(Cli, SchedulerSignalsWriteTheImageSoFar) {
-  for (const char* signal : {"TERM", "HUP"}) {
+  for (const char* signal : {"TERM", "HUP", "USR1"}) {
     const prism::testing::TemporaryFile scratch("unused", "");
     const auto exr = scratch.folder() / "box.exr", stats = scratch.folder() / "stats.json";
     const std::string scene = std::string(PRISM_TEST_DATA_DIR) + "/cornell-box-32.pbrt";

@@ -293,4 +293,18 @@ TEST(DistributedSignals, TermToTheRanksWritesTheImageAndTheCheckpoint) {
   render.expect_resumes_to_the_whole_image();
 }
 
+// SIGUSR1 to mpirun, which passes it on to every rank (it kills them on SIGTERM): the same.
+TEST(DistributedSignals, Usr1ToMpirunWritesTheImageAndTheCheckpoint) {
+  StoppedRender render;
+  if (!render.run_and_stop([&](const std::map<int, int>&) {
+        const std::string pid = read_text(render.file("pid"));
+        kill(std::stoi(pid), SIGUSR1);
+      }))
+    GTEST_SKIP() << "the render finished before it could be stopped";
+  EXPECT_EQ(render.status(), 0) << render.err();
+  EXPECT_TRUE(fs::exists(render.file("run.exr")));
+  EXPECT_LT(prism::read_checkpoint(render.file("run.ckpt")).header.pass_end, 2000) << "stopped early";
+  render.expect_resumes_to_the_whole_image();
+}
+
 }  // namespace
