@@ -156,7 +156,9 @@ RankFigures render_independent_passes(const Cluster& cluster, Integrator& integr
   // complete pass saved (the same for every pass of a render of independent passes).
   RenderState state;
   bool has_state = control.resume != nullptr;
-  if (control.resume) state = *control.resume;
+  if (control.resume)  // (its film's sections stay behind: the sums hold the film)
+    for (const auto& [name, bytes] : control.resume->sections())
+      if (name.rfind("film.", 0) != 0) state.sections()[name] = bytes;
   std::int64_t last_done = 0;
   for (;;) {
     const Cluster::Message reply = cluster.request({kAsk, control.stop_requested() ? 1 : 0, 0, last_done});
