@@ -85,6 +85,7 @@ add_library(prism_core STATIC
   integrator/integrator.cpp
   integrator/eye_path.cpp
   integrator/photon_kernel.cpp
+  integrator/point_kd_tree.cpp
   integrator/photon_settings.cpp
   integrator/photon_tracer.cpp
   integrator/path_integrator.cpp

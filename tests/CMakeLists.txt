@@ -48,7 +48,7 @@ target_link_libraries(scene_test PRIVATE ZLIB::ZLIB)  # writes gzip files
 prism_test(integrator_test render integrator/path_integrator_test.cpp integrator/shapes_render_test.cpp
   integrator/motion_blur_test.cpp)
 prism_test(integrator_factory_test unit integrator/integrator_factory_test.cpp integrator/transport_test.cpp
-  integrator/radius_schedule_test.cpp integrator/checkpoint_file_test.cpp)
+  integrator/radius_schedule_test.cpp integrator/checkpoint_file_test.cpp integrator/point_kd_tree_test.cpp)
 prism_test(cornell_box_test render integrator/cornell_box_test.cpp)
 prism_test(material_render_test render integrator/material_render_test.cpp)
 prism_test(sampler_test unit sampler/pixel_sampler_test.cpp)

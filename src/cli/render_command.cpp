@@ -211,6 +211,7 @@ Command add_render_command(CLI::App& app) {
               scene_overrides.width = o->resolution[0], scene_overrides.height = o->resolution[1];
             }
             const std::unique_ptr<RenderScene> scene = build_render_scene(description, warn, scene_overrides);
+            const double scene_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
             IntegratorOverrides overrides;
             overrides.samples_per_pixel = o->spp, overrides.passes = o->passes, overrides.photons = o->photons_per_pass;
             overrides.seed = o->seed;
@@ -378,11 +379,11 @@ Command add_render_command(CLI::App& app) {
               const std::string json = fmt::format(
                   "{{\"integrator\": \"{}\", \"mode\": \"{}\", \"resolution\": [{}, {}], \"samples_per_pixel\": {}, "
                   "\"stopped_early\": {}, \"resumed_passes\": {}, \"seed\": {}, \"camera_rays\": {}, \"rays\": {}, \"wall_seconds\": {}, "
-                  "\"peak_memory_bytes\": {}, \"nonfinite_samples\": {}, \"clamped_samples\": {}, \"half_clamped_values\": {}, "
+                  "\"scene_seconds\": {}, \"peak_memory_bytes\": {}, \"embree_peak_bytes\": {}, \"nonfinite_samples\": {}, \"clamped_samples\": {}, \"half_clamped_values\": {}, "
                   "\"ranks\": {}, \"film\": {{{}}}, \"settings\": {{{}}}{}{}{}}}\n",
                   integrator->name(), scene->rgb() ? "rgb" : "spectral", film.width(), film.height(), stats.passes,
                   stats.stopped_early, resumed.header.pass_end, o->seed, totals[0], totals[1], json_number(seconds),
-                  std::int64_t(usage.ru_maxrss) * 1024, nonfinite, film.clamped_samples(), half_clamped, cluster.size(),
+                  json_number(scene_seconds), std::int64_t(usage.ru_maxrss) * 1024, scene->geometry.embree_peak_bytes(), nonfinite, film.clamped_samples(), half_clamped, cluster.size(),
                   film_settings_json(scene->film), integrator->settings_json(), own.empty() ? "" : ", ", own,
                   ranks_json.empty() ? "" : fmt::format(", \"per_rank\": [{}]", ranks_json));
               write_text_atomically(o->stats, json);

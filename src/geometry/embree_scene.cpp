@@ -6,6 +6,7 @@
 #include "util/random.h"
 
 #include <mutex>
+#include <unistd.h>
 #include <utility>
 
 #include <fmt/format.h>
@@ -133,8 +134,6 @@ void bilinear_occluded(const RTCOccludedFunctionNArguments* args) {
     ray->tfar = -INFINITY;
 }
 
-// Embree calls this from inside its C API, where an exception must not pass: the first error is
-// recorded, and check_errors() throws it after the call returns.
 // An intersection filter (Embree calls it for each candidate hit of a cut-out mesh): rejects the
 // hit unless hash(ray) < alpha at the hit, as pbrt-v4 does.
 template <typename Test>
@@ -169,11 +168,29 @@ void alpha_filter(const RTCFilterFunctionNArguments* args) {
   }
 }
 
+// Embree calls this from inside its C API, where an exception must not pass: the first error is
+// recorded, and check_errors() throws it after the call returns.
 void record_embree_error(void* user, RTCError code, const char* message) {
   if (code == RTC_ERROR_NONE) return;
   auto& error = *static_cast<EmbreeScene::DeviceError*>(user);
   const std::lock_guard lock(error.mutex);
-  if (error.message.empty()) error.message = fmt::format("Embree error {}: {}", int(code), message ? message : "");
+  if (error.message.empty()) error.message = fmt::format("Embree error {}: {}", int(code), message ? message : ""), error.code = code;
+}
+
+// Embree's memory monitor (called from its threads): counts its memory, and cancels an allocation
+// past the limit. A cancelled allocation before the fact (post false) never happens, so it is
+// not counted; after the fact it will be freed like any other.
+bool monitor_embree_memory(void* user, ssize_t bytes, bool post) {
+  auto& memory = *static_cast<EmbreeScene::MemoryUse*>(user);
+  const std::int64_t now = memory.bytes.fetch_add(bytes) + bytes;
+  if (bytes > 0 && memory.limit > 0 && now > memory.limit) {
+    if (!post) memory.bytes.fetch_sub(bytes);
+    return false;
+  }
+  std::int64_t peak = memory.peak.load();
+  while (now > peak && !memory.peak.compare_exchange_weak(peak, now)) {
+  }
+  return true;
 }
 
 }  // namespace
@@ -182,6 +199,8 @@ EmbreeScene::EmbreeScene() {
   device_ = rtcNewDevice(nullptr);
   if (!device_) throw std::runtime_error("cannot create an Embree device");
   rtcSetDeviceErrorFunction(device_, record_embree_error, &device_error_);
+  memory_.limit = std::int64_t(sysconf(_SC_PHYS_PAGES)) * std::int64_t(sysconf(_SC_PAGESIZE));
+  rtcSetDeviceMemoryMonitorFunction(device_, monitor_embree_memory, &memory_);
   scene_ = rtcNewScene(device_);
   rtcSetSceneBuildQuality(scene_, RTC_BUILD_QUALITY_HIGH);
 }
@@ -211,7 +230,12 @@ void EmbreeScene::attach(RTCGeometry g, unsigned shape, int prototype) {
 
 void EmbreeScene::check_errors() {
   const std::lock_guard lock(device_error_.mutex);
-  if (!device_error_.message.empty()) throw std::runtime_error(std::exchange(device_error_.message, {}));
+  if (device_error_.message.empty()) return;
+  const std::string message = std::exchange(device_error_.message, {});
+  if (std::exchange(device_error_.code, RTC_ERROR_NONE) == RTC_ERROR_OUT_OF_MEMORY)
+    throw std::runtime_error(fmt::format("{} (the scene's acceleration structures need more than the {:.2f} GiB "
+                                         "of memory allowed)", message, double(memory_.limit) / double(1 << 30)));
+  throw std::runtime_error(message);
 }
 
 unsigned EmbreeScene::add_triangle_mesh(std::shared_ptr<const TriangleMesh> mesh, int prototype, FloatTexture alpha) {

@@ -14,6 +14,7 @@
 // new ray leaves on (pbrt-v4's approach, Sec. 6.8.6 of its book), and rays start at t = 0.
 #include <embree3/rtcore.h>
 
+#include <atomic>
 #include <mutex>
 #include <string>
 
@@ -120,7 +121,19 @@ class EmbreeScene {
   struct DeviceError {
     std::mutex mutex;
     std::string message;
+    RTCError code = RTC_ERROR_NONE;
   };
+  // Embree's own memory (the acceleration structures and its copies of shapes), through its
+  // memory monitor: an allocation past `limit` cancels the call with an out-of-memory error that
+  // commit() reports, instead of the machine's running out of memory.
+  struct MemoryUse {
+    std::atomic<std::int64_t> bytes{0}, peak{0};
+    std::int64_t limit = 0;
+  };
+  // The most memory Embree held at once, in bytes.
+  std::int64_t embree_peak_bytes() const { return memory_.peak.load(); }
+  // The limit defaults to the machine's physical memory.
+  void set_memory_limit(std::int64_t bytes) { memory_.limit = bytes; }
 
  private:
   struct AlphaTest {
@@ -160,6 +173,7 @@ class EmbreeScene {
   void check_errors();
   RTCDevice device_ = nullptr;
   DeviceError device_error_;
+  MemoryUse memory_;
   RTCScene scene_ = nullptr;
   std::vector<Shape> shapes_;
   std::vector<Prototype> prototypes_;

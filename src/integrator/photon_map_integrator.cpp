@@ -1,6 +1,5 @@
 #include "integrator/photon_map_integrator.h"
 
-#include <nanoflann.hpp>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_sort.h>
@@ -18,6 +17,7 @@
 #include "distributed/cluster.h"
 #include "integrator/eye_path.h"
 #include "integrator/photon_tracer.h"
+#include "integrator/point_kd_tree.h"
 #include "spectrum/wavelength_range.h"
 #include "util/error.h"
 #include "util/json.h"
@@ -42,21 +42,16 @@ struct PhotonMap {
   std::vector<std::uint8_t> line;     // pool: the wavelength came from a spectral line
   double emitted = 1.0;
 
-  // nanoflann's dataset interface.
-  std::size_t kdtree_get_point_count() const { return photons.size(); }
-  float kdtree_get_pt(std::size_t i, std::size_t dim) const { return photons[i].p[int(dim)]; }
-  template <class B>
-  bool kdtree_get_bbox(B&) const { return false; }
-
-  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, PhotonMap>, PhotonMap, 3, std::uint32_t>;
-  std::unique_ptr<Tree> tree;
-  // Sorts the photons along a Morton curve (pools with them), then builds the kd-tree: its leaves
-  // then hold photons that are neighbours in memory too, so that a search reads a few cache lines
-  // instead of missing the cache at every photon (which made the estimates memory-bound).
-  void build() {
+  PointKdTree tree;
+  // Sorts the photons along a Morton curve (pools with them), then builds the kd-tree: neighbours
+  // in space are then neighbours in memory too, so that a search's reads of the records it keeps
+  // hit a few cache lines instead of missing the cache at every photon. False if `stop` cut the
+  // build short.
+  bool build(const std::function<bool()>& stop) {
     reorder_along_morton_curve();
-    tree = std::make_unique<Tree>(3, *this, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-    tree->buildIndex();
+    std::vector<Point3> points(photons.size());
+    for (std::size_t i = 0; i < photons.size(); ++i) points[i] = photons[i].p;
+    return tree.build(std::move(points), stop);
   }
   void reorder_along_morton_curve() {
     if (photons.size() < 2) return;
@@ -140,21 +135,21 @@ struct PhotonMap {
   }
 };
 
-// nanoflann's result-set interface over a max-heap of the k nearest so far: each closer point
-// replaces the farthest in O(log k) (nanoflann's own KNNResultSet keeps them sorted, O(k) per
-// insertion, which dominated the estimates at k = 100). Searches farther than r2_max are pruned.
+// The k nearest so far, in a max-heap: each closer point replaces the farthest in O(log k) (a
+// sorted list is O(k) per insertion, which dominated the estimates at k = 100). Searches farther
+// than r2_max are pruned.
 class NearestHeap {
  public:
   NearestHeap(std::uint32_t* index, float* dist2, std::size_t capacity, float r2_max)
       : index_(index), dist2_(dist2), capacity_(capacity), r2_max_(r2_max) {}
-  float worstDist() const { return full() ? dist2_[0] : r2_max_; }
+  float worst_distance2() const { return full() ? dist2_[0] : r2_max_; }
   bool full() const { return count_ == capacity_; }
-  bool addPoint(float dist2, std::uint32_t index) {
+  void add(float dist2, std::uint32_t index) {
     if (!full()) {  // sift up
       std::size_t i = count_++;
       while (i > 0 && dist2_[(i - 1) / 2] < dist2) dist2_[i] = dist2_[(i - 1) / 2], index_[i] = index_[(i - 1) / 2], i = (i - 1) / 2;
       dist2_[i] = dist2, index_[i] = index;
-      return true;
+      return;
     }
     std::size_t i = 0;  // replace the root, sift down
     for (;;) {
@@ -165,7 +160,6 @@ class NearestHeap {
       dist2_[i] = dist2_[c], index_[i] = index_[c], i = c;
     }
     dist2_[i] = dist2, index_[i] = index;
-    return true;
   }
   std::size_t size() const { return count_; }
 
@@ -173,6 +167,27 @@ class NearestHeap {
   std::uint32_t* index_;
   float* dist2_;
   std::size_t capacity_, count_ = 0;
+  float r2_max_;
+};
+
+// The K nearest within a bound, sorted nearest first (for small K).
+template <std::size_t K>
+class NearestSorted {
+ public:
+  explicit NearestSorted(float r2_max) : r2_max_(r2_max) {}
+  float worst_distance2() const { return count_ == K ? dist2_[K - 1] : r2_max_; }
+  void add(float dist2, std::uint32_t index) {
+    std::size_t i = count_ < K ? count_++ : K - 1;
+    for (; i > 0 && dist2_[i - 1] > dist2; --i) dist2_[i] = dist2_[i - 1], index_[i] = index_[i - 1];
+    dist2_[i] = dist2, index_[i] = index;
+  }
+  std::size_t size() const { return count_; }
+  std::uint32_t index(std::size_t i) const { return index_[i]; }
+
+ private:
+  std::uint32_t index_[K];
+  float dist2_[K];
+  std::size_t count_ = 0;
   float r2_max_;
 };
 
@@ -188,13 +203,12 @@ struct Neighbours {
 Neighbours nearest_photons(const PhotonMap& map, const Point3& p, int capacity, float max_distance) {
   thread_local std::vector<std::uint32_t> index;
   thread_local std::vector<float> dist2;
-  if (!map.tree || map.photons.empty()) return {};
+  if (map.tree.empty()) return {};
   const auto k = static_cast<std::size_t>(capacity);
   if (index.size() < k) index.resize(k), dist2.resize(k);
   const float r2_max = max_distance * max_distance;
   NearestHeap result(index.data(), dist2.data(), k, r2_max);
-  const float query[3] = {p.x, p.y, p.z};
-  map.tree->findNeighbors(result, query, nanoflann::SearchParams());
+  map.tree.search(p, result);
   const std::size_t found = result.size();
   if (found == 0) return {};
   return {index.data(), dist2.data(), found, found < k ? r2_max : std::min(dist2[0], r2_max)};
@@ -255,30 +269,19 @@ struct IrradianceCache {
   int dispersion_bins = 0;
   float dispersion_bin_width = 1.0f;
 
-  std::size_t kdtree_get_point_count() const { return points.size(); }
-  float kdtree_get_pt(std::size_t i, std::size_t dim) const { return points[i].p[int(dim)]; }
-  template <class B>
-  bool kdtree_get_bbox(B&) const { return false; }
-  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<float, IrradianceCache>, IrradianceCache, 3,
-                                                   std::uint32_t>;
-  std::unique_ptr<Tree> tree;
+  PointKdTree tree;
 
   int dispersion_bin(float lambda) const {
     return std::clamp(int((lambda - wavelength_range().min_nm) / dispersion_bin_width), 0, dispersion_bins - 1);
   }
   // The values of the nearest point to p within max_distance whose normal agrees with n, or null.
   const float* find(const Point3& p, const Normal3& n, float max_distance) const {
-    if (!tree) return nullptr;
-    constexpr std::size_t k = 4;
-    std::uint32_t index[k];
-    float dist2[k];
-    nanoflann::KNNResultSet<float, std::uint32_t> result(k);
-    result.init(index, dist2);
-    dist2[k - 1] = max_distance * max_distance;
-    const float query[3] = {p.x, p.y, p.z};
-    tree->findNeighbors(result, query, nanoflann::SearchParams());
+    if (tree.empty()) return nullptr;
+    NearestSorted<4> result(max_distance * max_distance);
+    tree.search(p, result);
     for (std::size_t i = 0; i < result.size(); ++i)
-      if (dot(points[index[i]].n, n) >= kCacheNormalAgreement) return &values[std::size_t(index[i]) * std::size_t(values_per_point)];
+      if (dot(points[result.index(i)].n, n) >= kCacheNormalAgreement)
+        return &values[std::size_t(result.index(i)) * std::size_t(values_per_point)];
     return nullptr;
   }
 };
@@ -337,8 +340,9 @@ void build_irradiance_cache(IrradianceCache& cache, const RenderScene& scene, co
     }
   });
   if (cluster) cluster->sum(std::span<float>(cache.values));
-  cache.tree = std::make_unique<IrradianceCache::Tree>(3, cache, nanoflann::KDTreeSingleIndexAdaptorParams(16));
-  cache.tree->buildIndex();
+  std::vector<Point3> positions(cache.points.size());
+  for (std::size_t i = 0; i < cache.points.size(); ++i) positions[i] = cache.points[i].p;
+  cache.tree.build(std::move(positions), [&] { return control.stop_requested(); });
 }
 
 // The light a final-gather ray brings from its end point gp (see IrradianceCache), or nullopt
@@ -452,8 +456,8 @@ void PhotonMapIntegrator::render_with(Film& film, RenderStats& stats, const Rend
   direct_map.emitted = indirect_map.emitted = std::max(1, settings.photons_global);
   caustic_map.emitted = std::max(1, settings.photons_caustic);
   for (PhotonMap* m : {&direct_map, &indirect_map, &caustic_map}) {
-    if (agree(control.stop_requested())) return control.stop_within_pass(0, stats);  // between the kd-tree builds
-    m->build();
+    const bool built = m->build([&] { return control.stop_requested(); });
+    if (agree(!built || control.stop_requested())) return control.stop_within_pass(0, stats);
   }
   stats_.stored_photons = direct_map.photons.size() + indirect_map.photons.size();
   stats_.stored_caustic_photons = caustic_map.photons.size();

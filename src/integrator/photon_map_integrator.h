@@ -4,7 +4,7 @@
 // photon_tracer.h) and are stored with them.
 //
 // Pass 1 traces `photons` photons into the global maps and `causticphotons` into the caustic
-// map (only L S+ D paths kept), each a kd-tree (Debian's nanoflann). Pass 2 renders: the eye-path
+// map (only L S+ D paths kept), each a kd-tree (point_kd_tree.h). Pass 2 renders: the eye-path
 // layer follows the camera's specular chain (emission added); at the first diffuse or glossy
 // point x, direct light by next-event estimation, caustics from the caustic map, and indirect
 // light either from the indirect map at x, or — with "bool finalgather" — by gathering:

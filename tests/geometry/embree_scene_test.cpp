@@ -36,6 +36,40 @@ TEST(EmbreeScene, HitsTrianglesAndSpheres) {
   EXPECT_FALSE(scene.occluded({{0, 5, 0}, {0, -1, 0}}, 2.0f));
 }
 
+// A grid of n × n quads in the y = 0 plane.
+std::shared_ptr<TriangleMesh> grid(int n) {
+  auto m = std::make_shared<TriangleMesh>();
+  for (int j = 0; j <= n; ++j)
+    for (int i = 0; i <= n; ++i) m->positions.push_back({float(i) / float(n), 0.0f, float(j) / float(n)});
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const auto v = std::uint32_t(j * (n + 1) + i), w = v + std::uint32_t(n + 1);
+      m->indices.insert(m->indices.end(), {v, w, v + 1, v + 1, w, w + 1});
+    }
+  return m;
+}
+
+// An error Embree meets inside its C API (here: out of memory, from its memory monitor's limit)
+// becomes a C++ exception after the call, with Embree's message, and not a crash.
+TEST(EmbreeScene, AnErrorInsideEmbreeIsThrownAfterTheCall) {
+  EmbreeScene scene;
+  scene.set_memory_limit(64 * 1024);
+  try {
+    scene.add_triangle_mesh(grid(200));
+    scene.commit();
+    FAIL() << "a BVH over 80 000 triangles fitted in 64 KiB";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("Embree error 4"), std::string::npos) << e.what();  // RTC_ERROR_OUT_OF_MEMORY
+    EXPECT_NE(std::string(e.what()).find("0.00 GiB of memory allowed"), std::string::npos) << e.what();
+  }
+  // Without the limit, the same scene builds, and its memory is counted.
+  EmbreeScene unlimited;
+  unlimited.add_triangle_mesh(grid(200));
+  unlimited.commit();
+  EXPECT_GT(unlimited.embree_peak_bytes(), 64 * 1024);
+  EXPECT_TRUE(unlimited.intersect({{0.5f, 1, 0.5f}, {0, -1, 0}}));
+}
+
 // Rays spawned off surfaces — grazing, and far from the origin — never hit the surface they
 // leave (a plane cannot be hit again; a sphere only from the inside, at its far side).
 TEST(EmbreeScene, SpawnedRaysDoNotSelfIntersect) {
