@@ -58,6 +58,7 @@ add_library(prism_core STATIC
   material/thin_dielectric.cpp
   material/conductor.cpp
   material/dielectric.cpp
+  material/hair.cpp
   material/coated_diffuse.cpp
   material/coated_conductor.cpp
   geometry/quadric.cpp

@@ -28,6 +28,8 @@ target_link_libraries(image_io_test PRIVATE OpenEXR::OpenEXR)
 prism_test(material_test unit material/fresnel_test.cpp material/material_test.cpp material/rough_conductor_test.cpp)
 prism_test(material_sampling_test stat material/material_sampling_test.cpp material/rough_conductor_sampling_test.cpp
   material/rough_dielectric_test.cpp material/layered_test.cpp material/thin_materials_test.cpp)
+prism_test(hair_test stat material/hair_test.cpp)
+prism_test(hair_render_test render material/hair_render_test.cpp)
 prism_test(texture_test unit texture/texture_test.cpp texture/texture_scene_test.cpp texture/spectral_texture_test.cpp)
 target_link_libraries(texture_test PRIVATE OpenEXR::OpenEXR)  # writes malformed spectral files
 prism_test(cli_test unit cli/cli_test.cpp)

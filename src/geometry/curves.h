@@ -35,6 +35,10 @@ struct CurveSet {
   std::vector<CubicBezier> segments;
   std::vector<std::array<float, 2>> radii;       // per segment, at its ends
   std::vector<std::array<Normal3, 2>> normals;   // ribbons only: per segment, at its ends
+  // Round curves of a fibre material (hair), whose BSDF already holds the light's way through
+  // the fibre: a ray leaving a hit starts past the tube's far side, as from a flat curve,
+  // instead of meeting the tube's inside.
+  bool thin_fibre = false;
   std::size_t segment_count() const { return segments.size(); }
   // The radius at parameter u ∈ [0, 1] of a segment.
   float radius(std::size_t segment, float u) const { return (1.0f - u) * radii[segment][0] + u * radii[segment][1]; }

@@ -454,13 +454,25 @@ SurfaceHit curve_hit(const CurveSet& c, const RTCRayHit& rh, const Ray& ray) {
   if (c.type == CurveType::ribbon)
     hit.ng = face_forward(hit.ng, to_vector((1.0f - u) * c.normals[segment][0] + u * c.normals[segment][1]));
   hit.ns = hit.ng;
+  // v across the width. Ribbons: Embree's, 0 to 1 across the band. Flat and round curves: the
+  // ray's signed distance h from the centre line over the radius, v = (1 + h)/2, h > 0 on the
+  // side of wo × T = T × d, the side on which the hair model measures h (material/hair.h).
   float v = 0.5f;
-  if (c.type == CurveType::flat) v = 0.5f * (rh.hit.v + 1.0f);
+  const Vector3 side = cross(unit_tangent, ray.direction);
   if (c.type == CurveType::ribbon) v = rh.hit.v;
-  if (c.type == CurveType::cylinder) {
-    // Embree gives no v on round curves: across the tube as seen along the ray, as pbrt-v4's.
-    const Vector3 side = cross(ray.direction, unit_tangent);
-    if (length_squared(side) > 0.0f) v = 0.5f + 0.5f * dot(to_vector(hit.ng), normalize(side));
+  else if (length_squared(side) > 0.0f) {
+    const Vector3 e = normalize(side);
+    float h = 0.0f;
+    if (c.type == CurveType::flat) {
+      // Embree's |v| is the distance over the radius on the ribbon it intersected; its sign
+      // convention is not documented, so the side comes from the hit point.
+      h = std::copysign(std::min(std::abs(rh.hit.v), 1.0f), dot(hit.p - evaluate_bezier(b, u), e));
+    } else {
+      // Exact on the swept circle: the normal's part across the tangent, seen along e.
+      const Vector3 radial = to_vector(hit.ng) - dot(to_vector(hit.ng), unit_tangent) * unit_tangent;
+      if (length_squared(radial) > 0.0f) h = dot(normalize(radial), e);
+    }
+    v = 0.5f * (1.0f + h);
   }
   hit.uv = {(float(segment) + u) / n, std::clamp(v, 0.0f, 1.0f)};
   hit.dpdu = n * tangent;  // ∂p/∂u for the curve's u: each segment spans 1/n of it
@@ -470,7 +482,8 @@ SurfaceHit curve_hit(const CurveSet& c, const RTCRayHit& rh, const Ray& ray) {
   // small fraction of the radius. A flat curve turns to face every ray, so a ray leaving it must
   // start clear of the whole ribbon's width, as pbrt-v4 bounds its curve hits by their width;
   // ribbons alike (the ulps too, for a tip of zero width).
-  const float e = c.type == CurveType::cylinder ? 1e-3f * radius : 2.0f * radius;
+  // Round curves of a thin fibre likewise (CurveSet::thin_fibre).
+  const float e = c.type == CurveType::cylinder && !c.thin_fibre ? 1e-3f * radius : 2.0f * radius;
   hit.p_error = Vector3(gamma(16) * (std::abs(ray.origin.x) + std::abs(hit.t * ray.direction.x)) + e,
                         gamma(16) * (std::abs(ray.origin.y) + std::abs(hit.t * ray.direction.y)) + e,
                         gamma(16) * (std::abs(ray.origin.z) + std::abs(hit.t * ray.direction.z)) + e);

@@ -89,7 +89,8 @@ class EmbreeScene {
   unsigned add_bilinear_mesh(std::shared_ptr<const BilinearMesh> mesh, int prototype = -1);
   // Curves (geometry/curves.h), one Embree primitive per segment. A hit's u runs along the whole
   // curve set's segments in order (segment i of n covers [i/n, (i + 1)/n]), its v across the
-  // width in [0, 1].
+  // width in [0, 1]: on ribbons across the band, on flat and round curves (1 + h)/2 with h the
+  // ray's signed distance from the centre line over the radius (material/hair.h).
   unsigned add_curves(std::shared_ptr<const CurveSet> curves, int prototype = -1);
   int create_prototype();
   // Places the prototype in the scene, moving when `render_from_instance` does (motion blur:

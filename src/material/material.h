@@ -24,12 +24,14 @@
 #include "material/diffuse.h"
 #include "material/diffuse_transmission.h"
 #include "material/frame.h"
+#include "material/hair.h"
 #include "material/thin_dielectric.h"
 
 namespace prism {
 
 using Material = std::variant<DiffuseMaterial, ConductorMaterial, DielectricMaterial, CoatedDiffuseMaterial,
-                              CoatedConductorMaterial, DiffuseTransmissionMaterial, ThinDielectricMaterial>;
+                              CoatedConductorMaterial, DiffuseTransmissionMaterial, ThinDielectricMaterial,
+                              HairMaterial>;
 
 // The BxDFs of the materials, one variant alternative per material.
 template <typename W, typename MaterialVariant>

@@ -149,51 +149,46 @@ CoatedDiffuseMaterial subsurface_substitute(const MaterialEntity& m, TextureBuil
   return c;
 }
 
-// pbrt-v4's "hair" BSDF (its Sec. 9.9 model of fibres) is not built: hair renders as a rough
-// dielectric-coated diffuse surface of the fibre's "eta", the coat's GGX α being the longitudinal
-// roughness "beta_m". The diffuse reflectance is "reflectance", else the albedo exp(−2σ_a) per
-// wavelength (light absorbed across a fibre of unit diameter, in and out) of "sigma_a", else of
-// the melanin concentrations: σ_a = eumelanin·(0.419, 0.697, 1.37) + pheomelanin·(0.187, 0.4,
-// 1.05) (pbrt-v4's coefficients, its default eumelanin 1.3), lifted as an RGB reflectance.
-// Textured coefficients, which a substitute of one colour cannot follow, take their defaults.
-CoatedDiffuseMaterial hair_substitute(const MaterialEntity& m, TextureBuilder& textures, bool rgb, const Warn& warn) {
+// pbrt-v4's "hair" (HairMaterial, docs/materials.md): the absorption from "sigma_a" if given,
+// else "reflectance", else the melanin concentrations, else eumelanin 1.3 (pbrt-v4's order and
+// defaults). Constant values are checked here; textured ones are clamped per hit.
+HairMaterial make_hair(const MaterialEntity& m, TextureBuilder& textures, bool rgb) {
   const ParameterList& p = m.params;
-  const auto constant = [&](const char* name, float fallback) {
+  HairMaterial hair;
+  const auto checked = [&](const char* name, float fallback, float low, float high, const char* expected) {
     const FloatTexture t = textures.float_parameter(p, name, fallback);
-    return t.is_constant() ? t.constant_value() : fallback;
+    if (t.is_constant() && !(t.constant_value() >= low && t.constant_value() <= high))
+      throw InputError(where_of(m, name), fmt::format("hair \"{}\": expected {}, got {}", name, expected, t.constant_value()));
+    return t;
   };
-  CoatedDiffuseMaterial c;
-  const float eta = p.get_float("eta", 1.55f);
-  if (!(eta > 0.0f)) throw InputError(where_of(m, "eta"), "hair \"eta\": expected an index of refraction above 0");
-  c.eta = Spectrum::constant(eta);
-  const float beta_m = std::clamp(constant("beta_m", 0.3f), 0.0f, 1.0f);
-  c.roughness = Roughness::alpha(beta_m, beta_m);
-  constant("beta_n", 0.3f);  // azimuthal roughness and scale tilt: no counterpart on a surface
-  constant("alpha", 2.0f);
-  const float eumelanin = constant("eumelanin", 0.0f), pheomelanin = constant("pheomelanin", 0.0f);
-  const auto albedo = [](float sigma_a) { return std::exp(-2.0f * std::max(sigma_a, 0.0f)); };
-  std::optional<Spectrum> sigma_a;
+  const float inf = std::numeric_limits<float>::infinity();
+  hair.eta = checked("eta", 1.55f, std::numeric_limits<float>::min(), std::numeric_limits<float>::max(),
+                     "an index of refraction above 0");
+  hair.beta_m = checked("beta_m", 0.3f, 0.0f, 1.0f, "a roughness in [0, 1]");
+  hair.beta_n = checked("beta_n", 0.3f, 0.0f, 1.0f, "a roughness in [0, 1]");
+  hair.alpha = checked("alpha", 2.0f, -90.0f, 90.0f, "a scale tilt in degrees, from -90 to 90");
   if (p.has("sigma_a")) {
-    const SpectrumTexture t = textures.spectrum_parameter(p, "sigma_a", SpectrumKind::unbounded, Spectrum::constant(0.0f));
-    if (t.is_constant()) sigma_a = t.constant_value();
-  }
-  if (p.has("reflectance")) {
-    c.reflectance = textures.spectrum_parameter(p, "reflectance", SpectrumKind::reflectance, Spectrum::constant(0.5f));
-  } else if (sigma_a) {
-    std::vector<float> values;
-    for (float lambda = 360.0f; lambda <= 830.0f; lambda += 5.0f) values.push_back(albedo((*sigma_a)(lambda)));
-    c.reflectance = spectrum_for_transport(Spectrum::tabulated(360.0f, 5.0f, std::move(values), Extrapolation::clamp),
-                                           SpectrumUsage::reflectance, rgb);
+    hair.absorption = HairMaterial::Absorption::sigma_a;
+    hair.sigma_a = textures.spectrum_parameter(p, "sigma_a", SpectrumKind::unbounded, Spectrum::constant(0.0f));
+  } else if (p.has("reflectance")) {
+    hair.absorption = HairMaterial::Absorption::reflectance;
+    hair.reflectance = textures.spectrum_parameter(p, "reflectance", SpectrumKind::reflectance, Spectrum::constant(0.5f));
   } else {
+    hair.absorption = HairMaterial::Absorption::melanin;
     const bool given = p.has("eumelanin") || p.has("pheomelanin");
-    const float ce = given ? eumelanin : 1.3f, cp = given ? pheomelanin : 0.0f;
-    const Rgb rgb_albedo{albedo(ce * 0.419f + cp * 0.187f), albedo(ce * 0.697f + cp * 0.4f), albedo(ce * 1.37f + cp * 1.05f)};
-    c.reflectance = spectrum_for_transport(rgb_reflectance_spectrum(rgb_albedo), SpectrumUsage::reflectance, rgb);
+    hair.eumelanin = checked("eumelanin", given ? 0.0f : 1.3f, 0.0f, inf, "a concentration of 0 or more");
+    hair.pheomelanin = checked("pheomelanin", 0.0f, 0.0f, inf, "a concentration of 0 or more");
+    // Each pigment's σa: in RGB transport its three coefficients; spectrally lifted as pbrt-v4's
+    // unbounded RGB (a reflectance spectrum of rgb / max, scaled by max).
+    const auto pigment = [&](const std::array<float, 3>& c) {
+      if (rgb) return Spectrum::rgb_channels(c[0], c[1], c[2]);
+      const float top = std::max({c[0], c[1], c[2]});
+      return rgb_reflectance_spectrum(Rgb{c[0] / top, c[1] / top, c[2] / top}).scaled(top);
+    };
+    hair.eumelanin_sigma_a = pigment(HairMaterial::kEumelaninSigmaA);
+    hair.pheomelanin_sigma_a = pigment(HairMaterial::kPheomelaninSigmaA);
   }
-  warn(fmt::format("{}: material \"hair\": prism has no hair scattering model; rendered as a rough coated diffuse surface "
-                   "of the fibre's colour (an approximation)",
-                   m.where.to_string()));
-  return c;
+  return hair;
 }
 
 Material make_material(const MaterialEntity& m, TextureBuilder& textures, bool rgb, const Warn& warn) {
@@ -241,10 +236,10 @@ Material make_material(const MaterialEntity& m, TextureBuilder& textures, bool r
                      m.where.to_string()));
     return DiffuseMaterial{Spectrum::constant(0.5f)};
   }
-  if (m.type == "hair") return hair_substitute(m, textures, rgb, warn);
+  if (m.type == "hair") return make_hair(m, textures, rgb);
   unsupported(m, "material",
-              "diffuse, conductor, dielectric, thindielectric, diffusetransmission, coateddiffuse, coatedconductor, mix, "
-              "interface, and the substitutes subsurface, measured, hair");
+              "diffuse, conductor, dielectric, thindielectric, diffusetransmission, coateddiffuse, coatedconductor, hair, "
+              "mix, interface, and the substitutes subsurface, measured");
 }
 
 // "float displacement" (a bump map) and "string normalmap", which every pbrt-v4 material takes.
@@ -634,7 +629,10 @@ void add_shape(RenderScene& scene, const SceneDescription& d, const ShapeEntity&
   } else if (shape.type == "curve") {
     no_alpha();
     if (shape.area_light >= 0) throw InputError(shape.where, "an area light on a curve is not supported");
-    geometry = scene.geometry.add_curves(make_curves(shape, render_from_object, flip_normal), prototype);
+    auto curves = make_curves(shape, render_from_object, flip_normal);
+    // Hair: a ray leaves the fibre past its far side (the BSDF holds the way through it).
+    curves->thin_fibre = material >= 0 && std::holds_alternative<HairMaterial>(scene.materials[std::size_t(material)]);
+    geometry = scene.geometry.add_curves(std::move(curves), prototype);
   } else if (shape.type == "bilinearmesh" && !params.has("alpha")) {
     geometry = scene.geometry.add_bilinear_mesh(make_bilinear_mesh(shape, render_from_object), prototype);
   } else if (shape.type == "trianglemesh" || shape.type == "plymesh" || shape.type == "objmesh" ||

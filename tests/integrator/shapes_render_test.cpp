@@ -114,33 +114,5 @@ TEST(ShapesRender, CylinderCurveCoversItsPixelRows) {
   }
 }
 
-// Hair (flat curves with the "hair" material) renders, with the substitute's one warning.
-TEST(ShapesRender, HairRendersWithItsSubstitute) {
-  std::vector<std::string> warnings;
-  const auto scene = build_render_scene(parse_scene_string(R"(
-    LookAt 0 0 5  0 0 0  0 1 0
-    Camera "perspective" "float fov" 30
-    Film "rgb" "integer xresolution" 16 "integer yresolution" 16
-    WorldBegin
-    LightSource "infinite" "spectrum L" "stdillum-E"
-    Material "hair" "float eumelanin" 0.3 "float beta_m" 0.3
-    Shape "curve" "point3 P" [-1 -0.2 0  -0.3 0.3 0  0.3 -0.3 0  1 0.2 0] "float width0" 0.1 "float width1" 0.02
-    Shape "curve" "point3 P" [-1 0.3 0  -0.3 0.5 0  0.3 0.1 0  1 0.4 0] "float width" 0.05 "string type" "cylinder"
-  )", "hair.pbrt"), [&](const std::string& w) { warnings.push_back(w); }, Transport::spectral);
-  ASSERT_EQ(warnings.size(), 1u);
-  EXPECT_NE(warnings[0].find("hair.pbrt:7:5: material \"hair\""), std::string::npos) << warnings[0];
-  Film film(scene->film.width, scene->film.height);
-  RenderStats stats;
-  testing::render_path(*scene, {.samples_per_pixel = 16, .seed = 3, .max_depth = 5}, film, stats);
-  double darkest = 1.0;
-  for (int y = 0; y < film.height(); ++y)
-    for (int x = 0; x < film.width(); ++x) {
-      const double v = film.mean(x, y).y;
-      ASSERT_TRUE(std::isfinite(v));
-      darkest = std::min(darkest, v);
-    }
-  EXPECT_LT(darkest, 0.9);  // the hair shows against the sky
-}
-
 }  // namespace
 }  // namespace prism

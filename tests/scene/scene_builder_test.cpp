@@ -370,48 +370,5 @@ TEST(SceneBuilder, SubsurfaceAndMeasuredMaterialsHaveSubstitutes) {
   EXPECT_EQ(substitutes, 4);
 }
 
-// "hair" as a rough coated diffuse surface of the fibre's colour: "reflectance", else
-// exp(−2σ_a) of "sigma_a", else of the melanin concentrations (pbrt-v4's default eumelanin 1.3).
-TEST(SceneBuilder, HairMaterialHasASubstitute) {
-  std::vector<std::string> warnings;
-  const SceneDescription d = parse_scene_string(R"(
-    LookAt 0 0 5  0 0 0  0 1 0
-    Camera "perspective"
-    WorldBegin
-    Material "hair" "float beta_m" 0.25 "float beta_n" 0.3 "float alpha" 2
-    Shape "sphere"
-    Material "hair" "float eumelanin" 0.5 "float pheomelanin" 1 "float eta" 1.5
-    Shape "sphere"
-    Material "hair" "spectrum sigma_a" [300 0.5 800 0.5]
-    Shape "sphere"
-    Material "hair" "rgb reflectance" [0.3 0.6 0.9] "rgb sigma_a" [1 1 1]
-    Shape "sphere"
-  )", "hair.pbrt");
-  const auto scene = build_render_scene(d, [&](const std::string& w) { warnings.push_back(w); });
-  ASSERT_EQ(scene->materials.size(), 5u);
-  const auto albedo = [](float ce, float cp) {
-    return Rgb{std::exp(-2.0f * (ce * 0.419f + cp * 0.187f)), std::exp(-2.0f * (ce * 0.697f + cp * 0.4f)),
-               std::exp(-2.0f * (ce * 1.37f + cp * 1.05f))};
-  };
-  const auto& dark = std::get<CoatedDiffuseMaterial>(scene->materials[1]);
-  EXPECT_NEAR(dark.reflectance.constant_value()(600.0f), rgb_reflectance_spectrum(albedo(1.3f, 0.0f))(600.0f), 1e-4f);
-  EXPECT_NEAR(dark.eta(550.0f), 1.55f, 1e-6f);
-  EXPECT_FALSE(dark.roughness.remap);
-  EXPECT_EQ(dark.roughness.u.constant_value(), 0.25f);
-  const auto& red = std::get<CoatedDiffuseMaterial>(scene->materials[2]);
-  EXPECT_NEAR(red.reflectance.constant_value()(600.0f), rgb_reflectance_spectrum(albedo(0.5f, 1.0f))(600.0f), 1e-4f);
-  EXPECT_NEAR(red.eta(550.0f), 1.5f, 1e-6f);
-  const auto& grey = std::get<CoatedDiffuseMaterial>(scene->materials[3]);
-  EXPECT_NEAR(grey.reflectance.constant_value()(550.0f), std::exp(-1.0f), 1e-5f);
-  const auto& given = std::get<CoatedDiffuseMaterial>(scene->materials[4]);
-  EXPECT_EQ(given.reflectance.constant_value()(500.0f), rgb_reflectance_spectrum({0.3f, 0.6f, 0.9f})(500.0f));
-  int substitutes = 0;
-  for (const std::string& w : warnings) {
-    substitutes += w.find("material \"hair\"") != std::string::npos && w.find("approximation") != std::string::npos;
-    EXPECT_EQ(w.find("unused"), std::string::npos) << w;
-  }
-  EXPECT_EQ(substitutes, 4);
-}
-
 }  // namespace
 }  // namespace prism
