@@ -179,10 +179,11 @@ HairMaterial make_hair(const MaterialEntity& m, TextureBuilder& textures, bool r
     hair.eumelanin = checked("eumelanin", given ? 0.0f : 1.3f, 0.0f, inf, "a concentration of 0 or more");
     hair.pheomelanin = checked("pheomelanin", 0.0f, 0.0f, inf, "a concentration of 0 or more");
     // Each pigment's σa: in RGB transport its three coefficients; spectrally lifted as pbrt-v4's
-    // unbounded RGB (a reflectance spectrum of rgb / max, scaled by max).
+    // RGBUnboundedSpectrum (a reflectance spectrum of rgb / (2 max), scaled by 2 max: the fit
+    // stays inside the cube, where it is smooth).
     const auto pigment = [&](const std::array<float, 3>& c) {
       if (rgb) return Spectrum::rgb_channels(c[0], c[1], c[2]);
-      const float top = std::max({c[0], c[1], c[2]});
+      const float top = 2.0f * std::max({c[0], c[1], c[2]});
       return rgb_reflectance_spectrum(Rgb{c[0] / top, c[1] / top, c[2] / top}).scaled(top);
     };
     hair.eumelanin_sigma_a = pigment(HairMaterial::kEumelaninSigmaA);

@@ -293,7 +293,8 @@ TEST(HairOnCurves, ReflectionMirrorsTheTubeNormal) {
         const auto hit = scene.intersect({{0.1f, y0, 5}, {0, 0, -1}});
         ASSERT_TRUE(hit);
         const SurfaceShading shading = shade_surface(*hit, NormalPerturbation{});
-        EXPECT_NEAR(2.0f * shading.texture.uv.y - 1.0f, y0 / 0.5f, 2e-3f);
+        // h > 0 on the side of T × d: +y for the curve along +x, −y along −x.
+        EXPECT_NEAR(2.0f * shading.texture.uv.y - 1.0f, direction * y0 / 0.5f, 2e-3f);
         HairMaterial m;
         m.absorption = HairMaterial::Absorption::sigma_a;
         m.sigma_a = Spectrum::constant(1e4f);
