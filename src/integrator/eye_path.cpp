@@ -236,7 +236,9 @@ VisiblePoint make_visible_point(const EyeWalk<W>& walk) {
   const SurfaceHit& hit = walk.hit();
   vp.p = hit.p, vp.frame = walk.shading().frame, vp.uv = hit.uv, vp.wo = walk.wo(), vp.material = walk.material_index();
   vp.ng = dot(hit.ng, vp.wo) < 0.0f ? -hit.ng : hit.ng;  // facing the viewer's side
-  vp.transmits = std::holds_alternative<DiffuseTransmissionMaterial>(walk.scene().materials[std::size_t(vp.material)]);
+  // Hair transmits too (its TT lobe): light arriving from behind the fibre counts.
+  const Material& material = walk.scene().materials[std::size_t(vp.material)];
+  vp.transmits = std::holds_alternative<DiffuseTransmissionMaterial>(material) || std::holds_alternative<HairMaterial>(material);
   vp.chain = walk.chain();
   if constexpr (is_spectral_v<W>) {
     const W& w = walk.wavelengths();
