@@ -28,7 +28,7 @@ struct IntegratorOverrides {
   int passes = 0;             // sppm, ppm: --passes
   int photons = 0;            // sppm, ppm: per pass; photonmap: the global map
   std::uint64_t seed = 0;
-  std::string wavelengths, wavelength_sampling, roulette;  // the photon tracer's model
+  std::string wavelengths{}, wavelength_sampling{}, roulette{};  // the photon tracer's model
   int wavelength_count = 0;
 };
 

@@ -36,7 +36,7 @@ struct ConductorBxdf {
 
 struct ConductorMaterial {
   SpectrumTexture eta, k;
-  Roughness roughness;
+  Roughness roughness{};
   // pbrt-v4's artist mode ("reflectance"): when given, η = 1 and k = 2√r / √(1 − r) with r
   // clamped to [0, 0.9999], whose normal-incidence reflectance is r; eta and k are then unused.
   std::optional<SpectrumTexture> reflectance = std::nullopt;

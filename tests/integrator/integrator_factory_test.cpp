@@ -1,6 +1,7 @@
 // The integrator factory: each integrator parses its own settings, with pbrt-v4's meanings where a
 // scene file could tell the difference; unknown types and bad values are errors with the file
 // location, unused parameters warnings; the resolved settings reach the stats.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "integrator/photon_map_integrator.h"
@@ -154,7 +155,7 @@ TEST(IntegratorFactory, PhotonCountsThatCannotFitAreRefused) {
 
 TEST(IntegratorFactory, SettingsReachTheStats) {
   const auto built = testing::build_with_integrator(scene_with(R"(Integrator "photonmap" "integer nearest" 17)"));
-  const std::string json = "{" + built.integrator->settings_json() + "}";
+  const std::string json = fmt::format("{{{}}}", built.integrator->settings_json());  // (not "{" + …: GCC 12's -Wrestrict misfires)
   EXPECT_NE(json.find("\"nearest\": 17"), std::string::npos) << json;
   EXPECT_NE(json.find("\"wavelengths\": \"single\""), std::string::npos) << json;
   const auto sppm = testing::build_with_integrator(scene_with(R"(Integrator "sppm")"));

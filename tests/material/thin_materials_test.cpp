@@ -69,7 +69,9 @@ TEST(ThinDielectric, ClosedFormAndLossless) {
     // Every sample carries weight 1: the sheet loses nothing, and the lobes are chosen by R'.
     EXPECT_NEAR(s->f[0] * std::abs(s->wi.z) / s->pdf, 1.0f, 1e-5f);
     reflections += s->wi.z > 0.0f;
-    if (s->wi.z < 0.0f) EXPECT_EQ(s->wi, -wo);  // undeviated
+    if (s->wi.z < 0.0f) {
+      EXPECT_EQ(s->wi, -wo);  // undeviated
+    }
   }
   EXPECT_NEAR(double(reflections) / n, expected, 4.0 * std::sqrt(expected * (1 - expected) / n));
 }
