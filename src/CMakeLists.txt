@@ -5,6 +5,7 @@ set(PRISM_SPECTRUM_FIT_SOURCES
   spectrum/data/cie_tables.cpp
   spectrum/data/optical_constants.cpp
   spectrum/data/lamp_tables.cpp
+  spectrum/data/camera_sensors.cpp
   spectrum/wavelength_range.cpp
   spectrum/spectrum.cpp
   spectrum/cie.cpp
@@ -42,6 +43,7 @@ add_library(prism_core STATIC
   util/memory.cpp
   spectrum/rgb_spectrum_table.cpp
   spectrum/wavelength_sampling.cpp
+  spectrum/sensor.cpp
   geometry/piecewise_constant.cpp
   sampler/pixel_sampler.cpp
   geometry/transform.cpp

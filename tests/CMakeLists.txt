@@ -20,6 +20,7 @@ prism_test(spectrum_test unit
   spectrum/rgb_to_spectrum_test.cpp
   spectrum/rgb_spectrum_table_test.cpp)
 prism_test(wavelength_sampling_test stat spectrum/wavelength_sampling_test.cpp)
+prism_test(sensor_test unit spectrum/sensor_test.cpp film/sensor_render_test.cpp)
 prism_test(image_io_test unit film/image_io_test.cpp film/film_test.cpp)
 prism_test(filter_test stat film/filter_test.cpp)
 prism_test(camera_test unit camera/camera_test.cpp)

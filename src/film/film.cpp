@@ -182,12 +182,12 @@ namespace {
 struct FilmConfig {
   std::int32_t width = 0, height = 0, bucket_count = 0, gbuffer = 0;
   float bucket_min = 0.0f, bucket_width = 1.0f, max_component = 0.0f;
-  std::int32_t reserved = 0;
+  std::int32_t sensor = 0;  // SensorResponse::index(): 0, cie1931, in files written before sensors too
   Matrix3 variance_from_xyz;
   bool operator==(const FilmConfig& o) const {
     return width == o.width && height == o.height && bucket_count == o.bucket_count && gbuffer == o.gbuffer &&
            bucket_min == o.bucket_min && bucket_width == o.bucket_width && max_component == o.max_component &&
-           variance_from_xyz.m == o.variance_from_xyz.m;
+           sensor == o.sensor && variance_from_xyz.m == o.variance_from_xyz.m;
   }
 };
 static_assert(sizeof(FilmConfig) == 32 + sizeof(Matrix3));
@@ -195,8 +195,8 @@ static_assert(sizeof(FilmConfig) == 32 + sizeof(Matrix3));
 }  // namespace
 
 void Film::save_state(RenderState& state) const {
-  const FilmConfig config{width_,       height_,        bucket_count_, has_gbuffer() ? 1 : 0, bucket_min_,
-                          bucket_width_, max_component_, 0,             variance_from_xyz_};
+  const FilmConfig config{width_,        height_,        bucket_count_,      has_gbuffer() ? 1 : 0, bucket_min_,
+                          bucket_width_, max_component_, sensor().index(), variance_from_xyz_};
   state.save("film.config", config);
   state.save("film.pixels", pixels_);
   state.save("film.buckets", buckets_);
@@ -208,8 +208,13 @@ void Film::save_state(RenderState& state) const {
 void Film::restore_state(const RenderState& state) {
   FilmConfig config;
   state.restore("film.config", config);
-  const FilmConfig own{width_,       height_,        bucket_count_, has_gbuffer() ? 1 : 0, bucket_min_,
-                       bucket_width_, max_component_, 0,             variance_from_xyz_};
+  const FilmConfig own{width_,        height_,        bucket_count_,      has_gbuffer() ? 1 : 0, bucket_min_,
+                       bucket_width_, max_component_, sensor().index(), variance_from_xyz_};
+  if (config.sensor != own.sensor) {
+    const SensorResponse* stored = SensorResponse::from_index(config.sensor);
+    throw InputError(fmt::format("checkpoint: a film of sensor \"{}\"; this render's is \"{}\"",
+                                 stored ? stored->name() : fmt::format("#{}", config.sensor), sensor().name()));
+  }
   if (!(config == own))
     throw InputError(fmt::format("checkpoint: a {}×{} film with {} spectral buckets{}; this render's is {}×{} with {}{}",
                                  config.width, config.height, config.bucket_count, config.gbuffer ? " and a gbuffer" : "",
@@ -234,6 +239,9 @@ Film Film::from_state(const RenderState& state) {
   // (The band's end is recomputed; keep the stored width exactly.)
   film.bucket_width_ = config.bucket_width;
   film.max_component_ = config.max_component;
+  const SensorResponse* sensor = SensorResponse::from_index(config.sensor);
+  if (!sensor) throw InputError(fmt::format("checkpoint: a film of unknown sensor #{}", config.sensor));
+  film.set_sensor(*sensor);
   if (config.gbuffer) film.enable_gbuffer(config.variance_from_xyz);
   film.restore_state(state);
   return film;
@@ -241,7 +249,7 @@ Film Film::from_state(const RenderState& state) {
 
 void Film::add(const Film& other) {
   if (other.width_ != width_ || other.height_ != height_ || other.bucket_count_ != bucket_count_ ||
-      other.has_gbuffer() != has_gbuffer())
+      other.has_gbuffer() != has_gbuffer() || other.sensor_ != sensor_)
     throw InputError("films of different configurations cannot be added");
   for (std::size_t i = 0; i < pixels_.size(); ++i) {
     Pixel& p = pixels_[i];

@@ -1,7 +1,10 @@
 #pragma once
-// The film: per pixel, the weighted sum of XYZ estimates and the sum of their weights (the pixel
-// filter's weights, film/filter.h: each sample counts for its own pixel with weight f/pdf),
-// turned into linear RGB of a colour space on output; optionally, spectral buckets (Film
+// The film: per pixel, the weighted sum of the sensor's estimates and the sum of their weights
+// (the pixel filter's weights, film/filter.h: each sample counts for its own pixel with weight
+// f/pdf), turned into linear RGB of a colour space on output. The sensor (spectrum/sensor.h) is
+// pbrt-v4's: "cie1931" records XYZ, the default; a named camera records its RGB, which the output
+// matrix maps to XYZ (FilmSettings::output_from_xyz). The sums and their interface keep the name
+// XYZ for both. Optionally, spectral buckets (Film
 // "spectral") holding the mean spectral radiance over each band, and the auxiliary channels of
 // Film "gbuffer" (first-hit albedo, position, normals, (u, v), sample variance). Each pixel is
 // written by one worker at a time.
@@ -15,6 +18,7 @@
 #include "geometry/vector.h"
 #include "spectrum/cie.h"
 #include "spectrum/color_space.h"
+#include "spectrum/sensor.h"
 #include "util/render_state.h"
 
 namespace prism {
@@ -44,23 +48,27 @@ class Film {
   int width() const { return width_; }
   int height() const { return height_; }
 
-  // One camera sample's radiance at its wavelengths, with its filter weight: adds its XYZ
-  // estimate (and, with buckets, L(λᵢ)/pdf(λᵢ)/N to the bucket of each λᵢ, which estimates ∫ L
+  // One camera sample's radiance at its wavelengths, with its filter weight: adds the sensor's
+  // estimate of it (and, with buckets, L(λᵢ)/pdf(λᵢ)/N to the bucket of each λᵢ, which estimates ∫ L
   // over the bucket), both scaled as add_xyz scaled the XYZ.
   template <int N>
   void add_sample(int x, int y, const SampledSpectrum<N>& L, const SampledWavelengths<N>& wavelengths,
                   float weight = 1.0f) {
-    const float scale = add_xyz(x, y, sampled_to_xyz(L, wavelengths), weight);
+    const float scale = add_xyz(x, y, sensor_ ? sensor_->estimate(L, wavelengths) : sampled_to_xyz(L, wavelengths), weight);
     if (bucket_count_ == 0) return;
     for (int i = 0; i < N; ++i)
       if (wavelengths.pdf[i] > 0.0f)
         add_spectral(x, y, bucket_of(wavelengths.lambda[i]), scale * L[i] / (wavelengths.pdf[i] * float(N)));
   }
-  // RGB transport: the sample's channels are linear sRGB.
+  // RGB transport: the sample's channels are linear sRGB, recorded as XYZ (RGB transport has no
+  // wavelengths for a camera's curves: the scene builder gives such films the cie1931 sensor).
   void add_sample(int x, int y, const SampledSpectrum<3>& L, const RgbChannels&, float weight = 1.0f) {
     add_xyz(x, y, RgbColorSpace::srgb().xyz_from_rgb({L[0], L[1], L[2]}), weight);
   }
-  // A sample's XYZ with its filter weight: the pixel's sums gain weight·XYZ' and weight, XYZ'
+  // The sensor add_sample() applies; cie1931 unless set. The film's values are that sensor's.
+  void set_sensor(const SensorResponse& sensor) { sensor_ = sensor.is_cie1931() ? nullptr : &sensor; }
+  const SensorResponse& sensor() const { return sensor_ ? *sensor_ : SensorResponse::cie1931(); }
+  // A sample's XYZ (the sensor's values) with its filter weight: the pixel's sums gain weight·XYZ' and weight, XYZ'
   // being the XYZ clamped to the maximum component (set_max_component). Returns the factor XYZ
   // was multiplied by (weight × the clamp's scale), for the sample's spectral values. A
   // non-finite sample (NaN or infinite) counts as zero — one bad value would spoil the pixel's
@@ -130,6 +138,7 @@ class Film {
   float bucket_min_ = 0.0f, bucket_width_ = 1.0f;
   std::vector<float> buckets_;  // bucket_count_ per pixel
   float max_component_ = std::numeric_limits<float>::infinity();
+  const SensorResponse* sensor_ = nullptr;  // a camera's curves; nullptr: the CIE functions
   struct Aux {
     double albedo[3] = {}, p[3] = {}, n[3] = {}, ns[3] = {}, uv[2] = {};
     double weight = 0;

@@ -89,7 +89,7 @@ std::string film_settings_json(const FilmSettings& f) {
       "\"maxcomponentvalue\": {}, \"savefp16\": {}, \"diagonal\": {}, \"gbuffer\": {}",
       filter_name(fs.type), json_number(fs.radius_x), json_number(fs.radius_y), f.width, f.height, f.x0,
       f.x0 + f.film_width(), f.y0, f.y0 + f.film_height(), json_number(f.iso), json_number(f.exposure_time),
-      json_number(f.white_balance), f.sensor, f.color_space_name, json_number(f.max_component_value), f.save_fp16,
+      json_number(f.white_balance), f.sensor->name(), f.color_space_name, json_number(f.max_component_value), f.save_fp16,
       json_number(f.diagonal_mm), f.gbuffer);
 }
 
@@ -97,8 +97,9 @@ Film make_film(const RenderScene& scene) {
   const FilmSettings& f = scene.film;
   const bool spectral = f.spectral && !scene.rgb();
   Film film(f.film_width(), f.film_height(), spectral ? f.spectral : std::optional<SpectralBuckets>());
+  film.set_sensor(*f.sensor);
   const float ratio = f.imaging_ratio();
-  // pbrt-v4 clamps the sensor's values, the XYZ times the imaging ratio.
+  // pbrt-v4 clamps the sensor's values (XYZ or camera RGB) times the imaging ratio.
   if (std::isfinite(f.max_component_value)) film.set_max_component(f.max_component_value / ratio);
   if (f.gbuffer) {
     Matrix3 output = f.output_from_xyz();

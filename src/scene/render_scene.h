@@ -32,23 +32,25 @@ struct FilmSettings {
   std::optional<SpectralBuckets> spectral;  // Film "spectral"
   std::string filename = "pbrt.exr";
   float iso = 100.0f, exposure_time = 1.0f;  // "iso"; the camera's shutterclose − shutteropen
-  float white_balance = 0.0f;                // "whitebalance" (K): 0, none
-  std::string sensor = "cie1931";            // "sensor": the XYZ matching functions
+  float white_balance = 0.0f;                // "whitebalance" (K): 0, none (6500 for a camera sensor)
+  // "sensor": "cie1931" (XYZ) or a camera, whose curves the film applies (Film::set_sensor).
+  const SensorResponse* sensor = &SensorResponse::cie1931();
   float max_component_value = std::numeric_limits<float>::infinity();  // "maxcomponentvalue"
   bool save_fp16 = true;                      // "savefp16": half-float EXR
   float diagonal_mm = 35.0f;                  // "diagonal": the film size of the realistic camera
   const RgbColorSpace* color_space = &RgbColorSpace::srgb();  // "colorspace", or the ColorSpace directive
   std::string color_space_name = "srgb";
-  // XYZ → XYZ: the white balance's chromatic adaptation (identity without one).
-  Matrix3 adaptation = Matrix3::identity();
+  // pbrt-v4's XYZFromSensorRGB, the film's values → XYZ: for cie1931 the white balance's chromatic
+  // adaptation (identity without one), for a camera its fitted matrix (white balance included).
+  Matrix3 xyz_from_sensor = Matrix3::identity();
   bool gbuffer = false;             // Film "gbuffer"
   bool gbuffer_camera_space = true;  // its "coordinatesystem": "camera" (default) or "world"
   Spectrum albedo_white;            // the output white at Y = 1: gbuffer albedos are reflectances under it
   PixelFilter filter{FilterSettings{FilterType::box}};  // PixelFilter (the builder's default is gaussian)
-  // pbrt-v4's imaging ratio for the default sensor: exposure · ISO / 100.
+  // pbrt-v4's imaging ratio: exposure · ISO / 100.
   float imaging_ratio() const { return exposure_time * iso / 100.0f; }
-  // Mean XYZ → the output colour space's linear RGB: colour space · white balance.
-  Matrix3 output_from_xyz() const { return color_space->xyz_to_rgb_matrix() * adaptation; }
+  // The film's mean values → the output colour space's linear RGB: colour space · XYZFromSensorRGB.
+  Matrix3 output_from_xyz() const { return color_space->xyz_to_rgb_matrix() * xyz_from_sensor; }
 };
 
 // What the scene's spectra were built for: spectral transport, or the paper's RGB rendering,

@@ -22,6 +22,7 @@
 #include "spectrum/color_space.h"
 #include "spectrum/named_spectra.h"
 #include "spectrum/rgb_to_spectrum.h"
+#include "spectrum/sensor.h"
 #include "texture/image_texture.h"
 
 namespace prism {
@@ -911,27 +912,49 @@ void build_film(FilmSettings& film, const SceneDescription& d, const SceneOverri
   if (!film.color_space)
     throw InputError(where_of(f, "colorspace"),
                      fmt::format("film \"colorspace\": unknown colour space \"{}\": expected one of {}", cs_name, RgbColorSpace::kNames));
-  // The sensor: pbrt-v4's "cie1931" records XYZ (scaled by the imaging ratio). Its named camera
-  // sensors need measured sensitivity curves that prism does not ship: they fall back to cie1931.
-  film.sensor = p.get_string("sensor", "cie1931");
-  if (film.sensor != "cie1931") {
-    warn(fmt::format("{}: film \"sensor\" \"{}\": prism has no measured curves for camera sensors; using \"cie1931\" "
-                     "(XYZ matching) instead", where_of(f, "sensor").to_string(), film.sensor));
-    film.sensor = "cie1931";
+  // The sensor, as pbrt-v4's PixelSensor::Create reads it: "cie1931" records XYZ and white-balances
+  // only when asked; a camera records its RGB through its measured curves and white-balances at
+  // 6500 K unless told otherwise. An unknown name is an error, as in pbrt-v4.
+  const std::string sensor_name = p.get_string("sensor", "cie1931");
+  const SensorResponse* sensor = SensorResponse::named(sensor_name);
+  if (!sensor) {
+    std::string names;
+    for (const std::string& n : SensorResponse::names()) names += (names.empty() ? "" : ", ") + n;
+    throw InputError(where_of(f, "sensor"), fmt::format("film \"sensor\": unknown sensor \"{}\": expected one of {}", sensor_name, names));
   }
   film.white_balance = p.get_float("whitebalance", 0.0f);
+  if (!sensor->is_cie1931()) {
+    if (film.white_balance == 0.0f) film.white_balance = 6500.0f;
+    // A camera's curves meet a sample's wavelengths in Film::add_sample, which the path tracer
+    // uses. RGB transport has no wavelengths, and the photon integrators match colours with the
+    // CIE functions themselves (their photon kernel): there the film records XYZ, white-balanced
+    // at the sensor's temperature. (bdpt, mlt and lightpath are rendered by sppm when the scene
+    // has glass: integrator/integrator.cpp.)
+    const std::string& type = d.integrator.type;
+    const bool glass = std::any_of(d.materials.begin(), d.materials.end(), [](const MaterialEntity& m) {
+      return m.type == "dielectric" || m.type == "thindielectric";
+    });
+    const bool photons = type == "sppm" || type == "ppm" || type == "photonmap" ||
+                         ((type == "bdpt" || type == "mlt" || type == "lightpath") && glass);
+    if (overrides.transport == Transport::rgb || photons) {
+      warn(fmt::format("{}: film \"sensor\" \"{}\": {}; the film records XYZ (sensor \"cie1931\"), white-balanced "
+                       "at {} K", where_of(f, "sensor").to_string(), sensor_name,
+                       overrides.transport == Transport::rgb ? "a camera's curves need spectral rendering, not RGB mode"
+                                                             : "the photon integrators match colours with the CIE functions",
+                       film.white_balance));
+      sensor = &SensorResponse::cie1931();
+    }
+  }
+  film.sensor = sensor;
   if (film.white_balance != 0.0f) {
-    // von Kries adaptation (Bradford) from the illuminant of that temperature to the output
-    // colour space's white, as pbrt-v4's sensor "cie1931" does. pbrt-v4's illuminant: the
-    // temperature rescaled to the current value of Planck's c₂ (T·1.4388/1.4380), a blackbody
-    // below 4000 K and the CIE daylight illuminant from there on.
-    const float cct = film.white_balance * 1.4388f / 1.4380f;
-    if (!(film.white_balance > 0.0f) || cct > 25000.0f)
+    // The sensor's illuminant: pbrt-v4's D(T) (sensor_illuminant); the matrix adapts it to the
+    // output colour space's white (for a camera, through the fit: spectrum/sensor.h).
+    if (!(film.white_balance > 0.0f) || film.white_balance * 1.4388f / 1.4380f > 25000.0f)
       throw InputError(where_of(f, "whitebalance"),
                        fmt::format("film \"whitebalance\": expected 0 (none) or a temperature above 0 and up to 25000 K "
                                    "(the CIE daylight illuminants' range), got {}", film.white_balance));
-    const Spectrum illuminant = cct < 4000.0f ? Spectrum::blackbody(cct) : cie_daylight(cct);
-    film.adaptation = white_balance(chromaticity(illuminant_to_xyz(illuminant)), film.color_space->white());
+    const Spectrum illuminant = sensor_illuminant(film.white_balance);
+    film.xyz_from_sensor = xyz_from_sensor(*sensor, &illuminant, *film.color_space);
   }
   {
     const Spectrum& white = film.color_space->illuminant();

@@ -9,6 +9,7 @@
 #include <map>
 #include <mutex>
 
+#include "spectrum/data/camera_sensors.h"
 #include "spectrum/data/cie_tables.h"
 #include "spectrum/data/lamp_tables.h"
 #include "spectrum/data/optical_constants.h"
@@ -103,6 +104,13 @@ const Registry& registry() {
     for (const data::DispersionFormula* crystal : {&data::dielectric_mgo, &data::dielectric_tio2}) {
       m[fmt::format("metal-{}-eta", crystal->name)] = [crystal] { return from_formula(*crystal); };
       m[fmt::format("metal-{}-k", crystal->name)] = [] { return Spectrum::constant(0.0f); };
+    }
+    // pbrt-v4's camera sensor curves, NAME_r, NAME_g, NAME_b (relative, zero outside 380–720 nm).
+    for (const data::CameraSensorTable& camera : data::camera_sensors) {
+      const data::CameraSensorTable* c = &camera;
+      m[fmt::format("{}_r", c->name)] = [c] { return from_table(c->r); };
+      m[fmt::format("{}_g", c->name)] = [c] { return from_table(c->g); };
+      m[fmt::format("{}_b", c->name)] = [c] { return from_table(c->b); };
     }
     return m;
   }();

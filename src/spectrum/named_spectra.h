@@ -3,8 +3,8 @@
 // illum-acesD60), lamps (lamp-*), glasses' index of refraction (glass-*; pbrt-v4's glass-F5,
 // glass-F10 and glass-F11 are SCHOTT's N-SF5, N-SF10 and N-SF11, also known here as glass-SF5 …),
 // metals' complex index (metal-*-eta / metal-*-k; pbrt-v4 files the transparent crystals MgO and
-// TiO2 there too, with k = 0), and blackbody:T for Planck's law at T kelvin. pbrt-v4's camera
-// sensor curves (canon_eos_*, nikon_*, sony_*, …) are not included.
+// TiO2 there too, with k = 0), pbrt-v4's camera sensor curves (canon_eos_100d_r, _g, _b, …: the
+// film's named sensors, spectrum/sensor.h), and blackbody:T for Planck's law at T kelvin.
 #include <optional>
 #include <string>
 #include <string_view>

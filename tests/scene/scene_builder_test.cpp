@@ -155,7 +155,8 @@ TEST(SceneBuilder, FilmParametersAsPbrtV4ReadsThem) {
   EXPECT_FLOAT_EQ(f.filter.radius()[1], 2.0f);
   EXPECT_FLOAT_EQ(f.filter.settings().b, 0.5f);
   EXPECT_FLOAT_EQ(f.filter.settings().c, 0.25f);
-  EXPECT_TRUE(has(warnings, "ok.pbrt:6:7: film \"sensor\" \"canon_eos_100d\": prism has no measured curves"));
+  EXPECT_EQ(f.sensor->name(), "canon_eos_100d");  // the camera's curves (tests/film/sensor_render_test.cpp)
+  EXPECT_FALSE(has(warnings, "sensor"));
   EXPECT_FALSE(has(warnings, "diagonal"));  // read for the realistic camera, silently
   EXPECT_FALSE(has(warnings, "unused parameter"));
   // The default filter is pbrt-v4's gaussian; pixel bounds win over a crop window (warned).
@@ -173,7 +174,7 @@ TEST(SceneBuilder, FilmParametersAsPbrtV4ReadsThem) {
   EXPECT_EQ(scene->film.color_space, &RgbColorSpace::aces2065_1());
   const Xyz d50ish = illuminant_to_xyz(cie_daylight(5000.0f * 1.4388f / 1.4380f));
   const Xyz adapted = [&] {
-    const auto& m = scene->film.adaptation.m;
+    const auto& m = scene->film.xyz_from_sensor.m;
     return Xyz{float(m[0][0] * d50ish.x + m[0][1] * d50ish.y + m[0][2] * d50ish.z),
                float(m[1][0] * d50ish.x + m[1][1] * d50ish.y + m[1][2] * d50ish.z),
                float(m[2][0] * d50ish.x + m[2][1] * d50ish.y + m[2][2] * d50ish.z)};
@@ -184,7 +185,7 @@ TEST(SceneBuilder, FilmParametersAsPbrtV4ReadsThem) {
   // Below 4000 K the source white is a blackbody's (pbrt-v4's choice): warm light made neutral.
   scene = build(kCamera + "\nFilm \"rgb\" \"float whitebalance\" 3000");
   const Xyz warm = illuminant_to_xyz(Spectrum::blackbody(3000.0f * 1.4388f / 1.4380f));
-  const auto& m = scene->film.adaptation.m;
+  const auto& m = scene->film.xyz_from_sensor.m;
   const Rgb neutral = RgbColorSpace::srgb().rgb_from_xyz(
       {float(m[0][0] * warm.x + m[0][1] * warm.y + m[0][2] * warm.z), float(m[1][0] * warm.x + m[1][1] * warm.y + m[1][2] * warm.z),
        float(m[2][0] * warm.x + m[2][1] * warm.y + m[2][2] * warm.z)});

@@ -61,7 +61,7 @@ TEST(NamedSpectra, MetalsHavePlausibleComplexIndices) {
   EXPECT_GT(named_spectrum("metal-Cu-k")(2500.0f), 0.0f);
 }
 
-// pbrt-v4's list of named spectra, camera sensors aside: every name resolves here.
+// pbrt-v4's list of named spectra: every name resolves here.
 TEST(NamedSpectra, PbrtV4NamesExist) {
   std::vector<std::string> names = {"glass-BK7", "glass-BAF10", "glass-FK51A", "glass-LASF9", "glass-F5",
                                     "glass-F10", "glass-F11", "stdillum-A", "stdillum-D50", "stdillum-D65",
@@ -71,6 +71,11 @@ TEST(NamedSpectra, PbrtV4NamesExist) {
     names.push_back(std::string("metal-") + metal + "-eta");
     names.push_back(std::string("metal-") + metal + "-k");
   }
+  for (const char* camera : {"canon_eos_100d", "canon_eos_1dx_mkii", "canon_eos_200d", "canon_eos_200d_mkii", "canon_eos_5d",
+                             "canon_eos_5d_mkii", "canon_eos_5d_mkiii", "canon_eos_5d_mkiv", "canon_eos_5ds", "canon_eos_m",
+                             "hasselblad_l1d_20c", "nikon_d810", "nikon_d850", "sony_ilce_6400", "sony_ilce_7m3",
+                             "sony_ilce_7rm3", "sony_ilce_9"})
+    for (const char* channel : {"_r", "_g", "_b"}) names.push_back(std::string(camera) + channel);
   for (const std::string& name : names) EXPECT_TRUE(find_named_spectrum(name).has_value()) << name;
 }
 
