@@ -54,7 +54,8 @@ class Film {
   template <int N>
   void add_sample(int x, int y, const SampledSpectrum<N>& L, const SampledWavelengths<N>& wavelengths,
                   float weight = 1.0f) {
-    const float scale = add_xyz(x, y, sensor_ ? sensor_->estimate(L, wavelengths) : sampled_to_xyz(L, wavelengths), weight);
+    const Xyz values = sensor_ ? sensor_->estimate(L, wavelengths) : sampled_to_xyz(L, wavelengths);
+    const float scale = add_xyz(x, y, values, weight);
     if (bucket_count_ == 0) return;
     for (int i = 0; i < N; ++i)
       if (wavelengths.pdf[i] > 0.0f)
@@ -68,8 +69,8 @@ class Film {
   // The sensor add_sample() applies; cie1931 unless set. The film's values are that sensor's.
   void set_sensor(const SensorResponse& sensor) { sensor_ = sensor.is_cie1931() ? nullptr : &sensor; }
   const SensorResponse& sensor() const { return sensor_ ? *sensor_ : SensorResponse::cie1931(); }
-  // A sample's XYZ (the sensor's values) with its filter weight: the pixel's sums gain weight·XYZ' and weight, XYZ'
-  // being the XYZ clamped to the maximum component (set_max_component). Returns the factor XYZ
+  // A sample's XYZ (the sensor's values) with its filter weight: the pixel's sums gain weight·XYZ'
+  // and weight, XYZ' being the XYZ clamped to the maximum component (set_max_component). Returns the factor XYZ
   // was multiplied by (weight × the clamp's scale), for the sample's spectral values. A
   // non-finite sample (NaN or infinite) counts as zero — one bad value would spoil the pixel's
   // sum for good — and is counted (nonfinite_samples); it returns 0.

@@ -920,7 +920,8 @@ void build_film(FilmSettings& film, const SceneDescription& d, const SceneOverri
   if (!sensor) {
     std::string names;
     for (const std::string& n : SensorResponse::names()) names += (names.empty() ? "" : ", ") + n;
-    throw InputError(where_of(f, "sensor"), fmt::format("film \"sensor\": unknown sensor \"{}\": expected one of {}", sensor_name, names));
+    throw InputError(where_of(f, "sensor"),
+                     fmt::format("film \"sensor\": unknown sensor \"{}\": expected one of {}", sensor_name, names));
   }
   film.white_balance = p.get_float("whitebalance", 0.0f);
   if (!sensor->is_cie1931()) {

@@ -42,7 +42,8 @@ const std::vector<SensorResponse>& SensorResponse::all() {
       // spectra, so that the interpolation between 1 nm samples reproduces them.
       std::vector<float> table;
       for (int l = kFirstNm; l <= kLastNm; ++l)
-        table.insert(table.end(), {lookup(camera.r, float(l)), lookup(camera.g, float(l)), lookup(camera.b, float(l))});
+        table.insert(table.end(),
+                     {lookup(camera.r, float(l)), lookup(camera.g, float(l)), lookup(camera.b, float(l))});
       v.push_back(SensorResponse(int(v.size()), std::move(table)));
     }
     return v;
@@ -97,7 +98,8 @@ Matrix3 xyz_from_sensor(const SensorResponse& sensor, const Spectrum* illuminant
     if (!illuminant) return Matrix3::identity();
     return white_balance(chromaticity(illuminant_to_xyz(*illuminant)), cs.white());
   }
-  if (!illuminant) throw InputError(fmt::format("sensor \"{}\": a camera needs a white balance illuminant", sensor.name()));
+  if (!illuminant)
+    throw InputError(fmt::format("sensor \"{}\": a camera needs a white balance illuminant", sensor.name()));
   // The training pairs: camera RGB of each patch under the sensor's illuminant, and its XYZ under
   // the output white, scaled so that the two sides agree on the luminance of white.
   double y = 0.0, g = 0.0;
@@ -121,7 +123,8 @@ Matrix3 xyz_from_sensor(const SensorResponse& sensor, const Spectrum* illuminant
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
       m.m[i][j] = x.m[j][i];
-      if (!std::isfinite(m.m[i][j])) throw InputError(fmt::format("sensor \"{}\": its colour matrix could not be fitted", sensor.name()));
+      if (!std::isfinite(m.m[i][j]))
+        throw InputError(fmt::format("sensor \"{}\": its colour matrix could not be fitted", sensor.name()));
     }
   return m;
 }
