@@ -52,6 +52,14 @@ Xyz radiance_to_xyz(const SpectrumOf<W>& L, const W& w) {
 }
 
 template <typename W>
+Xyz radiance_to_sensor(const SpectrumOf<W>& L, const W& w, const SensorResponse& sensor) {
+  if constexpr (is_spectral_v<W>) {
+    if (!sensor.is_cie1931()) return sensor.estimate(L, w);
+  }
+  return radiance_to_xyz(L, w);
+}
+
+template <typename W>
 void append_spectral_values(const SpectrumOf<W>& L, const W& w, SpectralValues& out) {
   if constexpr (is_spectral_v<W>) {
     for (int i = 0; i < W::size; ++i)
@@ -253,6 +261,7 @@ VisiblePoint make_visible_point(const EyeWalk<W>& walk) {
   template W sample_camera_wavelengths<W>(const RenderScene&, float);                       \
   template CameraSample<W> sample_camera<W>(const RenderScene&, int, int, PixelSampler&, std::optional<float>, std::optional<float>); \
   template Xyz radiance_to_xyz<W>(const SpectrumOf<W>&, const W&);                          \
+  template Xyz radiance_to_sensor<W>(const SpectrumOf<W>&, const W&, const SensorResponse&);                          \
   template void append_spectral_values<W>(const SpectrumOf<W>&, const W&, SpectralValues&); \
   template SpectrumOf<W> EyeChain::weight<W>(const RenderScene&, const W&) const;           \
   template class EyeWalk<W>;                                                                \

@@ -218,7 +218,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
         // The camera sample's filter weight scales everything the pixel gets this pass (its
         // direct light here, its visible point's photons below), as pbrt-v4's camera throughput.
         const float w = camera.filter_weight;
-        direct[std::size_t(i)] = w * radiance_to_xyz(walk.radiance(), walk.wavelengths());
+        direct[std::size_t(i)] = w * radiance_to_sensor(walk.radiance(), walk.wavelengths(), *scene_.film.sensor);
         if (buckets) {
           spectral.clear();
           append_spectral_values(walk.radiance(), walk.wavelengths(), spectral);

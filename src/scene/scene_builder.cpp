@@ -925,23 +925,13 @@ void build_film(FilmSettings& film, const SceneDescription& d, const SceneOverri
   film.white_balance = p.get_float("whitebalance", 0.0f);
   if (!sensor->is_cie1931()) {
     if (film.white_balance == 0.0f) film.white_balance = 6500.0f;
-    // A camera's curves meet a sample's wavelengths in Film::add_sample, which the path tracer
-    // uses. RGB transport has no wavelengths, and the photon integrators match colours with the
-    // CIE functions themselves (their photon kernel): there the film records XYZ, white-balanced
-    // at the sensor's temperature. (bdpt, mlt and lightpath are rendered by sppm when the scene
-    // has glass: integrator/integrator.cpp.)
-    const std::string& type = d.integrator.type;
-    const bool glass = std::any_of(d.materials.begin(), d.materials.end(), [](const MaterialEntity& m) {
-      return m.type == "dielectric" || m.type == "thindielectric";
-    });
-    const bool photons = type == "sppm" || type == "ppm" || type == "photonmap" ||
-                         ((type == "bdpt" || type == "mlt" || type == "lightpath") && glass);
-    if (overrides.transport == Transport::rgb || photons) {
-      warn(fmt::format("{}: film \"sensor\" \"{}\": {}; the film records XYZ (sensor \"cie1931\"), white-balanced "
-                       "at {} K", where_of(f, "sensor").to_string(), sensor_name,
-                       overrides.transport == Transport::rgb ? "a camera's curves need spectral rendering, not RGB mode"
-                                                             : "the photon integrators match colours with the CIE functions",
-                       film.white_balance));
+    // A camera's curves meet the wavelengths of the film's samples (Film::add_sample) and of the
+    // photon integrators' photons (sensor_response). RGB transport has no wavelengths: there the
+    // film records XYZ, white-balanced at the sensor's temperature.
+    if (overrides.transport == Transport::rgb) {
+      warn(fmt::format("{}: film \"sensor\" \"{}\": a camera's curves need spectral rendering, not RGB mode; the film "
+                       "records XYZ (sensor \"cie1931\"), white-balanced at {} K",
+                       where_of(f, "sensor").to_string(), sensor_name, film.white_balance));
       sensor = &SensorResponse::cie1931();
     }
   }

@@ -13,15 +13,17 @@ namespace {
 using testing::build_with_integrator;
 
 // The camera at z = −2 looks down +z at a grey diffuse wall (reflectance 0.5) at z = 4, lit by a
-// D65 point light at the camera.
-std::string wall_scene(const std::string& film_parameters, const std::string& integrator = "\"path\"") {
+// D65 point light at the camera (or by `light`).
+constexpr const char* kPointLight = R"(LightSource "point" "point3 from" [0 0 -2] "spectrum I" "stdillum-D65")";
+std::string wall_scene(const std::string& film_parameters, const std::string& integrator = "\"path\"",
+                       const std::string& light = kPointLight) {
   return R"(
     LookAt 0 0 -2  0 0 0  0 1 0
     Camera "perspective" "float fov" 10
     Film "rgb" "integer xresolution" 4 "integer yresolution" 4 )" + film_parameters + R"(
     Integrator )" + integrator + R"(
     WorldBegin
-    LightSource "point" "point3 from" [0 0 -2] "spectrum I" "stdillum-D65"
+    )" + light + R"(
     Material "diffuse" "spectrum reflectance" [300 0.5 900 0.5]
     Shape "trianglemesh" "integer indices" [0 1 2 0 2 3] "point3 P" [-20 -20 4  20 -20 4  20 20 4  -20 20 4]
   )";
@@ -39,11 +41,14 @@ Rgb mean_output(const testing::SceneAndIntegrator& built, const Film& film) {
   return {sum.r / n, sum.g / n, sum.b / n};
 }
 
-Rgb render_wall(const std::string& film_parameters, std::vector<std::string>* warnings = nullptr) {
+Rgb render_wall(const std::string& film_parameters, const std::string& integrator = "\"path\"",
+               const std::string& light = kPointLight) {
   IntegratorOverrides overrides;
-  overrides.samples_per_pixel = 256, overrides.seed = 3;
-  const auto built = build_with_integrator(parse_scene_string(wall_scene(film_parameters), "wall.pbrt"), "", overrides,
-                                           warnings ? Warn([&](const std::string& w) { warnings->push_back(w); }) : Warn{});
+  overrides.samples_per_pixel = 256, overrides.passes = 16, overrides.seed = 3;
+  std::vector<std::string> warnings;
+  const auto built = build_with_integrator(parse_scene_string(wall_scene(film_parameters, integrator, light), "wall.pbrt"), "", overrides,
+                                           Warn([&](const std::string& w) { warnings.push_back(w); }));
+  EXPECT_TRUE(warnings.empty()) << warnings.front();
   RenderStats stats;
   return mean_output(built, built.render_scene_film(stats));
 }
@@ -59,6 +64,28 @@ TEST(SensorRender, GreyCardRendersGrey) {
     EXPECT_NEAR(c.r / c.g, 1.0f, 0.02f) << sensor;
     EXPECT_NEAR(c.b / c.g, 1.0f, 0.02f) << sensor;
     EXPECT_NEAR(c.g / cie.g, 1.0f, 0.03f) << sensor;
+  }
+}
+
+// The photon integrators apply the camera's curves too: at the photons' wavelengths (sppm
+// without direct lighting sees the wall by its photons alone) and on the eye paths' direct light.
+// (A spotlight on the wall about its visible part: most photons land near where the camera looks.)
+TEST(SensorRender, PhotonIntegratorsApplyTheSensor) {
+  const std::string spot = R"(LightSource "spot" "point3 from" [0 0 -2] "point3 to" [0 0 4] "float coneangle" 12
+                              "float conedelta" 0.1 "spectrum I" "stdillum-D65")";
+  const std::string photons_only = "\"sppm\" \"bool directlighting\" false \"integer photonsperiteration\" 20000";
+  const Rgb path_cie = render_wall("\"float whitebalance\" 6500", "\"path\"", spot);
+  for (const std::string& integrator : {photons_only, std::string("\"sppm\" \"integer photonsperiteration\" 20000")}) {
+    const Rgb cie = render_wall("\"float whitebalance\" 6500", integrator, spot);
+    const Rgb camera = render_wall("\"string sensor\" \"canon_eos_100d\"", integrator, spot);
+    EXPECT_NEAR(cie.r / cie.g, 1.0f, 0.03f) << integrator;
+    EXPECT_NEAR(cie.b / cie.g, 1.0f, 0.03f) << integrator;
+    EXPECT_NEAR(camera.r / camera.g, 1.0f, 0.03f) << integrator;
+    EXPECT_NEAR(camera.b / camera.g, 1.0f, 0.03f) << integrator;
+    EXPECT_NEAR(camera.g / cie.g, 1.0f, 0.04f) << integrator;
+    EXPECT_NEAR(cie.g / path_cie.g, 1.0f, 0.05f) << integrator;
+    // The camera's values are not the CIE functions' under another name.
+    EXPECT_NE(camera.r, cie.r) << integrator;
   }
 }
 
@@ -100,9 +127,9 @@ TEST(SensorRender, BuilderReadsTheSensorAsPbrtV4) {
     EXPECT_NE(what.find("cie1931, canon_eos_100d, "), std::string::npos) << what;
     EXPECT_NE(what.find("sony_ilce_9"), std::string::npos) << what;
   }
-  // RGB mode and the photon integrators have no camera curves: XYZ, white-balanced at the
-  // sensor's temperature, warned.
-  for (const auto& [integrator, mode] : {std::pair<std::string, std::string>{"\"path\"", "rgb"}, {"\"sppm\"", ""}, {"\"photonmap\"", ""}}) {
+  // RGB mode has no wavelengths for a camera's curves: XYZ, white-balanced at the sensor's
+  // temperature, warned.
+  for (const auto& [integrator, mode] : {std::pair<std::string, std::string>{"\"path\"", "rgb"}, {"\"sppm\"", "rgb"}}) {
     std::vector<std::string> warnings;
     f = film_of("\"string sensor\" \"nikon_d810\"", integrator, mode, &warnings);
     EXPECT_TRUE(f.sensor->is_cie1931()) << integrator << mode;
