@@ -128,8 +128,19 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
   std::vector<std::array<double, 3>> flux;
   std::vector<int> photon_hits;
   std::vector<double> flux_buckets;
+  std::vector<int> alive;  // the pixels with a visible point this pass
   const EyeWalkOptions eye_options{settings.photons.max_depth, EmissionAfterScatter::none, -1, true, film.has_gbuffer()};
   std::vector<float> filter_weight(pixel_count, 1.0f);  // this pass's camera samples'
+  const auto state_bytes = [&] {
+    std::size_t bytes = grid.bytes();
+    const auto add = [&](const auto& v) { bytes += v.capacity() * sizeof(v[0]); };
+    add(points), add(has_point), add(direct), add(stat_n), add(stat_radius), add(stat_tau), add(direct_sum);
+    add(direct_buckets), add(tau_buckets), add(flux), add(photon_hits), add(flux_buckets), add(filter_weight);
+    add(chunk_stats), add(chunk_done), add(alive);
+    for (const auto& d : wave_deposits) add(d);
+    for (const auto& d : wave_spectral) add(d);
+    return bytes;
+  };
   // The pass wavelength (global radius, spectral, a dispersive material in the scene;
   // docs/integrators.md, "Visible points behind dispersion"): every camera sample of a pass takes
   // its wavelengths from one number, stratified over passes, so that every visible point behind
@@ -235,7 +246,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
       break;
     }
     stats.camera_rays += std::uint64_t(pixels);
-    std::vector<int> alive;
+    alive.clear();
     for (int i = 0; i < pixels; ++i)
       if (has_point[std::size_t(i)]) alive.push_back(i);
     sppm_stats.visible_points += alive.size();
@@ -357,6 +368,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
       });
       // The merge, in stripes of visible points, one per thread: each reads the wave's deposits
       // in chunk order and adds those of its own points.
+      const double merge_start = elapsed();
       const auto stripe_end = [&](int stripe) { return std::uint32_t(pixel_count * std::size_t(stripe) / std::size_t(threads)); };
       tbb::parallel_for(0, threads, [&](int stripe) {
         const std::uint32_t lo = stripe_end(stripe), hi = stripe_end(stripe + 1);
@@ -373,6 +385,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
               if (d.point >= lo && d.point < hi) flux_buckets[std::size_t(d.point) * std::size_t(buckets) + std::size_t(d.bucket)] += d.value;
         }
       });
+      sppm_stats.merge_seconds += elapsed() - merge_start;
       for (int j = 0; j < count; ++j) {
         wave_deposits[std::size_t(j)].clear();
         if (buckets) wave_spectral[std::size_t(j)].clear();
@@ -466,6 +479,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
       });
     }
     sppm_stats.estimate_seconds += phase_seconds();
+    sppm_stats.state_bytes = std::max(sppm_stats.state_bytes, state_bytes());
     if (stopped) {
       control.stop_within_pass(pass + 1, stats);  // a pass with fewer photons, complete as an estimate
       break;
@@ -512,10 +526,12 @@ std::string SppmIntegrator::stats_json() const {
   return fmt::format(
       "\"photons\": {}, \"pass_wavelength_photons\": {}, \"photon_bounces\": {}, \"deposits\": {}, \"visible_points\": {}, "
       "\"bytes_per_visible_point\": {}, \"initial_radius\": {}, \"final_radius\": {}, "
-      "\"phase_seconds\": {{\"eye\": {:.6f}, \"grid\": {:.6f}, \"photons\": {:.6f}, \"estimate\": {:.6f}}}",
+      "\"state_bytes\": {}, \"phase_seconds\": {{\"eye\": {:.6f}, \"grid\": {:.6f}, \"photons\": {:.6f}, \"merge\": {:.6f}, "
+      "\"estimate\": {:.6f}}}",
       s.photons, s.pass_wavelength_photons, s.photon_bounces, s.deposits, s.visible_points, s.bytes_per_visible_point,
       json_number(s.initial_radius),
-      json_number(s.final_radius), s.eye_seconds, s.grid_seconds, s.photon_seconds, s.estimate_seconds);
+      json_number(s.final_radius), s.state_bytes, s.eye_seconds, s.grid_seconds, s.photon_seconds, s.merge_seconds,
+      s.estimate_seconds);
 }
 
 std::unique_ptr<Integrator> create_sppm_integrator(const SceneDescription& d, const RenderScene& scene,

@@ -56,6 +56,10 @@ struct SppmStats {
   // the gather into visible points (a photon deposits as it goes) and the merge of each wave's
   // deposits, and the pass's estimate.
   double eye_seconds = 0.0, grid_seconds = 0.0, photon_seconds = 0.0, estimate_seconds = 0.0;
+  double merge_seconds = 0.0;  // of photon_seconds, the merge
+  // The largest memory the render's own per-pixel and per-pass arrays held (capacities, after a
+  // pass), visible points and grid included; the film's is not.
+  std::size_t state_bytes = 0;
 };
 
 // The radius schedules (docs/integrators.md, "Radius schedules"). A visible point's kernel is a

@@ -85,6 +85,11 @@ class VisiblePointGrid {
     for_each_cell([&](std::size_t slot, int i) { items_[add(fill_[slot])] = std::uint32_t(i); });
   }
 
+  std::size_t bytes() const {
+    return start_.capacity() * sizeof(start_[0]) + items_.capacity() * sizeof(items_[0]) + fill_.capacity() * sizeof(fill_[0]) +
+           spheres_.capacity() * sizeof(Sphere);
+  }
+
   // Calls f(index) for the points within their radius of p.
   template <typename F>
   void for_each_within(const Point3& p, F&& f) const {
