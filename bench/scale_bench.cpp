@@ -1,9 +1,10 @@
 // sppm at scale (docs/performance.md, "Scale"): a box whose floor is a displaced height field of
 // N triangles, written as a binary PLY and loaded through the scene file path the CLI takes
 // (parse_scene_file, build_render_scene, create_integrator, make_film), then a few sppm passes.
-// Prints one JSON object: the scene build's time and memory, each pass's phases, the render's
-// memory per pixel and per visible point. scripts/scale-bench runs it over resolutions and
-// triangle counts, one process per configuration so that each peak is its own.
+// Prints one JSON object: the scene build's time and memory (and, apart, the PLY read and
+// Embree's build alone), each pass's phases, the render's memory per pixel and per visible
+// point. scripts/scale-bench runs it over resolutions and triangle counts, one process per
+// configuration so that each peak is its own.
 //
 // Memory is read from /proc/self/status: VmRSS, and VmHWM (the peak) reset between stages by
 // writing 5 to /proc/self/clear_refs, so that each stage's peak is measured alone.
@@ -25,6 +26,7 @@
 #include <vector>
 
 #include "film/film.h"
+#include "geometry/embree_scene.h"
 #include "integrator/integrator.h"
 #include "integrator/sppm_integrator.h"
 #include "scene/parser.h"
@@ -171,13 +173,32 @@ int run(int argc, char** argv) {
   write_scene(scene_file, resolution, photons, passes);
   const double generate_seconds = seconds_since(start);
 
-  // The PLY read alone (the build below reads it again): its share of the build.
+  // The PLY read alone, and then Embree's build of its mesh alone (the scene build below does
+  // both again): their shares of the build.
   reset_peak();
   std::int64_t before = rss();
   start = std::chrono::steady_clock::now();
-  std::size_t read_vertices = read_ply(ply).p.size();
+  TriangleMeshData data = read_ply(ply);
   const double ply_seconds = seconds_since(start);
   const std::int64_t ply_peak = peak() - before;
+  const std::size_t read_vertices = data.p.size();
+  auto mesh = std::make_shared<TriangleMesh>();
+  mesh->positions = std::move(data.p), mesh->normals = std::move(data.n);
+  mesh->indices.assign(data.indices.begin(), data.indices.end());
+  data = {};
+  reset_peak();
+  before = rss();
+  double embree_seconds = 0.0;
+  std::int64_t embree_peak = 0, embree_bytes = 0;
+  {
+    EmbreeScene embree;
+    start = std::chrono::steady_clock::now();
+    embree.add_triangle_mesh(mesh);
+    embree.commit();
+    embree_seconds = seconds_since(start);
+    embree_peak = peak() - before, embree_bytes = rss() - before;
+  }
+  mesh.reset();
 
   reset_peak();
   before = rss();
@@ -212,6 +233,7 @@ int run(int argc, char** argv) {
   fmt::print(
       "{{\"resolution\": {}, \"triangles\": {}, \"vertices\": {}, \"photons_per_pass\": {}, \"passes\": {}, "
       "\"threads\": {}, \"generate_seconds\": {:.3f}, \"ply_read_seconds\": {:.3f}, \"ply_read_peak_bytes\": {}, "
+      "\"embree_seconds\": {:.3f}, \"embree_peak_bytes\": {}, \"embree_bytes\": {}, "
       "\"parse_seconds\": {:.3f}, \"build_seconds\": {:.3f}, \"build_peak_bytes\": {}, \"scene_bytes\": {}, "
       "\"film_bytes\": {}, \"render_seconds\": {:.3f}, \"pass_seconds\": {:.4f}, "
       "\"phase_seconds_per_pass\": {{\"eye\": {:.4f}, \"grid\": {:.4f}, \"photons\": {:.4f}, \"merge\": {:.4f}, "
@@ -220,7 +242,7 @@ int run(int argc, char** argv) {
       "\"sppm_state_bytes_per_pixel\": {:.1f}, \"bytes_per_visible_point_record\": {}, \"deposits_per_pass\": {:.0f}, "
       "\"process_peak_bytes\": {}}}\n",
       resolution, mesh_triangles, read_vertices, photons, stats.passes, threads > 0 ? threads : int(std::thread::hardware_concurrency()),
-      generate_seconds, ply_seconds, ply_peak, parse_seconds, build_seconds, build_peak, scene_bytes, film_bytes,
+      generate_seconds, ply_seconds, ply_peak, embree_seconds, embree_peak, embree_bytes, parse_seconds, build_seconds, build_peak, scene_bytes, film_bytes,
       render_seconds, render_seconds / k, s.eye_seconds / k, s.grid_seconds / k, s.photon_seconds / k, s.merge_seconds / k,
       s.estimate_seconds / k, render_peak, points_per_pass, double(render_peak) / pixels,
       double(render_peak) / points_per_pass, double(s.state_bytes) / pixels, s.bytes_per_visible_point,

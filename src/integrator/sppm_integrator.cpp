@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <limits>
 #include <numbers>
+#include <stdexcept>
 
 #include "distributed/cluster.h"
 #include "integrator/photon_tracer.h"
@@ -31,6 +32,51 @@ struct SpectralDeposit {
   std::int32_t bucket;
   float value;
 };
+
+// A visible point as a pass keeps it: VisiblePoint's fields, but its eye chain's vertices (room
+// for kMaxEyeChain inline, 512 bytes, where most points have none) in a pool of the eye pass's
+// thread. Unpacked into a VisiblePoint for the photon kernel, bit for bit the one made.
+struct StoredPoint {
+  Point3 p;
+  ShadingFrame frame;
+  Normal3 ng;
+  Point2 uv;
+  Vector3 wo;
+  std::int32_t material = 0;
+  float lambda_e = 0.0f, pdf_e = 0.0f, chain_scale = 1.0f;
+  std::uint32_t chain_offset = 0;  // the chain's first vertex in its pool
+  std::uint16_t chain_pool = 0;
+  std::uint8_t chain_length = 0;
+  bool line_e : 1 = false, transmits : 1 = false;
+  bool behind_dispersion() const { return lambda_e > 0.0f; }
+};
+// (A field added to VisiblePoint or EyeChain changes these sizes: keep it in StoredPoint too.)
+static_assert(sizeof(VisiblePoint) == 96 + sizeof(EyeChain) && sizeof(EyeChain) == 8 + kMaxEyeChain * sizeof(ChainVertex),
+              "VisiblePoint changed: StoredPoint must keep every field");
+static_assert(sizeof(StoredPoint) == 104);
+
+using ChainPool = std::vector<ChainVertex>;
+
+StoredPoint pack(const VisiblePoint& vp, ChainPool& pool, int pool_index) {
+  StoredPoint s;
+  s.p = vp.p, s.frame = vp.frame, s.ng = vp.ng, s.uv = vp.uv, s.wo = vp.wo, s.material = vp.material;
+  s.lambda_e = vp.lambda_e, s.pdf_e = vp.pdf_e, s.line_e = vp.line_e, s.transmits = vp.transmits;
+  s.chain_scale = vp.chain.scale, s.chain_length = vp.chain.length;
+  if (pool.size() + kMaxEyeChain > std::numeric_limits<std::uint32_t>::max())
+    throw std::length_error("sppm: more eye-chain vertices than a pool indexes (2³²)");
+  s.chain_offset = std::uint32_t(pool.size()), s.chain_pool = std::uint16_t(pool_index);
+  pool.insert(pool.end(), vp.chain.vertex, vp.chain.vertex + vp.chain.length);
+  return s;
+}
+
+// Fills `vp` (a scratch point, reused) with s; returns it.
+const VisiblePoint& unpack(const StoredPoint& s, const std::vector<ChainPool>& pools, VisiblePoint& vp) {
+  vp.p = s.p, vp.frame = s.frame, vp.ng = s.ng, vp.uv = s.uv, vp.wo = s.wo, vp.material = s.material;
+  vp.lambda_e = s.lambda_e, vp.pdf_e = s.pdf_e, vp.line_e = s.line_e, vp.transmits = s.transmits;
+  vp.chain.scale = s.chain_scale, vp.chain.length = s.chain_length;
+  std::copy_n(pools[s.chain_pool].data() + s.chain_offset, s.chain_length, vp.chain.vertex);
+  return vp;
+}
 
 // The pass wavelength's number for pass i: the base-2 radical inverse of i (stratified over any
 // run of passes), shifted by the seed's own offset (Cranley–Patterson rotation).
@@ -97,27 +143,33 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
   const std::uint64_t pixel_total = std::uint64_t(width) * std::uint64_t(height);
   if (pixel_total > std::uint64_t(std::numeric_limits<int>::max()))
     throw InputError(fmt::format("{}: a {}×{} film has more pixels than it can index (2³¹)", name(), width, height));
-  check_fits_in_memory(pixel_total * (sizeof(VisiblePoint) + 160 + 16 * std::uint64_t(film.bucket_count())),
-                       fmt::format("{} at {}×{}", name(), width, height));
-  const int pixels = int(pixel_total);
   const bool local = settings.local_radius;
+  // (The arrays below and the grid's; eye chains' vertices beyond that.)
+  const std::uint64_t pixel_bytes =
+      sizeof(StoredPoint) + 112 + (local ? 68 : 0) + (local ? 24 : 16) * std::uint64_t(film.bucket_count());
+  check_fits_in_memory(pixel_total * pixel_bytes, fmt::format("{} at {}×{}", name(), width, height));
+  const int pixels = int(pixel_total);
   const PhotonWavelengths photon_wavelengths(scene, settings.photons);
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
-  sppm_stats.bytes_per_visible_point = sizeof(VisiblePoint);
+  sppm_stats.bytes_per_visible_point = sizeof(StoredPoint);
 
   const std::size_t pixel_count = static_cast<std::size_t>(pixels);
-  std::vector<VisiblePoint> points(pixel_count);
+  std::vector<StoredPoint> points(pixel_count);
+  // Per eye-pass thread, the chains' vertices of the points it made (emptied every pass).
+  std::vector<ChainPool> chain_pools(std::size_t(std::max(1, tbb::this_task_arena::max_concurrency())));
   std::vector<char> has_point(pixel_count, 0);
   std::vector<Xyz> direct(pixel_count);
-  // Local statistics (Hachisuka & Jensen 2009): per pixel N, R, τ, and the direct light's sum.
-  std::vector<double> stat_n(pixel_count, 0.0), stat_radius(pixel_count, 0.0);
-  std::vector<std::array<double, 3>> stat_tau(pixel_count, {0, 0, 0}), direct_sum(pixel_count, {0, 0, 0});
+  // Local statistics (Hachisuka & Jensen 2009): per pixel N, R, τ, and the direct light's sum;
+  // the global radius needs none of them.
+  const std::size_t local_count = local ? pixel_count : 0;
+  std::vector<double> stat_n(local_count, 0.0), stat_radius(local_count, 0.0);
+  std::vector<std::array<double, 3>> stat_tau(local_count, {0, 0, 0}), direct_sum(local_count, {0, 0, 0});
   std::uint64_t emitted_total = 0;
   // Film "spectral": per pixel and bucket, the direct light (summed over passes) and τ (local).
   const int buckets = film.bucket_count();
   const std::size_t bucket_values = pixel_count * static_cast<std::size_t>(buckets);
-  std::vector<double> direct_buckets(bucket_values, 0.0), tau_buckets(bucket_values, 0.0);
+  std::vector<double> direct_buckets(bucket_values, 0.0), tau_buckets(local ? bucket_values : 0, 0.0);
   float radius = settings.initial_radius;  // r₁ until the first eye pass has run, then the pass's surface radius
   VisiblePointGrid grid;
   // Per pass, kept here so that their memory is reused: a wave's deposits and the pass's flux.
@@ -137,6 +189,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
     add(points), add(has_point), add(direct), add(stat_n), add(stat_radius), add(stat_tau), add(direct_sum);
     add(direct_buckets), add(tau_buckets), add(flux), add(photon_hits), add(flux_buckets), add(filter_weight);
     add(chunk_stats), add(chunk_done), add(alive);
+    for (const auto& pool : chain_pools) add(pool);
     for (const auto& d : wave_deposits) add(d);
     for (const auto& d : wave_spectral) add(d);
     return bytes;
@@ -201,6 +254,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
         scene.has_motion() ? std::optional<float>(scene.camera->sample_time(pass_time_u(pass, settings.seed))) : std::nullopt;
     // Eye pass: a new camera sample per pixel every pass, so that every term of a pixel's
     // estimate averages over the pixel and the wavelengths alike.
+    for (ChainPool& pool : chain_pools) pool.clear();
     tbb::parallel_for(tbb::blocked_range<int>(0, pixels, 64), [&](const tbb::blocked_range<int>& r) {
       if (control.stop_requested()) return;
       SpectralValues spectral;
@@ -221,7 +275,8 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
             if (!walk.scatter(sampler)) break;
             continue;
           }
-          points[std::size_t(i)] = make_visible_point(walk);
+          const int thread = tbb::this_task_arena::current_thread_index();
+          points[std::size_t(i)] = pack(make_visible_point(walk), chain_pools[std::size_t(thread)], thread);
           has = true;
           break;
         }
@@ -290,7 +345,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
     };
     const auto bandwidth_of = [&](int i) { return h1 * radius_of(i) / r1; };
     sppm_stats.eye_seconds += phase_seconds();
-    grid.build(points, alive, radius_of);
+    grid.build(pixel_count, alive, [&](int i) { return points[std::size_t(i)].p; }, radius_of);
     sppm_stats.grid_seconds += phase_seconds();
     // The pass-wavelength photons: the visible points' share behind dispersion (at least one
     // photon for each kind that has points).
@@ -322,19 +377,21 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
     chunk_stats.assign(chunk_count, {});
     chunk_done.assign(chunk_count, 0);
     flux.assign(pixel_count, {0, 0, 0});
-    photon_hits.assign(pixel_count, 0);
+    photon_hits.assign(local_count, 0);  // M of the local statistics
     flux_buckets.assign(bucket_values, 0.0);
     const auto trace_chunk = [&](int c, std::vector<Deposit>& out, std::vector<SpectralDeposit>* out_spectral) {
       chunk_done[std::size_t(c)] = 1;
       SpectralValues spectral;
       bool fixed_photon = false;  // the photon being traced is at the pass wavelength
       // (One std::function per chunk: built per photon, it allocated for every photon.)
+      VisiblePoint unpacked;  // the point being gathered into, for the photon kernel
       const std::function<void(const PhotonHit&)> deposit = [&](const PhotonHit& hit) {
         if (settings.direct_lighting && hit.depth == 0) return;  // direct light is estimated at the visible points
         with_photon_contribution(scene, hit.photon, settings.normal_threshold, [&](auto& contribution) {
           grid.for_each_within(hit.hit->p, [&](int i) {
-            const VisiblePoint& vp = points[std::size_t(i)];
-            if (fixed_wavelength && vp.behind_dispersion() != fixed_photon) return;  // each kind meets its own points
+            const StoredPoint& stored = points[std::size_t(i)];
+            if (fixed_wavelength && stored.behind_dispersion() != fixed_photon) return;  // each kind meets its own points
+            const VisiblePoint& vp = unpack(stored, chain_pools, unpacked);
             spectral.clear();
             SpectralValues* sv = buckets ? &spectral : nullptr;
             const std::optional<Xyz> xyz = fixed_photon ? contribution.at_own_wavelength(vp, sv) : contribution.at(vp, bandwidth_of(i), sv);
@@ -378,7 +435,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
             if (d.point < lo || d.point >= hi) continue;
             auto& f = flux[d.point];
             f[0] += d.x, f[1] += d.y, f[2] += d.z;
-            ++photon_hits[d.point];
+            if (local) ++photon_hits[d.point];
           }
           if (buckets)
             for (const SpectralDeposit& d : wave_spectral[std::size_t(j)])
@@ -397,8 +454,9 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
       std::vector<std::int64_t> counts(photon_hits.begin(), photon_hits.end());
       counts.insert(counts.end(), chunk_done.begin(), chunk_done.end());
       cluster->sum(std::span<std::int64_t>(counts));
-      std::copy(counts.begin(), counts.begin() + std::ptrdiff_t(pixel_count), photon_hits.begin());
-      std::copy(counts.begin() + std::ptrdiff_t(pixel_count), counts.end(), chunk_done.begin());
+      const auto hits_end = counts.begin() + std::ptrdiff_t(photon_hits.size());
+      std::copy(counts.begin(), hits_end, photon_hits.begin());
+      std::copy(hits_end, counts.end(), chunk_done.begin());
     }
     sppm_stats.photon_seconds += phase_seconds();
     // Interrupted within the photon pass: the pass is estimated from the chunks traced whole.

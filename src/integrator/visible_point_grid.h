@@ -10,10 +10,11 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "geometry/vector.h"
-#include "integrator/eye_path.h"
 
 namespace prism {
 
@@ -22,11 +23,16 @@ namespace prism {
 // distance test reads a compact copy of the points' positions and r² (16 bytes each,
 // cache-resident), so that only the points within their radius are loaded whole. The order of a
 // cell's points depends on the threads; nothing that sums over a point's photons does.
+//
+// Memory per point: its sphere (16 bytes), its entries (4 bytes each, about 8) and 2–4 slots of
+// 4 bytes (8 only when the entries outnumber 2³²).
 class VisiblePointGrid {
  public:
-  template <typename RadiusOf>
-  void build(const std::vector<VisiblePoint>& points, const std::vector<int>& alive, RadiusOf&& radius_of) {
-    spheres_.resize(points.size());
+  // Points are indexed 0..count−1; those listed in `alive` are hashed, at position_of(i) with
+  // radius radius_of(i).
+  template <typename PositionOf, typename RadiusOf>
+  void build(std::size_t count, const std::vector<int>& alive, PositionOf&& position_of, RadiusOf&& radius_of) {
+    spheres_.resize(count);
     struct Extent {
       Bounds3 bounds;
       float r_max = 0.0f;
@@ -36,7 +42,7 @@ class VisiblePointGrid {
         [&](const tbb::blocked_range<std::size_t>& range, Extent e) {
           for (std::size_t k = range.begin(); k < range.end(); ++k) {
             const int i = alive[k];
-            const Point3& p = points[std::size_t(i)].p;
+            const Point3 p = position_of(i);
             const float r = radius_of(i);
             e.bounds.extend(p), e.r_max = std::max(e.r_max, r);
             spheres_[std::size_t(i)] = {p.x, p.y, p.z, r * r};
@@ -54,7 +60,6 @@ class VisiblePointGrid {
     reach_min_ = bounds_.min - Vector3(r_max, r_max, r_max), reach_max_ = bounds_.max + Vector3(r_max, r_max, r_max);
     const std::size_t table = std::max<std::size_t>(64, std::bit_ceil(2 * alive.size() + 1));
     mask_ = table - 1;
-    start_.assign(table + 1, 0);
     // Two sweeps over the points' cells: count per slot, then fill. A point whose cells share a
     // slot (a hash collision) is listed there once, or photons would count it twice.
     const auto for_each_cell = [&](auto&& f) {
@@ -77,17 +82,36 @@ class VisiblePointGrid {
         }
       });
     };
-    const auto add = [](std::size_t& counter) { return std::atomic_ref<std::size_t>(counter).fetch_add(1, std::memory_order_relaxed); };
-    for_each_cell([&](std::size_t slot, int) { add(start_[slot + 1]); });
-    for (std::size_t s = 1; s <= table; ++s) start_[s] += start_[s - 1];
-    items_.resize(start_[table]);
-    fill_.assign(start_.begin(), start_.end() - 1);
-    for_each_cell([&](std::size_t slot, int i) { items_[add(fill_[slot])] = std::uint32_t(i); });
+    // Counted per slot (a slot lists a point once: fewer than 2³¹ each), summed into each slot's
+    // end, and filled backwards, which leaves each slot's start in place of its end.
+    start32_.assign(table + 1, 0);
+    start64_.clear();
+    for_each_cell([&](std::size_t slot, int) { std::atomic_ref<std::uint32_t>(start32_[slot]).fetch_add(1, std::memory_order_relaxed); });
+    std::uint64_t total = 0;
+    for (std::size_t s = 0; s < table; ++s) total += start32_[s];
+    wide_ = total > std::numeric_limits<std::uint32_t>::max();
+    const auto fill = [&](auto& start) {
+      using Index = std::remove_reference_t<decltype(start[0])>;
+      Index sum = 0;
+      for (std::size_t s = 0; s < table; ++s) sum += Index(start32_[s]), start[s] = sum;
+      start[table] = sum;
+      items_.resize(std::size_t(sum));
+      for_each_cell([&](std::size_t slot, int i) {
+        items_[std::size_t(std::atomic_ref<Index>(start[slot]).fetch_sub(1, std::memory_order_relaxed) - 1)] = std::uint32_t(i);
+      });
+    };
+    if (wide_) {
+      start64_.resize(table + 1);
+      fill(start64_);
+      start32_ = {};
+    } else {
+      fill(start32_);
+    }
   }
 
   std::size_t bytes() const {
-    return start_.capacity() * sizeof(start_[0]) + items_.capacity() * sizeof(items_[0]) + fill_.capacity() * sizeof(fill_[0]) +
-           spheres_.capacity() * sizeof(Sphere);
+    return start32_.capacity() * sizeof(start32_[0]) + start64_.capacity() * sizeof(start64_[0]) +
+           items_.capacity() * sizeof(items_[0]) + spheres_.capacity() * sizeof(Sphere);
   }
 
   // Calls f(index) for the points within their radius of p.
@@ -100,7 +124,8 @@ class VisiblePointGrid {
       return;
     const auto c = cell_of(p);
     const std::size_t h = hash(c[0], c[1], c[2]);
-    for (std::size_t k = start_[h]; k < start_[h + 1]; ++k) {
+    const std::size_t begin = wide_ ? start64_[h] : start32_[h], end = wide_ ? start64_[h + 1] : start32_[h + 1];
+    for (std::size_t k = begin; k < end; ++k) {
       const Sphere& s = spheres_[items_[k]];
       const float dx = s.x - p.x, dy = s.y - p.y, dz = s.z - p.z;
       if (dx * dx + dy * dy + dz * dz <= s.radius_squared) f(int(items_[k]));
@@ -131,9 +156,12 @@ class VisiblePointGrid {
   Point3 reach_min_, reach_max_;  // the bounds grown by the largest radius
   float cell_ = 1.0f;
   std::size_t mask_ = 0;
-  std::vector<std::size_t> start_;    // per slot, its first item (64-bit: up to 8 items per point)
+  // Per slot, its first item, and after the last slot the item count: 32-bit unless the items
+  // outnumber 2³² (start64_ then, a point being listed up to 8 times).
+  std::vector<std::uint32_t> start32_;
+  std::vector<std::uint64_t> start64_;
+  bool wide_ = false;
   std::vector<std::uint32_t> items_;  // point indices
-  std::vector<std::size_t> fill_;     // scratch of build(), a member to keep its memory across passes
   std::vector<Sphere> spheres_;  // by visible point index
 };
 

@@ -479,8 +479,10 @@ TriangleMeshData read_mesh_data(const ShapeEntity& shape) {
   return data;
 }
 
+// (The mesh takes over the data's arrays where it can, sized exactly: a mesh of millions of
+// triangles was held twice while it was built, and at up to twice its size after.)
 std::shared_ptr<TriangleMesh> make_mesh(const ShapeEntity& shape, const Transform& render_from_object) {
-  const TriangleMeshData data = read_mesh_data(shape);
+  TriangleMeshData data = read_mesh_data(shape);
   if (data.p.empty() || data.indices.empty() || data.indices.size() % 3 != 0)
     throw InputError(shape.where, fmt::format("{}: expected \"point3 P\" and a multiple of 3 \"integer indices\"", shape.type));
   if (!data.n.empty() && data.n.size() != data.p.size())
@@ -492,31 +494,42 @@ std::shared_ptr<TriangleMesh> make_mesh(const ShapeEntity& shape, const Transfor
     if (!finite(data.p[i]) || (i < data.n.size() && !finite(data.n[i])))
       throw InputError(shape.where, fmt::format("{}: vertex {} is not finite (NaN or infinite)", shape.type, i));
   auto mesh = std::make_shared<TriangleMesh>();
-  for (const Point3& p : data.p) mesh->positions.push_back(render_from_object(p));
+  const std::size_t vertex_count = data.p.size();
+  mesh->uvs.reserve(data.uv.size());
   for (const auto& uv : data.uv) {
     if (!std::isfinite(uv[0]) || !std::isfinite(uv[1]))
       throw InputError(shape.where, fmt::format("{}: a \"uv\" is not finite (NaN or infinite)", shape.type));
     mesh->uvs.push_back({uv[0], uv[1]});
   }
-  // A singular transform flattens the mesh (pbrt-v4 accepts it): its triangles have no area and
-  // its normals no meaning, so they are dropped.
-  for (const Normal3& n : render_from_object.is_invertible() ? data.n : std::vector<Normal3>{}) {
-    // A zero normal (scanned meshes have some) stays zero rather than NaN: the interpolated
-    // normal of its triangles then leans on the other vertices, or falls back to the face's.
-    // ReverseOrientation turns the given normals too (and with them the geometric normal, which
-    // follows them), as pbrt-v4's meshes do.
-    const Normal3 m = render_from_object(n);
-    const Normal3 unit = dot(m, m) > 0.0f ? normalize(m) : m;
-    mesh->normals.push_back(shape.reverse_orientation ? -unit : unit);
-  }
+  data.uv = {};
   const bool flip = shape.reverse_orientation != render_from_object.swaps_handedness();
+  mesh->indices.reserve(data.indices.size());
   for (std::size_t i = 0; i < data.indices.size(); i += 3) {
     for (std::size_t k = 0; k < 3; ++k)
-      if (data.indices[i + k] < 0 || std::size_t(data.indices[i + k]) >= data.p.size())
+      if (data.indices[i + k] < 0 || std::size_t(data.indices[i + k]) >= vertex_count)
         throw InputError(shape.where, fmt::format("{}: vertex index {} out of range", shape.type, data.indices[i + k]));
     mesh->indices.push_back(std::uint32_t(data.indices[i]));
     mesh->indices.push_back(std::uint32_t(data.indices[flip ? i + 2 : i + 1]));
     mesh->indices.push_back(std::uint32_t(data.indices[flip ? i + 1 : i + 2]));
+  }
+  data.indices = {};
+  for (Point3& p : data.p) p = render_from_object(p);
+  mesh->positions = std::move(data.p);
+  mesh->positions.shrink_to_fit();  // (a no-op for arrays read at their size)
+  // A singular transform flattens the mesh (pbrt-v4 accepts it): its triangles have no area and
+  // its normals no meaning, so they are dropped.
+  if (render_from_object.is_invertible()) {
+    for (Normal3& n : data.n) {
+      // A zero normal (scanned meshes have some) stays zero rather than NaN: the interpolated
+      // normal of its triangles then leans on the other vertices, or falls back to the face's.
+      // ReverseOrientation turns the given normals too (and with them the geometric normal, which
+      // follows them), as pbrt-v4's meshes do.
+      const Normal3 m = render_from_object(n);
+      const Normal3 unit = dot(m, m) > 0.0f ? normalize(m) : m;
+      n = shape.reverse_orientation ? -unit : unit;
+    }
+    mesh->normals = std::move(data.n);
+    mesh->normals.shrink_to_fit();
   }
   return mesh;
 }
