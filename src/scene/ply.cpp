@@ -11,6 +11,11 @@
 #include <sstream>
 #include <string>
 
+#include <fcntl.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include "util/compressed_file.h"
 #include "util/error.h"
 
@@ -298,9 +303,47 @@ TriangleMeshData read_ply_bytes(std::string_view bytes, const std::string& file)
   return mesh;
 }
 
+namespace {
+
+// An uncompressed file read in place, mapped: reading it into a string zero-filled and copied
+// its bytes first (a 10 M-triangle mesh is a 250 MB file), half the time of reading the mesh.
+class MappedFile {
+ public:
+  explicit MappedFile(const std::filesystem::path& path) {
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    if (fd < 0) return;
+    struct stat st {};
+    if (::fstat(fd, &st) == 0 && st.st_size > 0) {
+      void* p = ::mmap(nullptr, std::size_t(st.st_size), PROT_READ, MAP_PRIVATE, fd, 0);
+      if (p != MAP_FAILED) {
+        ::madvise(p, std::size_t(st.st_size), MADV_SEQUENTIAL);
+        data_ = static_cast<const char*>(p), size_ = std::size_t(st.st_size);
+      }
+    }
+    ::close(fd);
+  }
+  ~MappedFile() {
+    if (data_) ::munmap(const_cast<char*>(data_), size_);
+  }
+  MappedFile(const MappedFile&) = delete;
+  MappedFile& operator=(const MappedFile&) = delete;
+  bool mapped() const { return data_ != nullptr; }
+  std::string_view bytes() const { return {data_, size_}; }
+
+ private:
+  const char* data_ = nullptr;
+  std::size_t size_ = 0;
+};
+
+}  // namespace
+
 TriangleMeshData read_ply(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(FileLocation{path.string()}, "cannot open the PLY file");
+  if (path.extension() != ".gz") {
+    const MappedFile file(path);
+    if (file.mapped() && !is_gzip(file.bytes())) return read_ply_bytes(file.bytes(), path.string());
+  }
   const std::optional<std::string> bytes = read_maybe_compressed_file(path, kMaxDecompressedBytes);
   if (!bytes) throw InputError(FileLocation{path.string()}, "cannot open the PLY file");
   return read_ply_bytes(*bytes, path.string());
