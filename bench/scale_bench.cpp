@@ -141,9 +141,74 @@ AttributeEnd
                      resolution, photons, passes);
 }
 
+// Bare Embree builds of the mesh at other settings than prism's (RTC_BUILD_QUALITY_HIGH, no scene
+// flags), with a padded copy of the positions as prism's: build time, peak and held memory, and
+// rtcIntersect1 rays/s on one thread (rays down onto the floor from random points above it).
+std::string embree_variants(const TriangleMesh& mesh) {
+  std::string out;
+  std::vector<float> padded;
+  padded.reserve(mesh.positions.size() * 3 + 1);
+  for (const Point3& p : mesh.positions) padded.insert(padded.end(), {p.x, p.y, p.z});
+  padded.push_back(0.0f);
+  const struct {
+    const char* name;
+    RTCBuildQuality quality;
+    RTCSceneFlags flags;
+  } variants[] = {{"high", RTC_BUILD_QUALITY_HIGH, RTC_SCENE_FLAG_NONE},
+                  {"medium", RTC_BUILD_QUALITY_MEDIUM, RTC_SCENE_FLAG_NONE},
+                  {"high_compact", RTC_BUILD_QUALITY_HIGH, RTC_SCENE_FLAG_COMPACT},
+                  {"medium_compact", RTC_BUILD_QUALITY_MEDIUM, RTC_SCENE_FLAG_COMPACT},
+                  {"high_again", RTC_BUILD_QUALITY_HIGH, RTC_SCENE_FLAG_NONE}};  // (the first may pay for warming up)
+  for (const auto& v : variants) {
+    reset_peak();
+    const std::int64_t before = rss();
+    RTCDevice device = rtcNewDevice(nullptr);
+    RTCScene scene = rtcNewScene(device);
+    rtcSetSceneBuildQuality(scene, v.quality);
+    rtcSetSceneFlags(scene, v.flags);
+    RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, padded.data(), 0, 3 * sizeof(float),
+                               mesh.positions.size());
+    rtcSetSharedGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, mesh.indices.data(), 0,
+                               3 * sizeof(std::uint32_t), mesh.triangle_count());
+    rtcCommitGeometry(g);
+    rtcAttachGeometry(scene, g);
+    rtcReleaseGeometry(g);
+    const auto start = std::chrono::steady_clock::now();
+    rtcCommitScene(scene);
+    const double seconds = seconds_since(start);
+    const std::int64_t held = rss() - before, top = peak() - before;
+    constexpr int kRays = 1 << 20;
+    std::uint64_t hits = 0, state = 1;
+    const auto u = [&] {
+      state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+      return float(state >> 40) * 0x1p-24f;
+    };
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    const auto trace_start = std::chrono::steady_clock::now();
+    for (int i = 0; i < kRays; ++i) {
+      RTCRayHit rh{};
+      rh.ray.org_x = 2.0f * u() - 1.0f, rh.ray.org_y = 1.5f, rh.ray.org_z = 2.0f * u() - 1.0f;
+      rh.ray.dir_x = 0.6f * u() - 0.3f, rh.ray.dir_y = -1.0f, rh.ray.dir_z = 0.6f * u() - 0.3f;
+      rh.ray.tfar = INFINITY, rh.ray.mask = ~0u;
+      rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+      rtcIntersect1(scene, &context, &rh);
+      hits += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+    }
+    const double rays_per_second = kRays / seconds_since(trace_start);
+    rtcReleaseScene(scene);
+    rtcReleaseDevice(device);
+    out += fmt::format("{}\"{}\": {{\"seconds\": {:.3f}, \"peak_bytes\": {}, \"bytes\": {}, \"rays_per_second\": {:.0f}, \"hits\": {}}}",
+                       out.empty() ? "" : ", ", v.name, seconds, top, held, rays_per_second, hits);
+  }
+  return out;
+}
+
 int run(int argc, char** argv) {
   long long triangles = 1'000'000;
   int resolution = 256, photons = 1'000'000, passes = 3, threads = 0;
+  bool variants = false;
   std::filesystem::path dir = std::filesystem::temp_directory_path() / "prism-scale-bench";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -157,9 +222,10 @@ int run(int argc, char** argv) {
     else if (a == "--passes") passes = std::stoi(value());
     else if (a == "--threads") threads = std::stoi(value());
     else if (a == "--dir") dir = value();
+    else if (a == "--embree-variants") variants = true;
     else
       throw std::runtime_error("usage: prism_scale_bench [--triangles N] [--resolution R] [--photons P] [--passes K] "
-                               "[--threads T] [--dir FOLDER]");
+                               "[--threads T] [--dir FOLDER] [--embree-variants]");
   }
   std::unique_ptr<tbb::global_control> limit;
   if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
@@ -198,6 +264,7 @@ int run(int argc, char** argv) {
     embree_seconds = seconds_since(start);
     embree_peak = peak() - before, embree_bytes = rss() - before;
   }
+  const std::string variant_json = variants ? embree_variants(*mesh) : "";
   mesh.reset();
 
   reset_peak();
@@ -240,13 +307,14 @@ int run(int argc, char** argv) {
       "\"estimate\": {:.4f}}}, \"render_peak_bytes\": {}, \"visible_points_per_pass\": {:.0f}, "
       "\"render_bytes_per_pixel\": {:.1f}, \"render_bytes_per_visible_point\": {:.1f}, "
       "\"sppm_state_bytes_per_pixel\": {:.1f}, \"bytes_per_visible_point_record\": {}, \"deposits_per_pass\": {:.0f}, "
-      "\"process_peak_bytes\": {}}}\n",
+      "\"process_peak_bytes\": {}{}}}\n",
       resolution, mesh_triangles, read_vertices, photons, stats.passes, threads > 0 ? threads : int(std::thread::hardware_concurrency()),
       generate_seconds, ply_seconds, ply_peak, embree_seconds, embree_peak, embree_bytes, parse_seconds, build_seconds, build_peak, scene_bytes, film_bytes,
       render_seconds, render_seconds / k, s.eye_seconds / k, s.grid_seconds / k, s.photon_seconds / k, s.merge_seconds / k,
       s.estimate_seconds / k, render_peak, points_per_pass, double(render_peak) / pixels,
       double(render_peak) / points_per_pass, double(s.state_bytes) / pixels, s.bytes_per_visible_point,
-      double(s.deposits) / k, std::max(process_peak, peak()));
+      double(s.deposits) / k, std::max(process_peak, peak()),
+      variant_json.empty() ? "" : ", \"embree_variants\": {" + variant_json + "}");
   return 0;
 }
 
