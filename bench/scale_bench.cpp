@@ -17,6 +17,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
@@ -39,6 +40,14 @@ namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// The process's CPU time, all threads: on a shared machine it grows less with the others' load
+// than the wall time does.
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
 }
 
 // VmRSS or VmHWM in bytes.
@@ -254,14 +263,15 @@ int run(int argc, char** argv) {
   data = {};
   reset_peak();
   before = rss();
-  double embree_seconds = 0.0;
+  double embree_seconds = 0.0, embree_cpu = 0.0;
   std::int64_t embree_peak = 0, embree_bytes = 0;
   {
     EmbreeScene embree;
     start = std::chrono::steady_clock::now();
+    const double cpu = cpu_seconds();
     embree.add_triangle_mesh(mesh);
     embree.commit();
-    embree_seconds = seconds_since(start);
+    embree_seconds = seconds_since(start), embree_cpu = cpu_seconds() - cpu;
     embree_peak = peak() - before, embree_bytes = rss() - before;
   }
   const std::string variant_json = variants ? embree_variants(*mesh) : "";
@@ -271,12 +281,13 @@ int run(int argc, char** argv) {
   before = rss();
   const std::int64_t process_before_scene = before;
   start = std::chrono::steady_clock::now();
+  const double build_cpu_start = cpu_seconds();
   const SceneDescription description = parse_scene_file(scene_file);
   const double parse_seconds = seconds_since(start);
   start = std::chrono::steady_clock::now();
   const auto warn = [](const std::string& w) { fmt::print(stderr, "warning: {}\n", w); };
   const std::unique_ptr<RenderScene> scene = build_render_scene(description, warn);
-  const double build_seconds = seconds_since(start);
+  const double build_seconds = seconds_since(start), build_cpu = cpu_seconds() - build_cpu_start;
   malloc_trim(0);
   const std::int64_t build_peak = peak() - before, scene_bytes = rss() - process_before_scene;
 
@@ -291,8 +302,9 @@ int run(int argc, char** argv) {
   reset_peak();
   before = rss();
   start = std::chrono::steady_clock::now();
+  const double render_cpu_start = cpu_seconds();
   integrator->render(film, stats, {});
-  const double render_seconds = seconds_since(start);
+  const double render_seconds = seconds_since(start), render_cpu = cpu_seconds() - render_cpu_start;
   const std::int64_t render_peak = peak() - before;
   const SppmStats& s = sppm->sppm_stats();
   const double pixels = double(resolution) * double(resolution), k = double(std::max(stats.passes, 1));
@@ -300,20 +312,24 @@ int run(int argc, char** argv) {
   fmt::print(
       "{{\"resolution\": {}, \"triangles\": {}, \"vertices\": {}, \"photons_per_pass\": {}, \"passes\": {}, "
       "\"threads\": {}, \"generate_seconds\": {:.3f}, \"ply_read_seconds\": {:.3f}, \"ply_read_peak_bytes\": {}, "
-      "\"embree_seconds\": {:.3f}, \"embree_peak_bytes\": {}, \"embree_bytes\": {}, "
-      "\"parse_seconds\": {:.3f}, \"build_seconds\": {:.3f}, \"build_peak_bytes\": {}, \"scene_bytes\": {}, "
-      "\"film_bytes\": {}, \"render_seconds\": {:.3f}, \"pass_seconds\": {:.4f}, "
+      "\"embree_seconds\": {:.3f}, \"embree_cpu_seconds\": {:.3f}, \"embree_peak_bytes\": {}, \"embree_bytes\": {}, "
+      "\"parse_seconds\": {:.3f}, \"build_seconds\": {:.3f}, \"build_cpu_seconds\": {:.3f}, \"build_peak_bytes\": {}, "
+      "\"scene_bytes\": {}, \"film_bytes\": {}, \"render_seconds\": {:.3f}, \"pass_seconds\": {:.4f}, "
+      "\"pass_cpu_seconds\": {:.4f}, \"phase_cpu_seconds_per_pass\": {{\"eye\": {:.4f}, \"grid\": {:.4f}, \"photons\": {:.4f}, "
+      "\"estimate\": {:.4f}}}, "
       "\"phase_seconds_per_pass\": {{\"eye\": {:.4f}, \"grid\": {:.4f}, \"photons\": {:.4f}, \"merge\": {:.4f}, "
       "\"estimate\": {:.4f}}}, \"render_peak_bytes\": {}, \"visible_points_per_pass\": {:.0f}, "
       "\"render_bytes_per_pixel\": {:.1f}, \"render_bytes_per_visible_point\": {:.1f}, "
       "\"sppm_state_bytes_per_pixel\": {:.1f}, \"bytes_per_visible_point_record\": {}, \"deposits_per_pass\": {:.0f}, "
       "\"process_peak_bytes\": {}{}}}\n",
-      resolution, mesh_triangles, read_vertices, photons, stats.passes, threads > 0 ? threads : int(std::thread::hardware_concurrency()),
-      generate_seconds, ply_seconds, ply_peak, embree_seconds, embree_peak, embree_bytes, parse_seconds, build_seconds, build_peak, scene_bytes, film_bytes,
-      render_seconds, render_seconds / k, s.eye_seconds / k, s.grid_seconds / k, s.photon_seconds / k, s.merge_seconds / k,
-      s.estimate_seconds / k, render_peak, points_per_pass, double(render_peak) / pixels,
-      double(render_peak) / points_per_pass, double(s.state_bytes) / pixels, s.bytes_per_visible_point,
-      double(s.deposits) / k, std::max(process_peak, peak()),
+      resolution, mesh_triangles, read_vertices, photons, stats.passes,
+      threads > 0 ? threads : int(std::thread::hardware_concurrency()), generate_seconds, ply_seconds, ply_peak,
+      embree_seconds, embree_cpu, embree_peak, embree_bytes, parse_seconds, build_seconds, build_cpu, build_peak,
+      scene_bytes, film_bytes, render_seconds, render_seconds / k, render_cpu / k, s.eye_cpu_seconds / k,
+      s.grid_cpu_seconds / k, s.photon_cpu_seconds / k, s.estimate_cpu_seconds / k, s.eye_seconds / k,
+      s.grid_seconds / k, s.photon_seconds / k, s.merge_seconds / k, s.estimate_seconds / k, render_peak,
+      points_per_pass, double(render_peak) / pixels, double(render_peak) / points_per_pass,
+      double(s.state_bytes) / pixels, s.bytes_per_visible_point, double(s.deposits) / k, std::max(process_peak, peak()),
       variant_json.empty() ? "" : ", \"embree_variants\": {" + variant_json + "}");
   return 0;
 }

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
@@ -237,10 +238,18 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
   const auto agree = [&](bool stop) { return cluster ? cluster->any(stop) : stop; };
   const auto traced_here = [&](int chunk) { return !cluster || chunk % cluster->size() == cluster->rank(); };
 
-  double phase_start = 0.0;
+  // Each phase's wall time, and the process's CPU time in it (on a shared machine the wall
+  // time grows with the other processes' load, the CPU time much less).
+  const auto cpu_now = [] {
+    timespec t{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+  };
+  double phase_start = 0.0, phase_cpu_start = 0.0, phase_cpu = 0.0;
   const auto phase_seconds = [&] {
-    const double now = elapsed(), d = now - phase_start;
+    const double now = elapsed(), d = now - phase_start, cpu = cpu_now();
     phase_start = now;
+    phase_cpu = cpu - phase_cpu_start, phase_cpu_start = cpu;
     return d;
   };
   for (int pass = needs_initial_radius ? 0 : control.first_pass; pass < end_pass; ++pass) {
@@ -344,9 +353,9 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
       return points[std::size_t(i)].behind_dispersion() && !pass_wavelength ? dispersive_radius : radius;
     };
     const auto bandwidth_of = [&](int i) { return h1 * radius_of(i) / r1; };
-    sppm_stats.eye_seconds += phase_seconds();
+    sppm_stats.eye_seconds += phase_seconds(), sppm_stats.eye_cpu_seconds += phase_cpu;
     grid.build(pixel_count, alive, [&](int i) { return points[std::size_t(i)].p; }, radius_of);
-    sppm_stats.grid_seconds += phase_seconds();
+    sppm_stats.grid_seconds += phase_seconds(), sppm_stats.grid_cpu_seconds += phase_cpu;
     // The pass-wavelength photons: the visible points' share behind dispersion (at least one
     // photon for each kind that has points).
     const std::int64_t photon_total = settings.photons_per_iteration;
@@ -458,7 +467,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
       std::copy(counts.begin(), hits_end, photon_hits.begin());
       std::copy(hits_end, counts.end(), chunk_done.begin());
     }
-    sppm_stats.photon_seconds += phase_seconds();
+    sppm_stats.photon_seconds += phase_seconds(), sppm_stats.photon_cpu_seconds += phase_cpu;
     // Interrupted within the photon pass: the pass is estimated from the chunks traced whole.
     const bool stopped = agree(control.stop_requested());
     int photon_count = settings.photons_per_iteration;
@@ -536,7 +545,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
         stat_n[std::size_t(i)] = n_new, stat_radius[std::size_t(i)] = r_new;
       });
     }
-    sppm_stats.estimate_seconds += phase_seconds();
+    sppm_stats.estimate_seconds += phase_seconds(), sppm_stats.estimate_cpu_seconds += phase_cpu;
     sppm_stats.state_bytes = std::max(sppm_stats.state_bytes, state_bytes());
     if (stopped) {
       control.stop_within_pass(pass + 1, stats);  // a pass with fewer photons, complete as an estimate
@@ -585,11 +594,12 @@ std::string SppmIntegrator::stats_json() const {
       "\"photons\": {}, \"pass_wavelength_photons\": {}, \"photon_bounces\": {}, \"deposits\": {}, \"visible_points\": {}, "
       "\"bytes_per_visible_point\": {}, \"initial_radius\": {}, \"final_radius\": {}, "
       "\"state_bytes\": {}, \"phase_seconds\": {{\"eye\": {:.6f}, \"grid\": {:.6f}, \"photons\": {:.6f}, \"merge\": {:.6f}, "
+      "\"estimate\": {:.6f}}}, \"phase_cpu_seconds\": {{\"eye\": {:.6f}, \"grid\": {:.6f}, \"photons\": {:.6f}, "
       "\"estimate\": {:.6f}}}",
       s.photons, s.pass_wavelength_photons, s.photon_bounces, s.deposits, s.visible_points, s.bytes_per_visible_point,
       json_number(s.initial_radius),
       json_number(s.final_radius), s.state_bytes, s.eye_seconds, s.grid_seconds, s.photon_seconds, s.merge_seconds,
-      s.estimate_seconds);
+      s.estimate_seconds, s.eye_cpu_seconds, s.grid_cpu_seconds, s.photon_cpu_seconds, s.estimate_cpu_seconds);
 }
 
 std::unique_ptr<Integrator> create_sppm_integrator(const SceneDescription& d, const RenderScene& scene,

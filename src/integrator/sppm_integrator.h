@@ -57,6 +57,8 @@ struct SppmStats {
   // deposits, and the pass's estimate.
   double eye_seconds = 0.0, grid_seconds = 0.0, photon_seconds = 0.0, estimate_seconds = 0.0;
   double merge_seconds = 0.0;  // of photon_seconds, the merge
+  // The process's CPU time in each phase (all threads), summed over passes.
+  double eye_cpu_seconds = 0.0, grid_cpu_seconds = 0.0, photon_cpu_seconds = 0.0, estimate_cpu_seconds = 0.0;
   // The largest memory the render's own per-pixel and per-pass arrays held (capacities, after a
   // pass), visible points and grid included; the film's is not.
   std::size_t state_bytes = 0;
