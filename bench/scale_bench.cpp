@@ -208,7 +208,8 @@ std::string embree_variants(const TriangleMesh& mesh) {
     const double rays_per_second = kRays / seconds_since(trace_start);
     rtcReleaseScene(scene);
     rtcReleaseDevice(device);
-    out += fmt::format("{}\"{}\": {{\"seconds\": {:.3f}, \"peak_bytes\": {}, \"bytes\": {}, \"rays_per_second\": {:.0f}, \"hits\": {}}}",
+    out += fmt::format("{}\"{}\": {{\"seconds\": {:.3f}, \"peak_bytes\": {}, \"bytes\": {}, \"rays_per_second\": {:.0f}, "
+                       "\"hits\": {}}}",
                        out.empty() ? "" : ", ", v.name, seconds, top, held, rays_per_second, hits);
   }
   return out;
@@ -237,7 +238,8 @@ int run(int argc, char** argv) {
                                "[--threads T] [--dir FOLDER] [--embree-variants]");
   }
   std::unique_ptr<tbb::global_control> limit;
-  if (threads > 0) limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+  if (threads > 0)
+    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
   // The smallest grid with at least `triangles` triangles.
   const int n = int(std::ceil(std::sqrt(double(triangles) / 2.0))) + 1;
   const std::size_t mesh_triangles = 2 * std::size_t(n - 1) * std::size_t(n - 1);
@@ -315,8 +317,8 @@ int run(int argc, char** argv) {
       "\"embree_seconds\": {:.3f}, \"embree_cpu_seconds\": {:.3f}, \"embree_peak_bytes\": {}, \"embree_bytes\": {}, "
       "\"parse_seconds\": {:.3f}, \"build_seconds\": {:.3f}, \"build_cpu_seconds\": {:.3f}, \"build_peak_bytes\": {}, "
       "\"scene_bytes\": {}, \"film_bytes\": {}, \"render_seconds\": {:.3f}, \"pass_seconds\": {:.4f}, "
-      "\"pass_cpu_seconds\": {:.4f}, \"phase_cpu_seconds_per_pass\": {{\"eye\": {:.4f}, \"grid\": {:.4f}, \"photons\": {:.4f}, "
-      "\"estimate\": {:.4f}}}, "
+      "\"pass_cpu_seconds\": {:.4f}, \"phase_cpu_seconds_per_pass\": {{\"eye\": {:.4f}, \"grid\": {:.4f}, "
+      "\"photons\": {:.4f}, \"estimate\": {:.4f}}}, "
       "\"phase_seconds_per_pass\": {{\"eye\": {:.4f}, \"grid\": {:.4f}, \"photons\": {:.4f}, \"merge\": {:.4f}, "
       "\"estimate\": {:.4f}}}, \"render_peak_bytes\": {}, \"visible_points_per_pass\": {:.0f}, "
       "\"render_bytes_per_pixel\": {:.1f}, \"render_bytes_per_visible_point\": {:.1f}, "
