@@ -95,6 +95,9 @@ class VisiblePointGrid {
       Index sum = 0;
       for (std::size_t s = 0; s < table; ++s) sum += Index(start32_[s]), start[s] = sum;
       start[table] = sum;
+      // (Grown to a little more than asked: resize() would double it when a pass lists a few
+      // more items than the last.)
+      if (std::size_t(sum) > items_.capacity()) items_ = {}, items_.reserve(std::size_t(sum) + std::size_t(sum) / 16);
       items_.resize(std::size_t(sum));
       for_each_cell([&](std::size_t slot, int i) {
         items_[std::size_t(std::atomic_ref<Index>(start[slot]).fetch_sub(1, std::memory_order_relaxed) - 1)] = std::uint32_t(i);
