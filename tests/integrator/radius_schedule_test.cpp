@@ -3,9 +3,12 @@
 // old rule, h ∝ r on top of the surface schedule, shrank r²·h by ((i + α)/(i + 1))^1.5 per pass.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "integrator/sppm_integrator.h"
+#include "integrator/visible_point_grid.h"
 
 namespace prism {
 namespace {
@@ -40,6 +43,42 @@ TEST(RadiusSchedule, LocalVolumeFollowsHachisukaJensen) {
   EXPECT_NEAR(surface * surface, expected, 1e-12);
   const double joint = local_radius_update(r, n, m, alpha, true) / r;  // r and h = h₁ r/r₁ alike
   EXPECT_NEAR(joint * joint * joint, expected, 1e-12);
+}
+
+// The visible-point grid finds exactly the points within their radius of a photon, each once,
+// over passes whose radii and entry counts change (its slots are filled backwards, its entries
+// grown as a pass needs).
+TEST(VisiblePointGrid, FindsExactlyThePointsWithinTheirRadius) {
+  std::uint64_t state = 7;
+  const auto u = [&] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return float(state >> 40) * 0x1p-24f;
+  };
+  VisiblePointGrid grid;
+  for (const int count : {500, 3000, 2000}) {
+    std::vector<Point3> points;
+    std::vector<float> radii;
+    std::vector<int> alive;
+    for (int i = 0; i < count; ++i) {
+      points.push_back({u(), 0.2f * u(), u()});
+      radii.push_back(0.01f + 0.03f * u());
+      if (i % 5 != 0) alive.push_back(i);  // some pixels have no point
+    }
+    grid.build(std::size_t(count), alive, [&](int i) { return points[std::size_t(i)]; },
+               [&](int i) { return radii[std::size_t(i)]; });
+    for (int q = 0; q < 2000; ++q) {
+      const Point3 p{1.1f * u() - 0.05f, 0.25f * u(), 1.1f * u() - 0.05f};
+      std::vector<int> found;
+      grid.for_each_within(p, [&](int i) { found.push_back(i); });
+      std::vector<int> expected;
+      for (const int i : alive) {
+        const Vector3 d = points[std::size_t(i)] - p;
+        if (dot(d, d) <= radii[std::size_t(i)] * radii[std::size_t(i)]) expected.push_back(i);
+      }
+      std::sort(found.begin(), found.end());
+      ASSERT_EQ(found, expected) << "query " << q << " of " << count << " points";
+    }
+  }
 }
 
 }  // namespace
