@@ -244,9 +244,12 @@ VisiblePoint make_visible_point(const EyeWalk<W>& walk) {
   const SurfaceHit& hit = walk.hit();
   vp.p = hit.p, vp.frame = walk.shading().frame, vp.uv = hit.uv, vp.wo = walk.wo(), vp.material = walk.material_index();
   vp.ng = dot(hit.ng, vp.wo) < 0.0f ? -hit.ng : hit.ng;  // facing the viewer's side
-  // Hair transmits too (its TT lobe): light arriving from behind the fibre counts.
+  // A fibre is far narrower than the kernel: the photons in it arrived on fibres about it, at
+  // any of their normals (round ones face every way, flat ones each photon's own ray), and all of
+  // them count (the normal test would drop those arriving from the side).
   const Material& material = walk.scene().materials[std::size_t(vp.material)];
-  vp.transmits = std::holds_alternative<DiffuseTransmissionMaterial>(material) || std::holds_alternative<HairMaterial>(material);
+  vp.fibre = std::holds_alternative<HairMaterial>(material);
+  vp.transmits = vp.fibre || std::holds_alternative<DiffuseTransmissionMaterial>(material);
   vp.chain = walk.chain();
   if constexpr (is_spectral_v<W>) {
     const W& w = walk.wavelengths();

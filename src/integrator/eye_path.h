@@ -197,6 +197,7 @@ struct VisiblePoint {
   float pdf_e = 0.0f;     // λₑ's pdf times the camera's wavelength count: estimates divide by it
   bool line_e = false;    // λₑ was drawn from a spectral line: pdf_e is a probability
   bool transmits = false;  // the material also transmits diffusely: photons count from either side
+  bool fibre = false;      // hair: photons count whatever their normal (below)
   EyeChain chain;
   bool behind_dispersion() const { return lambda_e > 0.0f; }
   TextureContext texture() const { return {p, ng, uv}; }

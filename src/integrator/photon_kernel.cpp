@@ -63,6 +63,7 @@ template <typename W>
 bool PhotonContribution<W>::passes_normal_test(const VisiblePoint& vp) const {
   // A photon counts where it arrived on the visible point's side (both sides for a surface that
   // transmits diffusely, whose f then says how much crosses).
+  if (vp.fibre) return true;
   const float alignment = dot(vp.ng, photon_.ng);
   return (vp.transmits ? std::abs(alignment) : alignment) >= normal_threshold_;
 }

@@ -48,7 +48,7 @@ struct StoredPoint {
   std::uint32_t chain_offset = 0;  // the chain's first vertex in its pool
   std::uint16_t chain_pool = 0;
   std::uint8_t chain_length = 0;
-  bool line_e : 1 = false, transmits : 1 = false;
+  bool line_e : 1 = false, transmits : 1 = false, fibre : 1 = false;
   bool behind_dispersion() const { return lambda_e > 0.0f; }
 };
 // (A field added to VisiblePoint or EyeChain changes these sizes: keep it in StoredPoint too.)
@@ -61,7 +61,7 @@ using ChainPool = std::vector<ChainVertex>;
 StoredPoint pack(const VisiblePoint& vp, ChainPool& pool, int pool_index) {
   StoredPoint s;
   s.p = vp.p, s.frame = vp.frame, s.ng = vp.ng, s.uv = vp.uv, s.wo = vp.wo, s.material = vp.material;
-  s.lambda_e = vp.lambda_e, s.pdf_e = vp.pdf_e, s.line_e = vp.line_e, s.transmits = vp.transmits;
+  s.lambda_e = vp.lambda_e, s.pdf_e = vp.pdf_e, s.line_e = vp.line_e, s.transmits = vp.transmits, s.fibre = vp.fibre;
   s.chain_scale = vp.chain.scale, s.chain_length = vp.chain.length;
   if (pool.size() + kMaxEyeChain > std::numeric_limits<std::uint32_t>::max())
     throw std::length_error("sppm: more eye-chain vertices than a pool indexes (2³²)");
@@ -73,7 +73,7 @@ StoredPoint pack(const VisiblePoint& vp, ChainPool& pool, int pool_index) {
 // Fills `vp` (a scratch point, reused) with s; returns it.
 const VisiblePoint& unpack(const StoredPoint& s, const std::vector<ChainPool>& pools, VisiblePoint& vp) {
   vp.p = s.p, vp.frame = s.frame, vp.ng = s.ng, vp.uv = s.uv, vp.wo = s.wo, vp.material = s.material;
-  vp.lambda_e = s.lambda_e, vp.pdf_e = s.pdf_e, vp.line_e = s.line_e, vp.transmits = s.transmits;
+  vp.lambda_e = s.lambda_e, vp.pdf_e = s.pdf_e, vp.line_e = s.line_e, vp.transmits = s.transmits, vp.fibre = s.fibre;
   vp.chain.scale = s.chain_scale, vp.chain.length = s.chain_length;
   std::copy_n(pools[s.chain_pool].data() + s.chain_offset, s.chain_length, vp.chain.vertex);
   return vp;

@@ -76,7 +76,7 @@ TEST(HairRender, WhiteFurnace) {
     bool every_pixel;
   };
   for (const Case c : {Case{kIntegrators[0], 0.03, 0.03, true}, Case{kIntegrators[1], 0.03, 0.03, false},
-                       Case{kIntegrators[2], 0.25, 0.03, false}, Case{kIntegrators[3], 0.05, 0.05, false}})
+                       Case{kIntegrators[2], 0.12, 0.03, false}, Case{kIntegrators[3], 0.05, 0.05, false}})
     for (const std::string mode : {"spectral", "rgb"}) {
       const Image image = render(hair_scene(c.integrator, R"("spectrum sigma_a" [300 0 800 0])"), mode);
       EXPECT_TRUE(image.finite) << c.integrator << " " << mode;
