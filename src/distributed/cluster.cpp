@@ -124,37 +124,32 @@ void Cluster::wait(void* request) const {
   wait_seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
-void Cluster::sum(std::span<double> values) const {
-  if (!distributed()) return;
-  for (std::size_t at = 0; at < values.size(); at += kSlice<double>) {
-    const int n = int(std::min(kSlice<double>, values.size() - at));
+namespace {
+
+// The sums' one loop: a non-blocking allreduce (polled, as every wait here) per slice.
+template <typename T, typename Wait>
+std::uint64_t sum_in_slices(std::span<T> values, MPI_Datatype type, const Wait& wait) {
+  for (std::size_t at = 0; at < values.size(); at += kSlice<T>) {
+    const int n = int(std::min(kSlice<T>, values.size() - at));
     MPI_Request r;
-    check(MPI_Iallreduce(MPI_IN_PLACE, values.data() + at, n, MPI_DOUBLE, MPI_SUM, g_collective, &r), "MPI_Iallreduce");
+    check(MPI_Iallreduce(MPI_IN_PLACE, values.data() + at, n, type, MPI_SUM, g_collective, &r), "MPI_Iallreduce");
     wait(&r);
-    bytes_sent_ += std::uint64_t(n) * sizeof(double);
   }
+  return std::uint64_t(values.size()) * sizeof(T);
+}
+
+}  // namespace
+
+void Cluster::sum(std::span<double> values) const {
+  if (distributed()) bytes_sent_ += sum_in_slices(values, MPI_DOUBLE, [this](MPI_Request* r) { wait(r); });
 }
 
 void Cluster::sum(std::span<float> values) const {
-  if (!distributed()) return;
-  for (std::size_t at = 0; at < values.size(); at += kSlice<float>) {
-    const int n = int(std::min(kSlice<float>, values.size() - at));
-    MPI_Request r;
-    check(MPI_Iallreduce(MPI_IN_PLACE, values.data() + at, n, MPI_FLOAT, MPI_SUM, g_collective, &r), "MPI_Iallreduce");
-    wait(&r);
-    bytes_sent_ += std::uint64_t(n) * sizeof(float);
-  }
+  if (distributed()) bytes_sent_ += sum_in_slices(values, MPI_FLOAT, [this](MPI_Request* r) { wait(r); });
 }
 
 void Cluster::sum(std::span<std::int64_t> values) const {
-  if (!distributed()) return;
-  for (std::size_t at = 0; at < values.size(); at += kSlice<std::int64_t>) {
-    const int n = int(std::min(kSlice<std::int64_t>, values.size() - at));
-    MPI_Request r;
-    check(MPI_Iallreduce(MPI_IN_PLACE, values.data() + at, n, MPI_INT64_T, MPI_SUM, g_collective, &r), "MPI_Iallreduce");
-    wait(&r);
-    bytes_sent_ += std::uint64_t(n) * sizeof(std::int64_t);
-  }
+  if (distributed()) bytes_sent_ += sum_in_slices(values, MPI_INT64_T, [this](MPI_Request* r) { wait(r); });
 }
 
 void Cluster::sum_exactly_to_root(std::span<Int128> values) const {
