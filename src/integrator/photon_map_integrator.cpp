@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstring>
 #include <fmt/format.h>
 #include <limits>
@@ -95,6 +96,8 @@ struct PhotonMap {
   }
   void add(const PhotonHit& h) {
     const PhotonRecord& r = h.photon;
+    const Point3& p = h.hit->p;
+    if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))) return;  // (the kd-tree orders positions)
     photons.push_back({h.hit->p, r.ng, r.wi, std::uint32_t(lambda.size()), std::uint8_t(r.count)});
     lambda.insert(lambda.end(), r.lambda, r.lambda + r.count);
     weight.insert(weight.end(), r.weight, r.weight + r.count);

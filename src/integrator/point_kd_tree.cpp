@@ -4,7 +4,10 @@
 
 #include <algorithm>
 #include <atomic>
+#include <fmt/format.h>
+#include <limits>
 #include <map>
+#include <stdexcept>
 
 #include "geometry/transform.h"
 
@@ -42,6 +45,8 @@ class NodeCounts {
 bool PointKdTree::build(std::vector<Point3> points, const std::function<bool()>& stop) {
   nodes_.clear(), points_.clear(), index_.clear();
   if (points.empty()) return true;
+  if (points.size() > std::numeric_limits<std::uint32_t>::max())
+    throw std::length_error(fmt::format("a kd-tree of {} points: at most 2^32 − 1", points.size()));
   const auto n = std::uint32_t(points.size());
   std::vector<Item> items(n);
   for (std::uint32_t i = 0; i < n; ++i) items[i] = {points[i], i};

@@ -16,8 +16,8 @@ namespace prism {
 
 class PointKdTree {
  public:
-  // Builds over `points` (index i is point i). Returns false, leaving the tree empty, when
-  // `stop` returned true during the build.
+  // Builds over `points` (index i is point i; all finite: the build orders them). Returns false,
+  // leaving the tree empty, when `stop` returned true during the build.
   bool build(std::vector<Point3> points, const std::function<bool()>& stop = {});
   bool empty() const { return nodes_.empty(); }
   std::size_t size() const { return points_.size(); }

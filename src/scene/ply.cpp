@@ -4,15 +4,16 @@
 #include <bit>
 #include <charconv>
 #include <cmath>
+#include <cerrno>
 #include <cstring>
 #include <fmt/format.h>
 #include <fstream>
+#include <memory>
 #include <optional>
 #include <sstream>
 #include <string>
 
 #include <fcntl.h>
-#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -305,34 +306,37 @@ TriangleMeshData read_ply_bytes(std::string_view bytes, const std::string& file)
 
 namespace {
 
-// An uncompressed file read in place, mapped: reading it into a string zero-filled and copied
-// its bytes first (a 10 M-triangle mesh is a 250 MB file), half the time of reading the mesh.
-class MappedFile {
+// An uncompressed file read whole into a buffer left uninitialised: reading it into a string
+// zero-filled and copied its bytes first (a 10 M-triangle mesh is a 250 MB file), half the time
+// of reading the mesh. (Not mapped: a mapped file that shrinks while it is read kills the
+// process with SIGBUS; a short read here is only a truncated file, which the parser reports.)
+class UninitialisedFileBytes {
  public:
-  explicit MappedFile(const std::filesystem::path& path) {
+  explicit UninitialisedFileBytes(const std::filesystem::path& path) {
     const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
     if (fd < 0) return;
     struct stat st {};
     if (::fstat(fd, &st) == 0 && st.st_size > 0) {
-      void* p = ::mmap(nullptr, std::size_t(st.st_size), PROT_READ, MAP_PRIVATE, fd, 0);
-      if (p != MAP_FAILED) {
-        ::madvise(p, std::size_t(st.st_size), MADV_SEQUENTIAL);
-        data_ = static_cast<const char*>(p), size_ = std::size_t(st.st_size);
+      const auto size = std::size_t(st.st_size);
+      data_.reset(new char[size]);  // (no value-initialisation: not zero-filled)
+      ::posix_fadvise(fd, 0, 0, POSIX_FADV_SEQUENTIAL);
+      while (size_ < size) {
+        const ssize_t n = ::read(fd, data_.get() + size_, size - size_);
+        if (n < 0 && errno == EINTR) continue;
+        if (n <= 0) break;
+        size_ += std::size_t(n);
       }
+      read_ = true;
     }
     ::close(fd);
   }
-  ~MappedFile() {
-    if (data_) ::munmap(const_cast<char*>(data_), size_);
-  }
-  MappedFile(const MappedFile&) = delete;
-  MappedFile& operator=(const MappedFile&) = delete;
-  bool mapped() const { return data_ != nullptr; }
-  std::string_view bytes() const { return {data_, size_}; }
+  bool read() const { return read_; }
+  std::string_view bytes() const { return {data_.get(), size_}; }
 
  private:
-  const char* data_ = nullptr;
+  std::unique_ptr<char[]> data_;
   std::size_t size_ = 0;
+  bool read_ = false;
 };
 
 }  // namespace
@@ -341,8 +345,8 @@ TriangleMeshData read_ply(const std::filesystem::path& path) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(FileLocation{path.string()}, "cannot open the PLY file");
   if (path.extension() != ".gz") {
-    const MappedFile file(path);
-    if (file.mapped() && !is_gzip(file.bytes())) return read_ply_bytes(file.bytes(), path.string());
+    const UninitialisedFileBytes file(path);
+    if (file.read() && !is_gzip(file.bytes())) return read_ply_bytes(file.bytes(), path.string());
   }
   const std::optional<std::string> bytes = read_maybe_compressed_file(path, kMaxDecompressedBytes);
   if (!bytes) throw InputError(FileLocation{path.string()}, "cannot open the PLY file");
