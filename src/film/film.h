@@ -54,7 +54,7 @@ class Film {
   template <int N>
   void add_sample(int x, int y, const SampledSpectrum<N>& L, const SampledWavelengths<N>& wavelengths,
                   float weight = 1.0f) {
-    const Xyz values = sensor_ ? sensor_->estimate(L, wavelengths) : sampled_to_xyz(L, wavelengths);
+    const Xyz values = sensor().estimate(L, wavelengths);
     const float scale = add_xyz(x, y, values, weight);
     if (bucket_count_ == 0) return;
     for (int i = 0; i < N; ++i)

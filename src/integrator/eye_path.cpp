@@ -42,21 +42,13 @@ CameraSample<W> sample_camera(const RenderScene& scene, int x, int y, PixelSampl
 }
 
 template <typename W>
-Xyz radiance_to_xyz(const SpectrumOf<W>& L, const W& w) {
-  if constexpr (is_spectral_v<W>) {
-    return sampled_to_xyz(L, w);
-  } else {
-    (void)w;
-    return RgbColorSpace::srgb().xyz_from_rgb({L[0], L[1], L[2]});
-  }
-}
-
-template <typename W>
 Xyz radiance_to_sensor(const SpectrumOf<W>& L, const W& w, const SensorResponse& sensor) {
   if constexpr (is_spectral_v<W>) {
-    if (!sensor.is_cie1931()) return sensor.estimate(L, w);
+    return sensor.estimate(L, w);
+  } else {
+    (void)w, (void)sensor;
+    return RgbColorSpace::srgb().xyz_from_rgb({L[0], L[1], L[2]});
   }
-  return radiance_to_xyz(L, w);
 }
 
 template <typename W>
@@ -263,8 +255,7 @@ VisiblePoint make_visible_point(const EyeWalk<W>& walk) {
 #define PRISM_EYE_PATH_INSTANTIATE(W)                                                       \
   template W sample_camera_wavelengths<W>(const RenderScene&, float);                       \
   template CameraSample<W> sample_camera<W>(const RenderScene&, int, int, PixelSampler&, std::optional<float>, std::optional<float>); \
-  template Xyz radiance_to_xyz<W>(const SpectrumOf<W>&, const W&);                          \
-  template Xyz radiance_to_sensor<W>(const SpectrumOf<W>&, const W&, const SensorResponse&);                          \
+  template Xyz radiance_to_sensor<W>(const SpectrumOf<W>&, const W&, const SensorResponse&); \
   template void append_spectral_values<W>(const SpectrumOf<W>&, const W&, SpectralValues&); \
   template SpectrumOf<W> EyeChain::weight<W>(const RenderScene&, const W&) const;           \
   template class EyeWalk<W>;                                                                \

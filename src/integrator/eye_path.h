@@ -67,15 +67,7 @@ struct SpectralValue {
 };
 using SpectralValues = std::vector<SpectralValue>;
 template <typename W>
-Xyz radiance_to_xyz(const SpectrumOf<W>& L, const W& w);
-// The same through the film's sensor: its values (XYZ for cie1931, a camera's RGB).
-template <typename W>
 Xyz radiance_to_sensor(const SpectrumOf<W>& L, const W& w, const SensorResponse& sensor);
-// The sensor's response at λ where the photon integrators match photons to points: the CIE
-// functions themselves for cie1931 (the same bits as before sensors existed).
-inline Xyz sensor_response(const SensorResponse& sensor, float lambda_nm) {
-  return sensor.is_cie1931() ? cie_cmf(lambda_nm) : sensor(lambda_nm);
-}
 template <typename W>
 void append_spectral_values(const SpectrumOf<W>& L, const W& w, SpectralValues& out);
 

@@ -12,7 +12,7 @@ void PhotonContribution<W>::prepare() {
   if constexpr (is_spectral_v<W>) {
     for (int k = 0; k < W::size; ++k) {
       w_.lambda[k] = photon_.lambda[k], w_.pdf[k] = 1.0f, w_.is_line[k] = photon_.is_line[k] != 0;
-      if (weight_[k] != 0.0f) cmf_[k] = sensor_response(*scene_.film.sensor, photon_.lambda[k]);
+      if (weight_[k] != 0.0f) cmf_[k] = (*scene_.film.sensor)(photon_.lambda[k]);
     }
   }
   prepared_ = true;
@@ -107,7 +107,7 @@ Xyz PhotonContribution<W>::dispersed_value(const VisiblePoint& vp, double flux, 
   if (vp.chain.weighted()) f *= vp.chain.weight(scene_, we)[0];
   const float value = float(double(f) * flux / double(vp.pdf_e));
   if (spectral) spectral->push_back({vp.lambda_e, value});
-  return value * sensor_response(*scene_.film.sensor, vp.lambda_e);
+  return value * (*scene_.film.sensor)(vp.lambda_e);
 }
 
 template class PhotonContribution<SampledWavelengths<1>>;

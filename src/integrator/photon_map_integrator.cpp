@@ -333,7 +333,7 @@ void build_irradiance_cache(IrradianceCache& cache, const RenderScene& scene, co
               continue;
             }
             const int b = std::clamp(int((photon.lambda[k] - range.min_nm) / bin_width), 0, kCacheBins - 1);
-            const Xyz c = sensor_response(*scene.film.sensor, photon.lambda[k]);
+            const Xyz c = (*scene.film.sensor)(photon.lambda[k]);
             out[3 * b] += w * c.x, out[3 * b + 1] += w * c.y, out[3 * b + 2] += w * c.z;
             if (cache.dispersion_bins > 0 && photon.is_line[k] == 0)
               out[3 * kCacheBins + cache.dispersion_bin(photon.lambda[k])] += w / cache.dispersion_bin_width;
@@ -366,7 +366,7 @@ std::optional<Xyz> cached_gather(const RenderScene& scene, const IrradianceCache
     if (!(f > 0.0f)) return Xyz{};
     if (gp.chain.length > 0) f *= gp.chain.weight(scene, we)[0];
     const float density = values[3 * kCacheBins + cache.dispersion_bin(gp.lambda_e)];
-    return (f * density / gp.pdf_e) * sensor_response(*scene.film.sensor, gp.lambda_e);
+    return (f * density / gp.pdf_e) * (*scene.film.sensor)(gp.lambda_e);
   }
   if constexpr (!is_spectral_v<W>) {
     const Bsdf<RgbChannels> bsdf = make_bsdf(material, gp.texture(), gp.frame, RgbChannels{});

@@ -939,8 +939,8 @@ void build_film(FilmSettings& film, const SceneDescription& d, const SceneOverri
   if (!sensor->is_cie1931()) {
     if (film.white_balance == 0.0f) film.white_balance = 6500.0f;
     // A camera's curves meet the wavelengths of the film's samples (Film::add_sample) and of the
-    // photon integrators' photons (sensor_response). RGB transport has no wavelengths: there the
-    // film records XYZ, white-balanced at the sensor's temperature.
+    // photon integrators' photons. RGB transport has no wavelengths: there the film records XYZ,
+    // white-balanced at the sensor's temperature.
     if (overrides.transport == Transport::rgb) {
       warn(fmt::format("{}: film \"sensor\" \"{}\": a camera's curves need spectral rendering, not RGB mode; the film "
                        "records XYZ (sensor \"cie1931\"), white-balanced at {} K",

@@ -29,9 +29,10 @@ class SensorResponse {
   const std::string& name() const { return names()[std::size_t(index_)]; }
   bool is_cie1931() const { return index_ == 0; }
 
-  // (r̄, ḡ, b̄)(λ) (x̄, ȳ, z̄ for cie1931), linear between 1 nm samples, zero outside 360–830 nm
-  // and outside the measurements (380–720 nm for the cameras).
+  // (r̄, ḡ, b̄)(λ), linear between 1 nm samples, zero outside 360–830 nm and outside the
+  // measurements (380–720 nm for the cameras); for cie1931 the CIE functions themselves.
   Xyz operator()(float lambda_nm) const {
+    if (is_cie1931()) return cie_cmf(lambda_nm);
     const float t = lambda_nm - kFirstNm;
     if (!(t >= 0.0f && t <= float(kSamples - 1))) return {};
     const std::size_t i = std::min(std::size_t(t), std::size_t(kSamples - 2));
@@ -43,6 +44,7 @@ class SensorResponse {
   // sampled_to_xyz for the CIE functions (pbrt-v4's ToSensorRGB before the imaging ratio).
   template <int N>
   Xyz estimate(const SampledSpectrum<N>& L, const SampledWavelengths<N>& wavelengths) const {
+    if (is_cie1931()) return sampled_to_xyz(L, wavelengths);
     Xyz sum;
     for (int i = 0; i < N; ++i) {
       if (wavelengths.pdf[i] == 0.0f) continue;
