@@ -259,11 +259,8 @@ std::optional<Spectrum> ParameterList::get_spectrum(const std::string& name, Spe
           return rgb_reflectance_spectrum(rgb);
         case SpectrumKind::illuminant:
           return rgb_illuminant_spectrum(rgb);
-        case SpectrumKind::unbounded: {
-          const float m = rgb.max_component();
-          if (m == 0.0f) return Spectrum::constant(0.0f);
-          return rgb_reflectance_spectrum(Rgb{rgb.r / m, rgb.g / m, rgb.b / m}).scaled(m);
-        }
+        case SpectrumKind::unbounded:
+          return rgb_unbounded_spectrum(rgb);
       }
       break;
     }

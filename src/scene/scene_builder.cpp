@@ -128,12 +128,8 @@ CoatedDiffuseMaterial subsurface_substitute(const MaterialEntity& m, TextureBuil
     c.reflectance = textures.spectrum_parameter(p, "reflectance", SpectrumKind::reflectance, Spectrum::constant(1.0f));
   } else {
     // pbrt-v4's defaults (in mm⁻¹) when no coefficients are given, lifted as its unbounded rgb.
-    const auto unbounded = [](Rgb value) {
-      const float top = value.max_component();
-      return rgb_reflectance_spectrum(Rgb{value.r / top, value.g / top, value.b / top}).scaled(top);
-    };
-    const Spectrum sigma_a = p.get_spectrum("sigma_a", SpectrumKind::unbounded).value_or(unbounded({0.0011f, 0.0024f, 0.014f}));
-    const Spectrum sigma_s = p.get_spectrum("sigma_s", SpectrumKind::unbounded).value_or(unbounded({2.55f, 3.21f, 3.77f}));
+    const Spectrum sigma_a = p.get_spectrum("sigma_a", SpectrumKind::unbounded).value_or(rgb_unbounded_spectrum({0.0011f, 0.0024f, 0.014f}));
+    const Spectrum sigma_s = p.get_spectrum("sigma_s", SpectrumKind::unbounded).value_or(rgb_unbounded_spectrum({2.55f, 3.21f, 3.77f}));
     const float f_dr = -1.440f / (eta * eta) + 0.710f / eta + 0.668f + 0.0636f * eta, a = (1.0f + f_dr) / (1.0f - f_dr);
     std::vector<float> values;
     for (float lambda = 360.0f; lambda <= 830.0f; lambda += 5.0f) {
@@ -179,13 +175,10 @@ HairMaterial make_hair(const MaterialEntity& m, TextureBuilder& textures, bool r
     const bool given = p.has("eumelanin") || p.has("pheomelanin");
     hair.eumelanin = checked("eumelanin", given ? 0.0f : 1.3f, 0.0f, inf, "a concentration of 0 or more");
     hair.pheomelanin = checked("pheomelanin", 0.0f, 0.0f, inf, "a concentration of 0 or more");
-    // Each pigment's σa: in RGB transport its three coefficients; spectrally lifted as pbrt-v4's
-    // RGBUnboundedSpectrum (a reflectance spectrum of rgb / (2 max), scaled by 2 max: the fit
-    // stays inside the cube, where it is smooth).
+    // Each pigment's σa: in RGB transport its three coefficients, else lifted as unbounded.
     const auto pigment = [&](const std::array<float, 3>& c) {
       if (rgb) return Spectrum::rgb_channels(c[0], c[1], c[2]);
-      const float top = 2.0f * std::max({c[0], c[1], c[2]});
-      return rgb_reflectance_spectrum(Rgb{c[0] / top, c[1] / top, c[2] / top}).scaled(top);
+      return rgb_unbounded_spectrum({c[0], c[1], c[2]});
     };
     hair.eumelanin_sigma_a = pigment(HairMaterial::kEumelaninSigmaA);
     hair.pheomelanin_sigma_a = pigment(HairMaterial::kPheomelaninSigmaA);

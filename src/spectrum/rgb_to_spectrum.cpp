@@ -145,16 +145,17 @@ Spectrum rgb_reflectance_spectrum(const Rgb& rgb, const RgbColorSpace& cs) {
   return Spectrum(fit_sigmoid_polynomial(clamped, cs));
 }
 
-Spectrum rgb_illuminant_spectrum(const Rgb& rgb, const RgbColorSpace& cs) {
+Spectrum rgb_unbounded_spectrum(const Rgb& rgb, const RgbColorSpace& cs) {
   const Rgb positive{std::max(rgb.r, 0.0f), std::max(rgb.g, 0.0f), std::max(rgb.b, 0.0f)};
   const float m = positive.max_component();
-  if (m <= 0.0f) return Spectrum::constant(0.0f);
+  if (!(m > 0.0f) || !std::isfinite(m)) return Spectrum::constant(0.0f);
   const float scale = 2.0f * m;
-  const Rgb reduced{positive.r / scale, positive.g / scale, positive.b / scale};
-  const Spectrum shape = reduced.r == reduced.g && reduced.g == reduced.b ? Spectrum::constant(0.5f)
-                                                                          : Spectrum(fit_sigmoid_polynomial(reduced, cs));
+  return rgb_reflectance_spectrum(Rgb{positive.r / scale, positive.g / scale, positive.b / scale}, cs).scaled(scale);
+}
+
+Spectrum rgb_illuminant_spectrum(const Rgb& rgb, const RgbColorSpace& cs) {
   const float white_y = spectrum_to_xyz(cs.illuminant()).y;
-  return shape.scaled(scale / white_y).multiplied_by(cs.illuminant());
+  return rgb_unbounded_spectrum(rgb, cs).scaled(1.0f / white_y).multiplied_by(cs.illuminant());
 }
 
 }  // namespace prism

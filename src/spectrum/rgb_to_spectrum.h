@@ -15,7 +15,7 @@ namespace prism {
 // How an RGB value becomes a spectrum, by what the spectrum is.
 enum class SpectrumKind {
   reflectance,  // in [0, 1]: components > 1 are an error in a scene file, clamped in a texture
-  unbounded,    // ≥ 0, e.g. an index of refraction: a reflectance of rgb / m scaled by m = max(r, g, b)
+  unbounded,    // ≥ 0, e.g. an index of refraction: a reflectance of rgb / s scaled by s = 2·max(r, g, b)
   illuminant,   // emission: the colour space's illuminant times an unbounded spectrum
 };
 
@@ -37,9 +37,13 @@ SigmoidFit fit_sigmoid_polynomial(const Rgb& rgb, const RgbColorSpace& cs, const
 // Greys become constant spectra.
 Spectrum rgb_reflectance_spectrum(const Rgb& rgb, const RgbColorSpace& cs = RgbColorSpace::srgb());
 
-// An emission spectrum (unbounded, ≥ 0) whose XYZ is that of `rgb`: scale · S(λ) · white(λ),
-// with scale = 2·max(r, g, b) and the white normalised to Y = 1 (so rgb (1, 1, 1) is the white
-// itself at Y = 1). Negative components are clamped to 0.
+// A spectrum ≥ 0 whose colour under cs's white is `rgb`: s · R(λ), R the reflectance spectrum of
+// rgb / s with s = 2·max(r, g, b), whose largest component ½ keeps the fit away from the cube's
+// saturated faces (pbrt-v4's RGBUnboundedSpectrum). Negative components are clamped to 0.
+Spectrum rgb_unbounded_spectrum(const Rgb& rgb, const RgbColorSpace& cs = RgbColorSpace::srgb());
+
+// An emission spectrum whose XYZ is that of `rgb`: rgb_unbounded_spectrum(rgb) · white(λ), the
+// white normalised to Y = 1 (so rgb (1, 1, 1) is the white itself at Y = 1).
 Spectrum rgb_illuminant_spectrum(const Rgb& rgb, const RgbColorSpace& cs = RgbColorSpace::srgb());
 
 }  // namespace prism

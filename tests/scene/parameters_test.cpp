@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "scene/parser.h"
+#include "spectrum/rgb_spectrum_table.h"
 
 namespace prism {
 namespace {
@@ -77,8 +78,11 @@ TEST(Parameters, SpectraOfEveryKind) {
   EXPECT_NEAR(L->max_value() / L1->max_value(), 10.0f, 1e-3f);
   const auto sigma = p.get_spectrum("sigma", SpectrumKind::unbounded);
   ASSERT_TRUE(sigma);
-  EXPECT_GT(sigma->max_value(), 1.0f);
-  EXPECT_LE(sigma->max_value(), 4.0f + 1e-3f);
+  // pbrt-v4's RGBUnboundedSpectrum: the fit of rgb / (2 max) scaled by 2 max, as the per-texel
+  // table lifts it (which differs from the exact fit by the table's interpolation only).
+  const RgbUnboundedSpectrum table_lift(Rgb{4.0f, 2.0f, 0.0f});
+  for (float lambda = 400.0f; lambda <= 700.0f; lambda += 10.0f)
+    EXPECT_NEAR((*sigma)(lambda), table_lift(lambda), 0.02f * table_lift.scale()) << lambda;
   const auto bb = p.get_spectrum("bb", SpectrumKind::illuminant);
   ASSERT_TRUE(bb);
   EXPECT_NEAR(bb->max_value(), 1.0f, 1e-3f);
