@@ -3,11 +3,13 @@
 // into its phases against tracing alone.
 #include <benchmark/benchmark.h>
 #include <chrono>
+#include <cmath>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 
 #include "integrator/photon_tracer.h"
 #include "integrator/sppm_integrator.h"
+#include "integrator/visible_point_grid.h"
 #include "scene/parser.h"
 #include "scene/scene_builder.h"
 
@@ -102,7 +104,7 @@ void BM_SppmPass(benchmark::State& state) {
   SppmSettings settings;
   settings.photons = settings_for(WavelengthModel(state.range(0)));
   settings.photons_per_iteration = kPhotons;
-  constexpr int kSppmPasses = 4;
+  constexpr int kSppmPasses = 16;
   settings.iterations = kSppmPasses;
   settings.direct_lighting = false;  // the paper's setting: all light by photons, the gather at its busiest
   const PhotonWavelengths wavelengths(scene, settings.photons);
@@ -119,6 +121,7 @@ void BM_SppmPass(benchmark::State& state) {
     state.SetIterationTime(seconds_since(start));
     total.eye_seconds += sppm.eye_seconds, total.grid_seconds += sppm.grid_seconds;
     total.photon_seconds += sppm.photon_seconds, total.estimate_seconds += sppm.estimate_seconds;
+    total.merge_seconds += sppm.merge_seconds;
 
     const auto trace_start = std::chrono::steady_clock::now();
     for (int pass = 0; pass < kSppmPasses; ++pass)
@@ -129,12 +132,35 @@ void BM_SppmPass(benchmark::State& state) {
   state.counters["eye_ms"] = 1e3 * total.eye_seconds / n;
   state.counters["grid_ms"] = 1e3 * total.grid_seconds / n;
   state.counters["photons_ms"] = 1e3 * total.photon_seconds / n;
+  state.counters["merge_ms"] = 1e3 * total.merge_seconds / n;  // (part of photons_ms)
   state.counters["estimate_ms"] = 1e3 * total.estimate_seconds / n;
   state.counters["trace_alone_ms"] = 1e3 * trace_seconds / n;
   state.counters["gather_over_trace"] =
       (total.photon_seconds - trace_seconds + total.grid_seconds + total.estimate_seconds) / trace_seconds;
 }
 BENCHMARK(BM_SppmPass)->ArgsProduct({{0, 1, 2, 3}, {1, 2}})->Unit(benchmark::kMillisecond)->UseManualTime();
+
+// The visible-point grid's build alone: (points, threads), the points on a jittered square lattice
+// in the plane z = 0 with radii of 1–2 lattice spacings, as an eye pass leaves them on a wall.
+void BM_VisiblePointGridBuild(benchmark::State& state) {
+  const int side = int(std::sqrt(double(state.range(0))));
+  std::vector<Point3> points;
+  std::vector<float> radii;
+  std::vector<int> alive;
+  Rng rng(3);
+  for (int y = 0; y < side; ++y)
+    for (int x = 0; x < side; ++x) {
+      alive.push_back(int(points.size()));
+      points.push_back({float(x) + rng.uniform(), float(y) + rng.uniform(), 0.0f});
+      radii.push_back(1.0f + rng.uniform());
+    }
+  tbb::global_control threads(tbb::global_control::max_allowed_parallelism, std::size_t(state.range(1)));
+  VisiblePointGrid grid;
+  for (auto _ : state)
+    grid.build(points.size(), alive, [&](int i) { return points[std::size_t(i)]; }, [&](int i) { return radii[std::size_t(i)]; });
+  state.counters["points_per_s"] = benchmark::Counter(double(points.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_VisiblePointGridBuild)->ArgsProduct({{16384, 1 << 20}, {1, 2}})->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace prism

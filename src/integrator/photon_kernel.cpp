@@ -37,7 +37,7 @@ SpectrumOf<W> PhotonContribution<W>::bsdf(const VisiblePoint& vp) {
 
 template <typename W>
 std::optional<Xyz> PhotonContribution<W>::at(const VisiblePoint& vp, float bandwidth, SpectralValues* spectral) {
-  if (!passes_normal_test(vp)) return std::nullopt;
+  if (!passes_normal_test(vp.ng, vp.transmits, vp.fibre)) return std::nullopt;
   if constexpr (is_spectral_v<W>) {
     if (vp.behind_dispersion()) return behind_dispersion(vp, bandwidth, spectral);
   }
@@ -60,17 +60,17 @@ std::optional<Xyz> PhotonContribution<W>::at(const VisiblePoint& vp, float bandw
 }
 
 template <typename W>
-bool PhotonContribution<W>::passes_normal_test(const VisiblePoint& vp) const {
+bool PhotonContribution<W>::passes_normal_test(const Normal3& ng, bool transmits, bool fibre) const {
   // A photon counts where it arrived on the visible point's side (both sides for a surface that
   // transmits diffusely, whose f then says how much crosses).
-  if (vp.fibre) return true;
-  const float alignment = dot(vp.ng, photon_.ng);
-  return (vp.transmits ? std::abs(alignment) : alignment) >= normal_threshold_;
+  if (fibre) return true;
+  const float alignment = dot(ng, photon_.ng);
+  return (transmits ? std::abs(alignment) : alignment) >= normal_threshold_;
 }
 
 template <typename W>
 std::optional<Xyz> PhotonContribution<W>::at_own_wavelength(const VisiblePoint& vp, SpectralValues* spectral) const {
-  if (!passes_normal_test(vp) || photon_.count != 1 || photon_.lambda[0] != vp.lambda_e ||
+  if (!passes_normal_test(vp.ng, vp.transmits, vp.fibre) || photon_.count != 1 || photon_.lambda[0] != vp.lambda_e ||
       (photon_.is_line[0] != 0) != vp.line_e)
     return std::nullopt;
   if (photon_.weight[0] == 0.0f) return Xyz{};

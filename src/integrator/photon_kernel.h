@@ -59,12 +59,15 @@ class PhotonContribution {
   // sppm traces a share of each pass's photons): no spectral kernel, its weight counts whole.
   // nullopt outside the normal test or at another wavelength.
   std::optional<Xyz> at_own_wavelength(const VisiblePoint& vp, SpectralValues* spectral) const;
+  // The normal test alone, on a visible point's geometric normal and kind (a surface that
+  // transmits diffusely, a fibre): what at() tests first, for callers that can skip loading
+  // the whole point.
+  bool passes_normal_test(const Normal3& ng, bool transmits, bool fibre) const;
 
  private:
   void prepare();
   SpectrumOf<W> bsdf(const VisiblePoint& vp);
   std::optional<Xyz> behind_dispersion(const VisiblePoint& vp, float bandwidth, SpectralValues* spectral) const;
-  bool passes_normal_test(const VisiblePoint& vp) const;
   // What flux (per nm, or a line's power) at vp's λₑ adds to it.
   Xyz dispersed_value(const VisiblePoint& vp, double flux, SpectralValues* spectral) const;
 

@@ -56,17 +56,21 @@ static_assert(sizeof(VisiblePoint) == 96 + sizeof(EyeChain) && sizeof(EyeChain) 
               "VisiblePoint changed: StoredPoint must keep every field");
 static_assert(sizeof(StoredPoint) == 104);
 
-using ChainPool = std::vector<ChainVertex>;
+// (A cache line each: the eye pass's threads append to theirs side by side.)
+struct alignas(64) ChainPool {
+  std::vector<ChainVertex> vertices;
+};
 
 StoredPoint pack(const VisiblePoint& vp, ChainPool& pool, int pool_index) {
   StoredPoint s;
   s.p = vp.p, s.frame = vp.frame, s.ng = vp.ng, s.uv = vp.uv, s.wo = vp.wo, s.material = vp.material;
   s.lambda_e = vp.lambda_e, s.pdf_e = vp.pdf_e, s.line_e = vp.line_e, s.transmits = vp.transmits, s.fibre = vp.fibre;
   s.chain_scale = vp.chain.scale, s.chain_length = vp.chain.length;
-  if (pool.size() + kMaxEyeChain > std::numeric_limits<std::uint32_t>::max())
+  std::vector<ChainVertex>& vertices = pool.vertices;
+  if (vertices.size() + kMaxEyeChain > std::numeric_limits<std::uint32_t>::max())
     throw std::length_error("sppm: more eye-chain vertices than a pool indexes (2³²)");
-  s.chain_offset = std::uint32_t(pool.size()), s.chain_pool = std::uint16_t(pool_index);
-  pool.insert(pool.end(), vp.chain.vertex, vp.chain.vertex + vp.chain.length);
+  s.chain_offset = std::uint32_t(vertices.size()), s.chain_pool = std::uint16_t(pool_index);
+  vertices.insert(vertices.end(), vp.chain.vertex, vp.chain.vertex + vp.chain.length);
   return s;
 }
 
@@ -75,7 +79,7 @@ const VisiblePoint& unpack(const StoredPoint& s, const std::vector<ChainPool>& p
   vp.p = s.p, vp.frame = s.frame, vp.ng = s.ng, vp.uv = s.uv, vp.wo = s.wo, vp.material = s.material;
   vp.lambda_e = s.lambda_e, vp.pdf_e = s.pdf_e, vp.line_e = s.line_e, vp.transmits = s.transmits, vp.fibre = s.fibre;
   vp.chain.scale = s.chain_scale, vp.chain.length = s.chain_length;
-  std::copy_n(pools[s.chain_pool].data() + s.chain_offset, s.chain_length, vp.chain.vertex);
+  std::copy_n(pools[s.chain_pool].vertices.data() + s.chain_offset, s.chain_length, vp.chain.vertex);
   return vp;
 }
 
@@ -190,7 +194,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
     add(points), add(has_point), add(direct), add(stat_n), add(stat_radius), add(stat_tau), add(direct_sum);
     add(direct_buckets), add(tau_buckets), add(flux), add(photon_hits), add(flux_buckets), add(filter_weight);
     add(chunk_stats), add(chunk_done), add(alive);
-    for (const auto& pool : chain_pools) add(pool);
+    for (const auto& pool : chain_pools) add(pool.vertices);
     for (const auto& d : wave_deposits) add(d);
     for (const auto& d : wave_spectral) add(d);
     return bytes;
@@ -263,7 +267,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
         scene.has_motion() ? std::optional<float>(scene.camera->sample_time(pass_time_u(pass, settings.seed))) : std::nullopt;
     // Eye pass: a new camera sample per pixel every pass, so that every term of a pixel's
     // estimate averages over the pixel and the wavelengths alike.
-    for (ChainPool& pool : chain_pools) pool.clear();
+    for (ChainPool& pool : chain_pools) pool.vertices.clear();
     tbb::parallel_for(tbb::blocked_range<int>(0, pixels, 64), [&](const tbb::blocked_range<int>& r) {
       if (control.stop_requested()) return;
       SpectralValues spectral;
@@ -400,6 +404,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
           grid.for_each_within(hit.hit->p, [&](int i) {
             const StoredPoint& stored = points[std::size_t(i)];
             if (fixed_wavelength && stored.behind_dispersion() != fixed_photon) return;  // each kind meets its own points
+            if (!contribution.passes_normal_test(stored.ng, stored.transmits, stored.fibre)) return;  // (before the copy)
             const VisiblePoint& vp = unpack(stored, chain_pools, unpacked);
             spectral.clear();
             SpectralValues* sv = buckets ? &spectral : nullptr;

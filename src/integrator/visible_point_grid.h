@@ -3,10 +3,10 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -22,10 +22,11 @@ namespace prism {
 // listed in each cell its sphere of radius r overlaps (cells are 2·r_max wide, so at most 8). The
 // distance test reads a compact copy of the points' positions and r² (16 bytes each,
 // cache-resident), so that only the points within their radius are loaded whole. The order of a
-// cell's points depends on the threads; nothing that sums over a point's photons does.
+// cell's points depends on the thread count; nothing that sums over a point's photons does.
 //
 // Memory per point: its sphere (16 bytes), its entries (4 bytes each, about 8) and 2–4 slots of
-// 4 bytes (8 only when the entries outnumber 2³²).
+// 4 bytes (8 beyond 159 M points, when the entries could outnumber 2³²), and as many again for
+// each thread past the first (up to 8 in all) while it builds.
 class VisiblePointGrid {
  public:
   // Points are indexed 0..count−1; those listed in `alive` are hashed, at position_of(i) with
@@ -60,60 +61,81 @@ class VisiblePointGrid {
     reach_min_ = bounds_.min - Vector3(r_max, r_max, r_max), reach_max_ = bounds_.max + Vector3(r_max, r_max, r_max);
     const std::size_t table = std::max<std::size_t>(64, std::bit_ceil(2 * alive.size() + 1));
     mask_ = table - 1;
-    // Two sweeps over the points' cells: count per slot, then fill. A point whose cells share a
-    // slot (a hash collision) is listed there once, or photons would count it twice.
-    const auto for_each_cell = [&](auto&& f) {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, alive.size(), 4096), [&](const tbb::blocked_range<std::size_t>& range) {
-        for (std::size_t k = range.begin(); k < range.end(); ++k) {
-          const int i = alive[k];
-          const Sphere& s = spheres_[std::size_t(i)];
-          const float r = std::sqrt(s.radius_squared);
-          const auto lo = cell_of({s.x - r, s.y - r, s.z - r}), hi = cell_of({s.x + r, s.y + r, s.z + r});
-          std::array<std::size_t, 27> slots;  // 8, or up to 27 when rounding widens the span
-          int used = 0;
-          for (int z = lo[2]; z <= hi[2]; ++z)
-            for (int y = lo[1]; y <= hi[1]; ++y)
-              for (int x = lo[0]; x <= hi[0]; ++x) {
-                const std::size_t slot = hash(x, y, z);
-                if (std::find(slots.begin(), slots.begin() + used, slot) != slots.begin() + used) continue;
-                slots[std::size_t(used++)] = slot;
-                f(slot, i);
-              }
-        }
-      });
+    // Two sweeps over the points' cells, count per slot and then fill, each over the same blocks
+    // of points, one task a block: each block counts into its own array with plain increments
+    // (atomic ones on one shared table stalled every sweep, and did not scale), and a slot lists
+    // its points block by block. A point whose cells share a slot (a hash collision) is listed
+    // there once, or photons would count it twice.
+    const auto for_each_cell = [&](std::size_t begin, std::size_t end, auto&& f) {
+      for (std::size_t k = begin; k < end; ++k) {
+        const int i = alive[k];
+        const Sphere& s = spheres_[std::size_t(i)];
+        const float r = std::sqrt(s.radius_squared);
+        const auto lo = cell_of({s.x - r, s.y - r, s.z - r}), hi = cell_of({s.x + r, s.y + r, s.z + r});
+        std::array<std::size_t, 27> slots;  // 8, or up to 27 when rounding widens the span
+        int used = 0;
+        for (int z = lo[2]; z <= hi[2]; ++z)
+          for (int y = lo[1]; y <= hi[1]; ++y)
+            for (int x = lo[0]; x <= hi[0]; ++x) {
+              const std::size_t slot = hash(x, y, z);
+              if (std::find(slots.begin(), slots.begin() + used, slot) != slots.begin() + used) continue;
+              slots[std::size_t(used++)] = slot;
+              f(slot, i);
+            }
+      }
     };
-    // Counted per slot (a slot lists a point once: fewer than 2³¹ each), summed into each slot's
-    // end, and filled backwards, which leaves each slot's start in place of its end.
-    start32_.assign(table + 1, 0);
-    start64_.clear();
-    for_each_cell([&](std::size_t slot, int) { std::atomic_ref<std::uint32_t>(start32_[slot]).fetch_add(1, std::memory_order_relaxed); });
-    std::uint64_t total = 0;
-    for (std::size_t s = 0; s < table; ++s) total += start32_[s];
-    wide_ = total > std::numeric_limits<std::uint32_t>::max();
-    const auto fill = [&](auto& start) {
-      using Index = std::remove_reference_t<decltype(start[0])>;
+    // As many blocks as threads (at most 8, each of 4096 points or more): every block past the
+    // first holds a count per slot while the grid is built.
+    const std::size_t threads = std::size_t(std::max(1, tbb::this_task_arena::max_concurrency()));
+    const std::size_t blocks = std::clamp<std::size_t>(alive.size() / 4096, 1, std::min<std::size_t>(threads, 8));
+    const auto block_begin = [&](std::size_t b) { return alive.size() * b / blocks; };
+    const auto per_block = [&](auto&& f) {
+      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1), [&](const tbb::blocked_range<std::size_t>& range) {
+        for (std::size_t b = range.begin(); b < range.end(); ++b) f(b);
+      }, tbb::simple_partitioner());
+    };
+    // 32-bit slots unless the entries could outnumber 2³² (each point is listed at most 27 times).
+    wide_ = 27 * alive.size() > std::numeric_limits<std::uint32_t>::max();
+    const auto build_slots = [&](auto& start, auto& other_blocks) {
+      using Index = typename std::remove_reference_t<decltype(start)>::value_type;
+      // Block 0 counts into `start`, the others into `other_blocks` (kept from pass to pass); each
+      // block's counts become the end of its run in the slot (runs in block order), and the fill,
+      // backwards, leaves block 0's array at each slot's start.
+      start.assign(table + 1, 0);
+      other_blocks.assign((blocks - 1) * table, 0);
+      const auto counts_of = [&](std::size_t b) -> Index* { return b == 0 ? start.data() : other_blocks.data() + (b - 1) * table; };
+      per_block([&](std::size_t b) {
+        Index* count = counts_of(b);
+        for_each_cell(block_begin(b), block_begin(b + 1), [&](std::size_t slot, int) { ++count[slot]; });
+      });
       Index sum = 0;
-      for (std::size_t s = 0; s < table; ++s) sum += Index(start32_[s]), start[s] = sum;
+      for (std::size_t s = 0; s < table; ++s)
+        for (std::size_t b = 0; b < blocks; ++b) {
+          Index& c = counts_of(b)[s];
+          sum += c, c = sum;
+        }
       start[table] = sum;
       // (Grown to a little more than asked: resize() would double it when a pass lists a few
       // more items than the last.)
       if (std::size_t(sum) > items_.capacity()) items_ = {}, items_.reserve(std::size_t(sum) + std::size_t(sum) / 16);
       items_.resize(std::size_t(sum));
-      for_each_cell([&](std::size_t slot, int i) {
-        items_[std::size_t(std::atomic_ref<Index>(start[slot]).fetch_sub(1, std::memory_order_relaxed) - 1)] = std::uint32_t(i);
+      per_block([&](std::size_t b) {
+        Index* end = counts_of(b);
+        for_each_cell(block_begin(b), block_begin(b + 1), [&](std::size_t slot, int i) { items_[std::size_t(--end[slot])] = std::uint32_t(i); });
       });
     };
     if (wide_) {
-      start64_.resize(table + 1);
-      fill(start64_);
-      start32_ = {};
+      start32_ = {}, blocks32_ = {};
+      build_slots(start64_, blocks64_);
     } else {
-      fill(start32_);
+      start64_ = {}, blocks64_ = {};
+      build_slots(start32_, blocks32_);
     }
   }
 
   std::size_t bytes() const {
-    return start32_.capacity() * sizeof(start32_[0]) + start64_.capacity() * sizeof(start64_[0]) +
+    return (start32_.capacity() + blocks32_.capacity()) * sizeof(std::uint32_t) +
+           (start64_.capacity() + blocks64_.capacity()) * sizeof(std::uint64_t) +
            items_.capacity() * sizeof(items_[0]) + spheres_.capacity() * sizeof(Sphere);
   }
 
@@ -161,8 +183,8 @@ class VisiblePointGrid {
   std::size_t mask_ = 0;
   // Per slot, its first item, and after the last slot the item count: 32-bit unless the items
   // outnumber 2³² (start64_ then, a point being listed up to 8 times).
-  std::vector<std::uint32_t> start32_;
-  std::vector<std::uint64_t> start64_;
+  std::vector<std::uint32_t> start32_, blocks32_;  // blocks: the build's counts of blocks 1, 2, …
+  std::vector<std::uint64_t> start64_, blocks64_;
   bool wide_ = false;
   std::vector<std::uint32_t> items_;  // point indices
   std::vector<Sphere> spheres_;  // by visible point index

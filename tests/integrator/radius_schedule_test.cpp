@@ -2,6 +2,7 @@
 // kernel's own dimension: r² on a surface, r²·h behind dispersion (where h shrinks with r). The
 // old rule, h ∝ r on top of the surface schedule, shrank r²·h by ((i + α)/(i + 1))^1.5 per pass.
 #include <gtest/gtest.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <cmath>
@@ -47,7 +48,7 @@ TEST(RadiusSchedule, LocalVolumeFollowsHachisukaJensen) {
 
 // The visible-point grid finds exactly the points within their radius of a photon, each once,
 // over passes whose radii and entry counts change (its slots are filled backwards, its entries
-// grown as a pass needs).
+// grown as a pass needs; 20000 points are counted in blocks, on two threads).
 TEST(VisiblePointGrid, FindsExactlyThePointsWithinTheirRadius) {
   std::uint64_t state = 7;
   const auto u = [&] {
@@ -55,7 +56,8 @@ TEST(VisiblePointGrid, FindsExactlyThePointsWithinTheirRadius) {
     return float(state >> 40) * 0x1p-24f;
   };
   VisiblePointGrid grid;
-  for (const int count : {500, 3000, 2000}) {
+  tbb::task_arena two_threads(2);
+  for (const int count : {500, 3000, 20000, 2000}) {
     std::vector<Point3> points;
     std::vector<float> radii;
     std::vector<int> alive;
@@ -64,8 +66,10 @@ TEST(VisiblePointGrid, FindsExactlyThePointsWithinTheirRadius) {
       radii.push_back(0.01f + 0.03f * u());
       if (i % 5 != 0) alive.push_back(i);  // some pixels have no point
     }
-    grid.build(std::size_t(count), alive, [&](int i) { return points[std::size_t(i)]; },
-               [&](int i) { return radii[std::size_t(i)]; });
+    two_threads.execute([&] {
+      grid.build(std::size_t(count), alive, [&](int i) { return points[std::size_t(i)]; },
+                 [&](int i) { return radii[std::size_t(i)]; });
+    });
     for (int q = 0; q < 2000; ++q) {
       const Point3 p{1.1f * u() - 0.05f, 0.25f * u(), 1.1f * u() - 0.05f};
       std::vector<int> found;
