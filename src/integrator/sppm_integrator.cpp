@@ -16,6 +16,7 @@
 #include "distributed/cluster.h"
 #include "integrator/photon_tracer.h"
 #include "integrator/visible_point_grid.h"
+#include "util/parallelism.h"
 #include "util/error.h"
 #include "util/memory.h"
 #include "util/json.h"
@@ -383,7 +384,7 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
     constexpr int kChunk = 1024;
     const int chunks = int((std::int64_t(settings.photons_per_iteration) + kChunk - 1) / kChunk);
     const std::size_t chunk_count = static_cast<std::size_t>(chunks);
-    const int threads = std::max(1, tbb::this_task_arena::max_concurrency());
+    const int threads = worker_threads();
     const int wave = 16 * threads;
     wave_deposits.resize(std::size_t(std::min(wave, chunks)));
     wave_spectral.resize(buckets ? wave_deposits.size() : 0);

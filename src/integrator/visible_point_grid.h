@@ -3,7 +3,6 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
-#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <array>
@@ -15,6 +14,7 @@
 #include <vector>
 
 #include "geometry/vector.h"
+#include "util/parallelism.h"
 
 namespace prism {
 
@@ -86,7 +86,7 @@ class VisiblePointGrid {
     };
     // As many blocks as threads (at most 8, each of 4096 points or more): every block past the
     // first holds a count per slot while the grid is built.
-    const std::size_t threads = std::size_t(std::max(1, tbb::this_task_arena::max_concurrency()));
+    const std::size_t threads = std::size_t(worker_threads());
     const std::size_t blocks = std::clamp<std::size_t>(alive.size() / 4096, 1, std::min<std::size_t>(threads, 8));
     const auto block_begin = [&](std::size_t b) { return alive.size() * b / blocks; };
     const auto per_block = [&](auto&& f) {
