@@ -588,9 +588,12 @@ SurfaceHit EmbreeScene::object_space_hit(const Shape& shape, const RTCRayHit& rh
     float x = dot(offset, s.axis_x);
     const float y = dot(offset, s.axis_y), z = std::clamp(dot(offset, s.axis_z), -1.0f, 1.0f);
     if (x == 0.0f && y == 0.0f) x = 1e-5f;  // at a pole ∂p/∂u would vanish (pbrt-v4 nudges x alike)
-    // cos φ and sin φ of u's φ = atan2(y, x) from x and y themselves (no sin and cos per hit).
+    // cos φ and sin φ of u's φ = atan2(y, x) from x and y themselves (no sin and cos per hit),
+    // but from u itself within 10⁻¹⁸ of a pole, where x² + y² would underflow.
     const float sin_theta = std::sqrt(std::max(0.0f, 1.0f - z * z)), rho = std::sqrt(x * x + y * y);
-    const float r = s.radius, cos_phi = rho > 0.0f ? x / rho : 1.0f, sin_phi = rho > 0.0f ? y / rho : 0.0f;
+    const bool near_pole = !(rho > 1e-18f);
+    const float r = s.radius, cos_phi = near_pole ? std::cos(2.0f * pi * hit.uv.x) : x / rho,
+                sin_phi = near_pole ? std::sin(2.0f * pi * hit.uv.x) : y / rho;
     hit.dpdu = (2.0f * pi * r) * (-(y * s.axis_x) + x * s.axis_y);
     hit.dpdv = (-pi * r) * (z * cos_phi * s.axis_x + z * sin_phi * s.axis_y - sin_theta * s.axis_z);
   }

@@ -150,9 +150,11 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
   if (pixel_total > std::uint64_t(std::numeric_limits<int>::max()))
     throw InputError(fmt::format("{}: a {}×{} film has more pixels than it can index (2³¹)", name(), width, height));
   const bool local = settings.local_radius;
-  // (The arrays below and the grid's; eye chains' vertices beyond that.)
-  const std::uint64_t pixel_bytes =
-      sizeof(StoredPoint) + 112 + (local ? 68 : 0) + (local ? 24 : 16) * std::uint64_t(film.bucket_count());
+  // (The arrays below and the grid's, with 4 slots of 4 bytes for each of its build's blocks past
+  // the first; eye chains' vertices beyond that.)
+  const std::uint64_t grid_blocks = std::uint64_t(std::min(worker_threads(), 8));
+  const std::uint64_t pixel_bytes = sizeof(StoredPoint) + 112 + 16 * (grid_blocks - 1) + (local ? 68 : 0) +
+                                    (local ? 24 : 16) * std::uint64_t(film.bucket_count());
   check_fits_in_memory(pixel_total * pixel_bytes, fmt::format("{} at {}×{}", name(), width, height));
   const int pixels = int(pixel_total);
   const PhotonWavelengths photon_wavelengths(scene, settings.photons);
@@ -386,14 +388,18 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
     const std::size_t chunk_count = static_cast<std::size_t>(chunks);
     const int threads = worker_threads();
     const int wave = 16 * threads;
-    wave_deposits.resize(std::size_t(std::min(wave, chunks)));
+    // Each chunk's deposits in one list per stripe of visible points (a stripe per thread), so
+    // that the merge of a stripe reads its own deposits alone.
+    const std::size_t stripes = std::size_t(threads), stripe_width = (pixel_count + stripes - 1) / stripes;
+    wave_deposits.resize(std::size_t(std::min(wave, chunks)) * stripes);
     wave_spectral.resize(buckets ? wave_deposits.size() : 0);
     chunk_stats.assign(chunk_count, {});
     chunk_done.assign(chunk_count, 0);
     flux.assign(pixel_count, {0, 0, 0});
     photon_hits.assign(local_count, 0);  // M of the local statistics
     flux_buckets.assign(bucket_values, 0.0);
-    const auto trace_chunk = [&](int c, std::vector<Deposit>& out, std::vector<SpectralDeposit>* out_spectral) {
+    // out and out_spectral: the chunk's lists, one per stripe.
+    const auto trace_chunk = [&](int c, std::vector<Deposit>* out, std::vector<SpectralDeposit>* out_spectral) {
       chunk_done[std::size_t(c)] = 1;
       SpectralValues spectral;
       bool fixed_photon = false;  // the photon being traced is at the pass wavelength
@@ -416,9 +422,10 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
               return;
             }
             // Every photon inside the kernel counts for the local statistics' M, black or not.
-            out.push_back({std::uint32_t(i), xyz->x, xyz->y, xyz->z});
+            const std::size_t stripe = std::size_t(i) / stripe_width;
+            out[stripe].push_back({std::uint32_t(i), xyz->x, xyz->y, xyz->z});
             for (const auto& [lambda, value] : spectral)
-              if (const int b = film.bucket_of(lambda); b >= 0) out_spectral->push_back({std::uint32_t(i), b, value});
+              if (const int b = film.bucket_of(lambda); b >= 0) out_spectral[stripe].push_back({std::uint32_t(i), b, value});
           });
         });
       };
@@ -435,33 +442,31 @@ void SppmIntegrator::render_with(Film& film, RenderStats& stats, const RenderCon
         for (int j = range.begin(); j < range.end(); ++j) {
           if (control.stop_requested()) return;
           if (!traced_here(first + j)) continue;
-          trace_chunk(first + j, wave_deposits[std::size_t(j)], buckets ? &wave_spectral[std::size_t(j)] : nullptr);
+          const std::size_t lists = std::size_t(j) * stripes;
+          trace_chunk(first + j, &wave_deposits[lists], buckets ? &wave_spectral[lists] : nullptr);
         }
       });
-      // The merge, in stripes of visible points, one per thread: each reads the wave's deposits
-      // in chunk order and adds those of its own points.
+      // The merge, a stripe per task: each adds its own lists in chunk order (so a point's sums
+      // are in photon order, those of one thread) and empties them.
       const double merge_start = elapsed();
-      const auto stripe_end = [&](int stripe) { return std::uint32_t(pixel_count * std::size_t(stripe) / std::size_t(threads)); };
-      tbb::parallel_for(0, threads, [&](int stripe) {
-        const std::uint32_t lo = stripe_end(stripe), hi = stripe_end(stripe + 1);
+      tbb::parallel_for(std::size_t(0), stripes, [&](std::size_t stripe) {
         for (int j = 0; j < count; ++j) {
-          if (!chunk_done[std::size_t(first + j)]) continue;
-          for (const Deposit& d : wave_deposits[std::size_t(j)]) {
-            if (d.point < lo || d.point >= hi) continue;
-            auto& f = flux[d.point];
-            f[0] += d.x, f[1] += d.y, f[2] += d.z;
-            if (local) ++photon_hits[d.point];
-          }
-          if (buckets)
-            for (const SpectralDeposit& d : wave_spectral[std::size_t(j)])
-              if (d.point >= lo && d.point < hi) flux_buckets[std::size_t(d.point) * std::size_t(buckets) + std::size_t(d.bucket)] += d.value;
+          std::vector<Deposit>& deposits = wave_deposits[std::size_t(j) * stripes + stripe];
+          if (chunk_done[std::size_t(first + j)])
+            for (const Deposit& d : deposits) {
+              auto& f = flux[d.point];
+              f[0] += d.x, f[1] += d.y, f[2] += d.z;
+              if (local) ++photon_hits[d.point];
+            }
+          deposits.clear();
+          if (!buckets) continue;
+          std::vector<SpectralDeposit>& spectral = wave_spectral[std::size_t(j) * stripes + stripe];
+          if (chunk_done[std::size_t(first + j)])
+            for (const SpectralDeposit& d : spectral) flux_buckets[std::size_t(d.point) * std::size_t(buckets) + std::size_t(d.bucket)] += d.value;
+          spectral.clear();
         }
       });
       sppm_stats.merge_seconds += elapsed() - merge_start;
-      for (int j = 0; j < count; ++j) {
-        wave_deposits[std::size_t(j)].clear();
-        if (buckets) wave_spectral[std::size_t(j)].clear();
-      }
     }
     if (cluster) {  // every rank's flux, and which chunks were traced
       cluster->sum(std::span<double>(flux.front().data(), 3 * flux.size()));

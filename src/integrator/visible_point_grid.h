@@ -14,19 +14,22 @@
 #include <vector>
 
 #include "geometry/vector.h"
+#include "util/error.h"
 #include "util/parallelism.h"
 
 namespace prism {
 
 // A hash grid over visible points, rebuilt per eye pass in O(points), in parallel: every point is
-// listed in each cell its sphere of radius r overlaps (cells are 2·r_max wide, so at most 8). The
+// listed in each cell its sphere of radius r overlaps (cells are 2·r_max wide: 8, or up to 27 where
+// rounding widens the span; a span wider still is an error, see build()). The
 // distance test reads a compact copy of the points' positions and r² (16 bytes each,
 // cache-resident), so that only the points within their radius are loaded whole. The order of a
 // cell's points depends on the thread count; nothing that sums over a point's photons does.
 //
 // Memory per point: its sphere (16 bytes), its entries (4 bytes each, about 8) and 2–4 slots of
-// 4 bytes (8 beyond 159 M points, when the entries could outnumber 2³²), and as many again for
-// each thread past the first (up to 8 in all) while it builds.
+// 4 bytes (8 beyond 159 M points, when the entries could outnumber 2³²), and as many slots again
+// for each thread past the first, up to 8 in all (the parallel build's counts, kept from pass to
+// pass).
 class VisiblePointGrid {
  public:
   // Points are indexed 0..count−1; those listed in `alive` are hashed, at position_of(i) with
@@ -72,7 +75,13 @@ class VisiblePointGrid {
         const Sphere& s = spheres_[std::size_t(i)];
         const float r = std::sqrt(s.radius_squared);
         const auto lo = cell_of({s.x - r, s.y - r, s.z - r}), hi = cell_of({s.x + r, s.y + r, s.z + r});
-        std::array<std::size_t, 27> slots;  // 8, or up to 27 when rounding widens the span
+        // A sphere spans 2 cells an axis, 3 when rounding widens it; more only where the cell
+        // coordinates outgrow a float's 2²⁴ integers, and the cells no longer resolve the radius.
+        for (int a = 0; a < 3; ++a)
+          if (hi[std::size_t(a)] - lo[std::size_t(a)] > 2)
+            throw InputError("visible-point grid: the visible points lie more than 2²⁴ photon radii apart, beyond what its cells "
+                             "resolve; give a larger \"radius\"");
+        std::array<std::size_t, 27> slots;
         int used = 0;
         for (int z = lo[2]; z <= hi[2]; ++z)
           for (int y = lo[1]; y <= hi[1]; ++y)
@@ -182,7 +191,7 @@ class VisiblePointGrid {
   float cell_ = 1.0f;
   std::size_t mask_ = 0;
   // Per slot, its first item, and after the last slot the item count: 32-bit unless the items
-  // outnumber 2³² (start64_ then, a point being listed up to 8 times).
+  // could outnumber 2³² (start64_ then, a point being listed up to 27 times).
   std::vector<std::uint32_t> start32_, blocks32_;  // blocks: the build's counts of blocks 1, 2, …
   std::vector<std::uint64_t> start64_, blocks64_;
   bool wide_ = false;

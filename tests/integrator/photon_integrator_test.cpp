@@ -11,6 +11,7 @@
 // (measured ratio 0.18–0.68).
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <cmath>
 #include <fstream>
@@ -173,6 +174,24 @@ INSTANTIATE_TEST_SUITE_P(Scenes, DirectLighting,
 TEST(PhotonIntegrators, VisiblePointsPassThroughGlossySurfaces) {
   const Film film = render_photon_scene("glossy", "\"sppm\"", 16);
   EXPECT_LT(per_pixel_relative_mse(film, photon_reference("glossy")), 0.015);
+}
+
+// The image does not depend on the thread count, bit for bit: the grid's blocks and the order of
+// a cell's points, the waves and the merge's stripes change with it, and no per-point sum does
+// (behind dispersion too, with the pass wavelength's photons; and with the local radius).
+TEST(PhotonIntegrators, SppmIsTheSameOnOneAndTwoThreads) {
+  for (const std::string integrator : {"\"sppm\"", "\"sppm\" \"string radius\" \"local\""}) {
+    const auto render_on = [&](std::size_t threads) {
+      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+      return render_photon_scene("dispersion", integrator, 3);
+    };
+    const Film one = render_on(1), two = render_on(2);
+    for (int y = 0; y < one.height(); ++y)
+      for (int x = 0; x < one.width(); ++x) {
+        const Xyz a = one.mean(x, y), b = two.mean(x, y);
+        ASSERT_TRUE(a.x == b.x && a.y == b.y && a.z == b.z) << integrator << " at (" << x << ", " << y << ")";
+      }
+  }
 }
 
 // Every pixel converges, not only block means: behind dispersive glass too, where a visible point

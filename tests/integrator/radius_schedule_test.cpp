@@ -2,6 +2,7 @@
 // kernel's own dimension: r² on a surface, r²·h behind dispersion (where h shrinks with r). The
 // old rule, h ∝ r on top of the surface schedule, shrank r²·h by ((i + α)/(i + 1))^1.5 per pass.
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -56,6 +57,7 @@ TEST(VisiblePointGrid, FindsExactlyThePointsWithinTheirRadius) {
     return float(state >> 40) * 0x1p-24f;
   };
   VisiblePointGrid grid;
+  tbb::global_control two_allowed(tbb::global_control::max_allowed_parallelism, 2);  // (even on one core)
   tbb::task_arena two_threads(2);
   for (const int count : {500, 3000, 20000, 2000}) {
     std::vector<Point3> points;
