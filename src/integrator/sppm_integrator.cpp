@@ -16,10 +16,10 @@
 #include "distributed/cluster.h"
 #include "integrator/photon_tracer.h"
 #include "integrator/visible_point_grid.h"
-#include "util/parallelism.h"
 #include "util/error.h"
 #include "util/memory.h"
 #include "util/json.h"
+#include "util/parallelism.h"
 
 namespace prism {
 namespace {

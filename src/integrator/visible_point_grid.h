@@ -94,7 +94,7 @@ class VisiblePointGrid {
       }
     };
     // As many blocks as threads (at most 8, each of 4096 points or more): every block past the
-    // first holds a count per slot while the grid is built.
+    // first holds a count per slot (kept from pass to pass, as the slots are).
     const std::size_t threads = std::size_t(worker_threads());
     const std::size_t blocks = std::clamp<std::size_t>(alive.size() / 4096, 1, std::min<std::size_t>(threads, 8));
     const auto block_begin = [&](std::size_t b) { return alive.size() * b / blocks; };
