@@ -53,6 +53,9 @@ struct GraphicsState {
   int area_light = -1;
   std::string inside_medium, outside_medium;
   std::string color_space = "srgb";  // ColorSpace: the default of a following Film's "colorspace"
+  // Attribute "shape" | "light" | "material" | "medium" | "texture": default parameters for the
+  // directives of that kind, each name once (a later Attribute replaces it).
+  std::map<std::string, std::vector<Parameter>, std::less<>> attributes;
 };
 
 enum class ActiveTransform { start, end, all };
@@ -362,12 +365,28 @@ class Parser {
   }
 
   template <typename E>
-  E entity(Tokenizer& tok, const Token& t, const std::filesystem::path& folder, std::string_view what) {
+  E entity(Tokenizer& tok, const Token& t, const std::filesystem::path& folder, std::string_view what,
+           std::string_view attribute_target = {}) {
     E e;
     e.where = tok.location(t);
     e.type = read_string(tok, what);
-    e.params = read_parameters(tok, folder);
+    e.params = with_attributes(read_parameters(tok, folder), attribute_target);
     return e;
+  }
+
+  // A directive's parameters and, for each name it does not give, the current Attribute default
+  // of its kind (as pbrt-v4's ParameterDictionary looks up its own parameters first). Defaults
+  // that a directive does not read are not reported unused.
+  ParameterList with_attributes(ParameterList params, std::string_view target) const {
+    const auto it = gs_.attributes.find(target);
+    if (it == gs_.attributes.end()) return params;
+    for (const Parameter& p : it->second)
+      if (!params.has(p.name)) {
+        Parameter copy = p;
+        copy.used = true;
+        params.add(std::move(copy));
+      }
+    return params;
   }
 
   void directive(Tokenizer& tok, const Token& t, const std::filesystem::path& folder, int depth) {
@@ -430,8 +449,14 @@ class Parser {
       pop(PushKind::transform, t, tok);
     } else if (d == "Attribute") {
       const std::string target = read_string(tok, "\"shape\", \"light\", \"material\", \"medium\" or \"texture\"");
-      read_parameters(tok, folder);
-      warn(where, fmt::format("Attribute \"{}\" ignored (default parameters are not supported)", target));
+      if (target != "shape" && target != "light" && target != "material" && target != "medium" && target != "texture")
+        throw InputError(where, fmt::format("Attribute \"{}\": expected \"shape\", \"light\", \"material\", \"medium\" or \"texture\"", target));
+      std::vector<Parameter>& defaults = gs_.attributes[target];
+      const ParameterList given = read_parameters(tok, folder);
+      for (const Parameter& p : given.parameters()) {
+        std::erase_if(defaults, [&](const Parameter& d) { return d.name == p.name; });
+        defaults.push_back(p);
+      }
     } else if (d == "WorldBegin") {
       require_options(t, tok);
       in_world_ = true;
@@ -487,7 +512,7 @@ class Parser {
       gs_.outside_medium = outside;
     } else if (d == "Shape") {
       require_world(t, tok);
-      ShapeEntity s = entity<ShapeEntity>(tok, t, folder, "shape type");
+      ShapeEntity s = entity<ShapeEntity>(tok, t, folder, "shape type", "shape");
       s.render_from_object = current_instance_ >= 0 ? fixed_ctm(where, "a shape in an object definition") : gs_.ctm[0];
       s.render_from_object_end = current_instance_ >= 0 ? s.render_from_object : gs_.ctm[1];
       s.reverse_orientation = gs_.reverse_orientation;
@@ -507,23 +532,23 @@ class Parser {
     } else if (d == "LightSource") {
       require_world(t, tok);
       if (current_instance_ >= 0) throw InputError(where, "LightSource is not allowed inside ObjectBegin/ObjectEnd");
-      LightEntity l = entity<LightEntity>(tok, t, folder, "light type");
+      LightEntity l = entity<LightEntity>(tok, t, folder, "light type", "light");
       l.render_from_light = fixed_ctm(where, "a light");
       scene_.lights.push_back(std::move(l));
     } else if (d == "AreaLightSource") {
       require_world(t, tok);
-      scene_.area_lights.push_back(entity<AreaLightEntity>(tok, t, folder, "area light type"));
+      scene_.area_lights.push_back(entity<AreaLightEntity>(tok, t, folder, "area light type", "light"));
       gs_.area_light = int(scene_.area_lights.size()) - 1;
     } else if (d == "Material") {
       require_world(t, tok);
-      scene_.materials.push_back(entity<MaterialEntity>(tok, t, folder, "material type"));
+      scene_.materials.push_back(entity<MaterialEntity>(tok, t, folder, "material type", "material"));
       gs_.material = int(scene_.materials.size()) - 1;
     } else if (d == "MakeNamedMaterial") {
       require_world(t, tok);
       MaterialEntity m;
       m.where = where;
       m.name = read_string(tok, "material name");
-      m.params = read_parameters(tok, folder);
+      m.params = with_attributes(read_parameters(tok, folder), "material");
       if (named_materials_.count(m.name))
         throw InputError(where, fmt::format("MakeNamedMaterial: material '{}' defined twice (first at {})", m.name,
                                             scene_.materials[named_materials_[m.name]].where.to_string()));
@@ -547,7 +572,7 @@ class Parser {
       if (tex.value_type != "float" && tex.value_type != "spectrum")
         throw InputError(where, fmt::format("Texture '{}': expected type \"float\" or \"spectrum\", got \"{}\"", tex.name, tex.value_type));
       tex.type = read_string(tok, "texture class");
-      tex.params = read_parameters(tok, folder);
+      tex.params = with_attributes(read_parameters(tok, folder), "texture");
       tex.render_from_texture = fixed_ctm(where, "a texture's space");
       scene_.textures.push_back(std::move(tex));
     } else if (d == "ObjectBegin") {

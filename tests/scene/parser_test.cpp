@@ -269,13 +269,56 @@ TEST(Parser, IgnoredDirectivesWarn) {
   EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:2: ColorSpace \"aces2065-1\": the output colour space"));
   EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:3: Option 'disablepixeljitter' ignored"));
   EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:4: Accelerator \"bvh\" ignored"));
-  EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:6: Attribute \"shape\" ignored"));
+  EXPECT_FALSE(has_warning(s, "/scenes/s.pbrt:6:"));  // Attribute sets defaults (below)
   EXPECT_FALSE(has_warning(s, "/scenes/s.pbrt:7:"));  // textures are built, not ignored
   EXPECT_TRUE(has_warning(s, "/scenes/s.pbrt:8: WorldEnd (pbrt-v3) ignored"));
   ASSERT_EQ(s.textures.size(), 1u);
   EXPECT_EQ(s.textures[0].name, "checks");
   EXPECT_EQ(s.textures[0].value_type, "spectrum");
   EXPECT_EQ(s.textures[0].type, "checkerboard");
+}
+
+// Attribute gives default parameters to the directives of its kind, as pbrt-v4's: a directive's
+// own parameters win, a later Attribute replaces an earlier one of the same name, AttributeEnd
+// restores the defaults before it, and defaults that a directive does not read are not reported.
+TEST(Parser, AttributeGivesDefaultParameters) {
+  const SceneDescription s = parse(R"(WorldBegin
+    Attribute "shape" "float radius" 2 "float zmax" 0.5
+    Attribute "light" "float scale" 3
+    Attribute "material" "float roughness" 0.25
+    Attribute "texture" "float scale" 4
+    Shape "sphere"
+    Shape "sphere" "float radius" 5
+    AttributeBegin
+      Attribute "shape" "float radius" 7
+      Shape "sphere"
+    AttributeEnd
+    Shape "trianglemesh" "integer indices" [0 1 2] "point3 P" [0 0 0 1 0 0 0 1 0]
+    LightSource "point"
+    AreaLightSource "diffuse"
+    Material "conductor"
+    MakeNamedMaterial "m" "string type" "dielectric" "float roughness" 0.5
+    Texture "t" "float" "checkerboard")");
+  ASSERT_EQ(s.shapes.size(), 4u);
+  EXPECT_EQ(s.shapes[0].params.get_float("radius", 1), 2.0f);
+  EXPECT_EQ(s.shapes[0].params.get_float("zmax", 1), 0.5f);
+  EXPECT_EQ(s.shapes[1].params.get_float("radius", 1), 5.0f);
+  EXPECT_EQ(s.shapes[2].params.get_float("radius", 1), 7.0f);
+  EXPECT_EQ(s.shapes[3].params.get_float("radius", 1), 2.0f);  // restored by AttributeEnd
+  ASSERT_EQ(s.lights.size(), 1u);
+  EXPECT_EQ(s.lights[0].params.get_float("scale", 1), 3.0f);
+  ASSERT_EQ(s.area_lights.size(), 1u);
+  EXPECT_EQ(s.area_lights[0].params.get_float("scale", 1), 3.0f);
+  EXPECT_EQ(s.materials.back().params.get_float("roughness", 0), 0.5f);
+  EXPECT_EQ(s.materials[s.materials.size() - 2].params.get_float("roughness", 0), 0.25f);
+  ASSERT_EQ(s.textures.size(), 1u);
+  EXPECT_EQ(s.textures[0].params.get_float("scale", 1), 4.0f);
+  // The triangle mesh reads neither radius nor zmax: no warning of unused parameters for them.
+  std::vector<std::string> unused;
+  s.shapes[3].params.report_unused([&](const FileLocation&, const std::string& m) { unused.push_back(m); });
+  EXPECT_TRUE(std::find(unused.begin(), unused.end(), "unused parameter 'radius'") == unused.end());
+  EXPECT_EQ(error_of("WorldBegin\nAttribute \"camera\" \"float fov\" 30"),
+            "/scenes/s.pbrt:2:1: Attribute \"camera\": expected \"shape\", \"light\", \"material\", \"medium\" or \"texture\"");
 }
 
 // ActiveTransform picks which of the CTM's two keys the transform directives change, as in
