@@ -454,7 +454,7 @@ class Parser {
       std::vector<Parameter>& defaults = gs_.attributes[target];
       const ParameterList given = read_parameters(tok, folder);
       for (const Parameter& p : given.parameters()) {
-        std::erase_if(defaults, [&](const Parameter& d) { return d.name == p.name; });
+        std::erase_if(defaults, [&](const Parameter& earlier) { return earlier.name == p.name; });
         defaults.push_back(p);
       }
     } else if (d == "WorldBegin") {
