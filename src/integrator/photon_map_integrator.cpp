@@ -98,7 +98,7 @@ struct PhotonMap {
     const PhotonRecord& r = h.photon;
     const Point3& p = h.hit->p;
     if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z))) return;  // (the kd-tree orders positions)
-    photons.push_back({h.hit->p, r.ng, r.wi, std::uint32_t(lambda.size()), std::uint8_t(r.count)});
+    photons.push_back({p, r.ng, r.wi, std::uint32_t(lambda.size()), std::uint8_t(r.count)});
     lambda.insert(lambda.end(), r.lambda, r.lambda + r.count);
     weight.insert(weight.end(), r.weight, r.weight + r.count);
     line.insert(line.end(), r.is_line, r.is_line + r.count);
