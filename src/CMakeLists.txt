@@ -81,6 +81,7 @@ add_library(prism_core STATIC
   light/environment_map.cpp
   light/projection_image.cpp
   light/light.cpp
+  light/light_bvh.cpp
   scene/render_scene.cpp
   scene/transport_spectra.cpp
   scene/texture_builder.cpp

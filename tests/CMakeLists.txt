@@ -55,7 +55,7 @@ prism_test(integrator_factory_test unit integrator/integrator_factory_test.cpp i
 prism_test(cornell_box_test render integrator/cornell_box_test.cpp)
 prism_test(material_render_test render integrator/material_render_test.cpp)
 prism_test(sampler_test unit sampler/pixel_sampler_test.cpp)
-prism_test(light_test stat light/light_test.cpp light/image_lights_test.cpp)
+prism_test(light_test stat light/light_test.cpp light/image_lights_test.cpp light/light_bvh_test.cpp)
 prism_test(photon_integrator_test render integrator/photon_integrator_test.cpp)
 prism_test(example_scenes_test unit scene/example_scenes_test.cpp)
 target_compile_definitions(example_scenes_test PRIVATE PRISM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

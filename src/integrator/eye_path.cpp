@@ -96,7 +96,8 @@ void EyeWalk<W>::add_emission(const std::optional<SurfaceHit>& hit) {
       if (Le.is_black()) continue;
       float weight = 1.0f;
       if (mis) {
-        const float light_pdf = scene.light_sampler->probability(std::size_t(i)) * escaped_light_pdf(light, ray_.origin, w, true);
+        const float light_pdf = scene.direct_light_sampler->probability(std::size_t(i), previous_p_, previous_n_) *
+                                escaped_light_pdf(light, ray_.origin, w, true);
         weight = power_heuristic(previous_pdf_, light_pdf);
       }
       L_ += beta_ * Le * weight;
@@ -111,7 +112,8 @@ void EyeWalk<W>::add_emission(const std::optional<SurfaceHit>& hit) {
   float weight = 1.0f;
   if (mis) {
     const float light_pdf =
-        scene.light_sampler->probability(std::size_t(light_index)) * area_light_pdf(area, previous_p_, hit->p, hit->ng);
+        scene.direct_light_sampler->probability(std::size_t(light_index), previous_p_, previous_n_) *
+        area_light_pdf(area, previous_p_, hit->p, hit->ng);
     weight = power_heuristic(previous_pdf_, light_pdf);
   }
   L_ += beta_ * Le * weight;
@@ -194,6 +196,7 @@ bool EyeWalk<W>::take(const BsdfSample<W>& bs, PixelSampler& sampler) {
   specular_bounce_ = bs.specular;
   previous_pdf_ = bs.specular || bsdf_->exact_pdf() ? bs.pdf : bsdf_->mis_pdf(wo_, bs.wi);
   previous_p_ = hit_->p;
+  previous_n_ = Normal3(frame.n);
   ray_ = spawn_ray(*hit_, bs.wi);
   // Russian roulette (unbiased: survivors are divided by the survival probability) on the
   // throughput without the 1/η² of the interfaces crossed (pbrt-v4's etaScale): a path inside
@@ -214,7 +217,7 @@ SpectrumOf<W> EyeWalk<W>::direct_light(PixelSampler& sampler, std::uint64_t& ray
   const float u_light = sampler.uniform();
   const std::array<float, 2> u_point = sampler.uniform2();
   const float u_triangle = sampler.uniform();
-  const auto chosen = scene.light_sampler->sample(u_light);
+  const auto chosen = scene.direct_light_sampler->sample(u_light, hit_->p, Normal3(bsdf_->frame().n));
   if (!chosen) return Spectrum(0.0f);
   const auto& [index, probability] = *chosen;
   const auto ls = sample_li(scene.lights[index], hit_->p, u_point, u_triangle, wavelengths_, mis);

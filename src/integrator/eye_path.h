@@ -172,6 +172,7 @@ class EyeWalk {
   float eta_scale_ = 1.0f;  // Π η² of the refractions taken (BsdfSample::eta)
   float camera_weight_ = 1.0f;  // in beta_ from the start; roulette leaves it out, as pbrt-v4 does
   Point3 previous_p_;
+  Normal3 previous_n_;  // the shading normal there (the light sampler's context for MIS)
   EyeChain chain_;
   GBufferSample gbuffer_;
 };

@@ -40,6 +40,7 @@
 #include <cstdint>
 
 #include "material/bxdf.h"
+#include "material/fresnel.h"
 
 namespace prism {
 
@@ -64,12 +65,31 @@ struct LayeredBxdf {
   SpectrumOf<W> f(const Vector3& wo, const Vector3& wi, TransportMode mode) const;
   float pdf(const Vector3& wo, const Vector3& wi) const;
   // The density multiple importance sampling weighs with. pdf() is a random estimate, and MIS
-  // weights computed from independent estimates on the two strategies do not sum to one (the
-  // path tracer came out 16% dark on a white coated ball in a furnace); any fixed function does
-  // (Veach 1997, Sec. 9.2), so the weights use the coat's own lobe mixed with a cosine lobe.
-  float mis_pdf(const Vector3& wo, const Vector3& wi) const {
-    if (!bxdf::same_hemisphere(wo, wi)) return 0.0f;
-    return 0.5f * top.pdf(wo, wi) + 0.5f * bxdf::abs_cos_theta(wi) * bxdf::kInvPi;
+  // weights from independent estimates on the two strategies do not sum to one (the path tracer
+  // came out 16% dark on a white coated ball in a furnace); any fixed function does (Veach 1997,
+  // Sec. 9.2). The closer it is to the density sample() draws with, the lower the variance: a
+  // walk reflects off the top first with the top's own density (exact here), and otherwise, with
+  // probability about 1 − R(wo), leaves through the top spread like the base's lobe: cosine for a
+  // diffuse base or a scattering slab; a glossy base's lobe seen through the top (its density at
+  // the refracted directions), widened by a rough top's own lobe, half mixed with a cosine lobe.
+  float mis_pdf(const Vector3& wo_in, const Vector3& wi_in) const {
+    if (!bxdf::same_hemisphere(wo_in, wi_in)) return 0.0f;
+    const bool flip = wo_in.z < 0.0f;
+    const Vector3 wo = flip ? Vector3{wo_in.x, wo_in.y, -wo_in.z} : wo_in;
+    const Vector3 wi = flip ? Vector3{wi_in.x, wi_in.y, -wi_in.z} : wi_in;
+    const float eta = top.eta[0];
+    const float reflected = top.pdf(wo, wi);
+    const float transmitted = 1.0f - fresnel_dielectric(wo.z, eta);
+    const float cosine = wi.z * bxdf::kInvPi;
+    if (has_medium() || bottom.flags() == BxdfFlags::diffuse) return reflected + transmitted * cosine;
+    float lobe = 0.0f;
+    const Vector3 n{0.0f, 0.0f, 1.0f};
+    if (const auto down_o = refract(wo, n, eta, nullptr), down_i = refract(wi, n, eta, nullptr); down_o && down_i) {
+      const Vector3 up_i = -*down_i;  // leaving the base towards wi's refraction
+      lobe = bottom.pdf(-*down_o, up_i) * wi.z / (eta * eta * up_i.z);
+    }
+    if (top.rough) lobe = std::max(lobe, reflected / std::max(1.0f - transmitted, 1e-3f));
+    return reflected + transmitted * (0.5f * cosine + 0.5f * lobe);
   }
   std::optional<BsdfSample<W>> sample(const Vector3& wo, float u_lobe, std::array<float, 2> u, W& wavelengths,
                                       TransportMode mode) const;

@@ -46,6 +46,7 @@ void RenderScene::finalize() {
     if (is_infinite_light(light)) infinite_lights.push_back(int(&light - lights.data()));
   }
   light_sampler = std::make_unique<LightSampler>(lights, rgb());
+  direct_light_sampler = std::make_unique<DirectLightSampler>(lights, direct_light_sampler_kind, rgb());
 
   // Camera wavelengths: lines get the share of the lights' emission (weighted by the CMFs' sum)
   // that lies in lines; each line in proportion to its own share; the continuous part follows

@@ -13,6 +13,7 @@
 #include "film/filter.h"
 #include "geometry/embree_scene.h"
 #include "light/light.h"
+#include "light/light_bvh.h"
 #include "material/material.h"
 #include "material/shading.h"
 #include "sampler/pixel_sampler.h"
@@ -78,7 +79,10 @@ struct RenderScene {
   std::vector<int> area_light_of_geometry;  // index into lights, or −1
   std::vector<Light> lights;
   std::vector<int> infinite_lights;  // indices of the infinite lights, seen by rays that escape (set by finalize)
-  std::unique_ptr<LightSampler> light_sampler;
+  std::unique_ptr<LightSampler> light_sampler;  // by power: photon emission
+  // Next-event estimation's choice of lights at a shading point (set by finalize, of this kind).
+  LightSamplerKind direct_light_sampler_kind = LightSamplerKind::bvh;
+  std::unique_ptr<DirectLightSampler> direct_light_sampler;
   CameraWavelengthSampler camera_wavelengths;  // set by finalize
   std::unique_ptr<const Camera> camera;  // built for the full image (FilmSettings::width, height)
   FilmSettings film;

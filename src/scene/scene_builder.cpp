@@ -1164,6 +1164,13 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const
   }
   textures.finish();
   for (const LightEntity& l : d.lights) scene->lights.push_back(make_light(l, rgb, warn));
+  // pbrt-v4's "lightsampler" of the Integrator: how next-event estimation chooses lights.
+  const std::string light_sampler = d.integrator.params.get_string("lightsampler", "bvh");
+  const std::optional<LightSamplerKind> kind = parse_light_sampler_kind(light_sampler);
+  if (!kind)
+    throw InputError(d.integrator.params.find("lightsampler")->where,
+                     fmt::format("lightsampler \"{}\": expected bvh, power or uniform", light_sampler));
+  scene->direct_light_sampler_kind = *kind;
   scene->finalize();
   return scene;
 }
