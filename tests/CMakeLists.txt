@@ -25,6 +25,7 @@ prism_test(image_io_test unit film/image_io_test.cpp film/film_test.cpp)
 prism_test(filter_test stat film/filter_test.cpp)
 prism_test(camera_test unit camera/camera_test.cpp)
 prism_test(filter_render_test render film/filter_render_test.cpp film/gbuffer_test.cpp)
+prism_test(clamp_render_test render film/clamp_render_test.cpp)
 target_link_libraries(image_io_test PRIVATE OpenEXR::OpenEXR)
 prism_test(material_test unit material/fresnel_test.cpp material/material_test.cpp material/rough_conductor_test.cpp)
 prism_test(material_sampling_test stat material/material_sampling_test.cpp material/rough_conductor_sampling_test.cpp

@@ -39,7 +39,7 @@ float Film::add_xyz(int x, int y, const Xyz& xyz, float weight) {
   }
   float scale = 1.0f;
   const float m = std::max({xyz.x, xyz.y, xyz.z});
-  if (m > max_component_) {  // pbrt-v4 scales the whole triple so that its largest component is the maximum
+  if (m > max_component_) {  // pbrt-v4 scales the whole sensor triple (before white balance and output matrix)
     scale = max_component_ / m;
     clamped_.fetch_add(1, std::memory_order_relaxed);
   }

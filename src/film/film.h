@@ -76,8 +76,11 @@ class Film {
   // sum for good — and is counted (nonfinite_samples); it returns 0.
   float add_xyz(int x, int y, const Xyz& xyz, float weight = 1.0f);
   std::uint64_t nonfinite_samples() const { return nonfinite_.load(); }
-  // pbrt-v4's "maxcomponentvalue": a sample whose largest XYZ component exceeds m is scaled
-  // down to m (in the film's units, before the imaging ratio). Default: no clamp.
+  // pbrt-v4's "maxcomponentvalue": a sample whose largest value (the sensor's: XYZ, or a
+  // camera's RGB) exceeds m is scaled, all three together, so that it is m; m is in the film's
+  // units, before the imaging ratio. Default: no clamp. What it clips depends on how the sample's
+  // wavelengths were drawn, so a scene whose film clamps draws them as pbrt-v4 does
+  // (RenderScene::finalize).
   void set_max_component(float m) { max_component_ = m; }
   std::uint64_t clamped_samples() const { return clamped_.load(); }
 

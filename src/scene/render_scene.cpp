@@ -49,7 +49,12 @@ void RenderScene::finalize() {
 
   // Camera wavelengths: lines get the share of the lights' emission (weighted by the CMFs' sum)
   // that lies in lines; each line in proportion to its own share; the continuous part follows
-  // the visual pdf and, half of the time, the lights' continuous emission so weighted.
+  // the visual pdf and, half of the time, the lights' continuous emission so weighted. A film that
+  // clamps ("maxcomponentvalue") draws the continuous part as pbrt-v4 does instead — its visual pdf
+  // alone, or, for Film "spectral", uniformly over the buckets' band: the clamp acts on each
+  // sample's sensor values, so what it clips, and so the image, depends on how the sample's
+  // wavelengths were drawn. (Without a clamp every choice has the same mean; the mixture is the
+  // less noisy one.)
   std::vector<CameraWavelengthSampler::WeightedLine> weighted;
   double line_share = 0.0, continuous_share = 0.0;
   const WavelengthRange& range = wavelength_range();
@@ -72,9 +77,18 @@ void RenderScene::finalize() {
     }
   }
   const double total = line_share + continuous_share;
-  const Spectrum importance = Spectrum::tabulated(range.min_nm, 1.0f, std::move(light_importance));
-  camera_wavelengths = CameraWavelengthSampler(std::move(weighted), total > 0.0 ? float(line_share / total) : 0.0f,
-                                               range, rgb() ? nullptr : &importance);
+  const float line_probability = total > 0.0 ? float(line_share / total) : 0.0f;
+  const bool clamps = std::isfinite(film.max_component_value);
+  const WavelengthRange band = film.spectral ? WavelengthRange{std::max(range.min_nm, film.spectral->lambda_min),
+                                                               std::min(range.max_nm, film.spectral->lambda_max)}
+                                             : range;
+  if (clamps && film.spectral && band.width() > 0.0f) {
+    camera_wavelengths = CameraWavelengthSampler::uniform(std::move(weighted), line_probability, range, band);
+  } else {
+    const Spectrum importance = Spectrum::tabulated(range.min_nm, 1.0f, std::move(light_importance));
+    camera_wavelengths =
+        CameraWavelengthSampler(std::move(weighted), line_probability, range, rgb() || clamps ? nullptr : &importance);
+  }
 }
 
 }  // namespace prism

@@ -164,12 +164,21 @@ CameraWavelengthSampler::CameraWavelengthSampler(std::vector<WeightedLine> lines
   line_probability_ = lines_.empty() ? 0.0f : std::clamp(line_probability, 0.0f, 1.0f);
 }
 
+CameraWavelengthSampler CameraWavelengthSampler::uniform(std::vector<WeightedLine> lines, float line_probability,
+                                                         const WavelengthRange& range, const WavelengthRange& band) {
+  CameraWavelengthSampler s(std::move(lines), line_probability, range);
+  s.uniform_band_ = band;
+  return s;
+}
+
 WavelengthSample CameraWavelengthSampler::sample(float u) const {
   u = std::min(u, 0x1.fffffep-1f);
   const float q = line_probability_;
   if (u < q) return lines_.sample(double(u) / q, q);
   const float v = std::min(q > 0.0f ? (u - q) / (1.0f - q) : u, 0x1.fffffep-1f);
-  WavelengthSample s = mixture_ ? mixture_->sample(v) : sample_visible_wavelength(v, range_);
+  WavelengthSample s = uniform_band_ ? sample_uniform_wavelength(v, *uniform_band_)
+                      : mixture_    ? mixture_->sample(v)
+                                    : sample_visible_wavelength(v, range_);
   s.pdf *= 1.0f - q;
   return s;
 }

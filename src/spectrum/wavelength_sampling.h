@@ -5,6 +5,7 @@
 // p(λ) = I(λ) / ∫ I(λ) dλ).
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "spectrum/sampled_spectrum.h"
@@ -89,7 +90,8 @@ class SpectrumWavelengthSampler {
 // stratified numbers stay stratified over the whole band; choosing a component by u would not):
 // light reaches the camera as the lights' spectra times smooth reflectances, so sampling where
 // the lights emit visibly takes the spikes of a fluorescent lamp out of the colour noise, while
-// the visual half keeps every wavelength the CMFs see well sampled.
+// the visual half keeps every wavelength the CMFs see well sampled. The continuous part can
+// instead be uniform over a band (pbrt-v4's spectral film's choice).
 class CameraWavelengthSampler {
  public:
   struct WeightedLine {
@@ -99,6 +101,9 @@ class CameraWavelengthSampler {
   CameraWavelengthSampler() = default;
   CameraWavelengthSampler(std::vector<WeightedLine> lines, float line_probability, const WavelengthRange& range,
                           const Spectrum* light_importance = nullptr);
+  // Lines as above (within `range`), the continuous part uniform over `band`.
+  static CameraWavelengthSampler uniform(std::vector<WeightedLine> lines, float line_probability,
+                                         const WavelengthRange& range, const WavelengthRange& band);
 
   // u ∈ [0, line_probability) picks a line, the rest the continuous part.
   WavelengthSample sample(float u) const;
@@ -119,6 +124,7 @@ class CameraWavelengthSampler {
 
  private:
   WavelengthRange range_;
+  std::optional<WavelengthRange> uniform_band_;  // set: the continuous part is uniform over it
   LineChoice lines_;  // sorted, equal wavelengths merged
   float line_probability_ = 0.0f;
   std::shared_ptr<const SpectrumWavelengthSampler> mixture_;  // null: the visual pdf alone

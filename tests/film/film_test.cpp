@@ -62,6 +62,29 @@ TEST(Film, MaxComponentScalesBrightSamples) {
   EXPECT_EQ(film.clamped_samples(), 1u);
 }
 
+// A checkpoint keeps the clamp: the film made from it clamps as the original did and counts on
+// from its count; a film of another clamp refuses it; merging adds the counts.
+TEST(Film, StateKeepsTheMaxComponent) {
+  Film film(1, 1);
+  film.set_max_component(2.0f);
+  film.add_xyz(0, 0, {1.0f, 8.0f, 4.0f});
+  RenderState state;
+  film.save_state(state);
+  Film restored = Film::from_state(state);
+  EXPECT_EQ(restored.clamped_samples(), 1u);
+  EXPECT_EQ(restored.add_xyz(0, 0, {0.0f, 4.0f, 0.0f}), 0.5f);
+  EXPECT_EQ(restored.clamped_samples(), 2u);
+  EXPECT_FLOAT_EQ(restored.mean(0, 0).y, 2.0f);
+  Film other(1, 1);
+  other.set_max_component(3.0f);
+  EXPECT_THROW(other.restore_state(state), InputError);
+  Film same(1, 1);
+  same.set_max_component(2.0f);
+  same.restore_state(state);
+  same.add(restored);
+  EXPECT_EQ(same.clamped_samples(), 3u);
+}
+
 // Film "gbuffer": weighted means of the first hits, unit normals, and the samples' variance.
 TEST(Film, GbufferChannels) {
   Film film(2, 1);
