@@ -33,6 +33,9 @@ prism_test(hair_test stat material/hair_test.cpp)
 prism_test(hair_render_test render material/hair_render_test.cpp)
 prism_test(texture_test unit texture/texture_test.cpp texture/texture_scene_test.cpp texture/spectral_texture_test.cpp)
 target_link_libraries(texture_test PRIVATE OpenEXR::OpenEXR)  # writes malformed spectral files
+# Writes images of every format through OpenImageIO (prism itself reads them through its module).
+prism_test(image_encoding_test unit texture/image_encoding_test.cpp)
+target_link_libraries(image_encoding_test PRIVATE PkgConfig::OpenImageIO)
 prism_test(cli_test unit cli/cli_test.cpp)
 add_dependencies(cli_test prism)
 prism_test(checkpoint_test render cli/checkpoint_test.cpp)

@@ -527,12 +527,14 @@ std::shared_ptr<TriangleMesh> make_mesh(const ShapeEntity& shape, const Transfor
 // Materials as built: references as RenderScene::material_of_geometry, or −1 for "interface" (a
 // boundary between media, which prism does not have: such shapes are not added at all).
 // pbrt-v4's emission image on an area light ("string filename"): RGB texels over the shape's
-// (u, v), linear (8-bit files decoded from sRGB); "scale", and "power" by the image's mean
-// luminance. On every shape (their sampled points know their (u, v)).
+// (u, v), linear (8- and 16-bit files decoded by their type's default, sRGB for pbrt-v4's
+// formats); "scale", and "power" by the image's mean luminance. On every shape (their sampled
+// points know their (u, v)).
 void add_emission_image(DiffuseAreaLight& light, const AreaLightEntity& a, float k_e, bool rgb) {
   const FileLocation where = where_of(a, "filename");
   if (a.params.has("L")) throw InputError(where_of(a, "L"), "diffuse area light: give \"L\" or \"filename\", not both");
-  const TextureImage image = read_image(a.params.get_filename("filename"), ColorEncoding{ColorEncoding::Kind::srgb});
+  // pbrt-v4 reads emission images with no encoding: the file type's default (read_image).
+  const TextureImage image = read_image(a.params.get_filename("filename"), std::nullopt);
   std::vector<float> texels;
   texels.reserve(std::size_t(image.width()) * std::size_t(image.height()) * 3);
   double mean_r = 0.0, mean_g = 0.0, mean_b = 0.0;
@@ -675,8 +677,9 @@ void add_shape(RenderScene& scene, const SceneDescription& d, const ShapeEntity&
   }
 }
 
-// A light's image ("string filename"): linear RGB texels (grey images repeated; 8-bit files
-// decoded from sRGB), finite and clamped to ≥ 0 as pbrt-v4 does.
+// A light's image ("string filename"): linear RGB texels (grey images repeated; 8- and 16-bit
+// files decoded by their type's default, sRGB for pbrt-v4's formats), finite and clamped to ≥ 0
+// as pbrt-v4 does.
 struct LightImage {
   std::filesystem::path path;
   int width = 0, height = 0;
@@ -688,7 +691,8 @@ LightImage read_light_image(const LightEntity& l) {
   if (!p) throw InputError(l.where, fmt::format("{} light: expected an image (\"string filename\")", l.type));
   LightImage result;
   result.path = l.params.get_filename("filename");
-  const TextureImage image = read_image(result.path, ColorEncoding{ColorEncoding::Kind::srgb});
+  // pbrt-v4 reads light images with no encoding: the file type's default (read_image).
+  const TextureImage image = read_image(result.path, std::nullopt);
   result.width = image.width(), result.height = image.height();
   result.texels.resize(std::size_t(result.width) * std::size_t(result.height));
   for (int y = 0; y < result.height; ++y) {

@@ -148,25 +148,33 @@ bool names_spectral_exr(const TextureEntity& t) {
   return extension == ".exr" && is_spectral_exr(path);
 }
 
-ImageLookup make_image_lookup(const TextureEntity& t, ImageCache& images) {
+ImageLookup make_image_lookup(const TextureEntity& t, ImageCache& images, const TextureBuilder::Warn& warn) {
   ImageLookup lookup = make_image_lookup_options(t);
   const ParameterList& p = t.params;
   const std::filesystem::path path = p.get_filename("filename");
   if (names_spectral_exr(t))
     throw InputError(p.find("filename")->where,
                      fmt::format("{}: a spectral OpenEXR is only read by a \"spectrum\" imagemap", path.string()));
-  std::string extension = path.extension().string();
-  std::transform(extension.begin(), extension.end(), extension.begin(), [](unsigned char ch) { return char(std::tolower(ch)); });
-  const std::string encoding_name = p.get_string("encoding", extension == ".png" ? "sRGB" : "linear");
-  const std::optional<ColorEncoding> encoding = ColorEncoding::parse(encoding_name);
-  if (!encoding)
-    throw InputError(p.find("encoding")->where,
-                     fmt::format("imagemap \"encoding\" \"{}\": expected sRGB, linear or \"gamma G\"", encoding_name));
+  // pbrt-v4 writes its default as "sRGB" for PNG and "linear" otherwise, but its readers of the
+  // other 8-bit formats decode as sRGB whatever they are given: without "encoding", read_image
+  // does what pbrt-v4 does for the file type.
+  std::optional<ColorEncoding> encoding;
+  const std::string encoding_name = p.get_string("encoding", "");
+  if (p.has("encoding")) {
+    encoding = ColorEncoding::parse(encoding_name);
+    if (!encoding)
+      throw InputError(p.find("encoding")->where,
+                       fmt::format("imagemap \"encoding\" \"{}\": expected sRGB, linear or \"gamma G\"", encoding_name));
+  }
   try {
-    lookup.image = images.get(path, *encoding);
+    lookup.image = images.get(path, encoding);
   } catch (const InputError& e) {
     throw InputError(p.find("filename")->where, e.what());
   }
+  if (encoding && encoding->kind != ColorEncoding::Kind::srgb && lookup.image->srgb_only_in_pbrt_v4())
+    warn(fmt::format("{}: imagemap \"encoding\" \"{}\" is applied to {}, which pbrt-v4 decodes as sRGB whatever "
+                     "the encoding (of texture \"{}\")",
+                     p.find("encoding")->where.to_string(), encoding_name, path.filename().string(), t.name));
   return lookup;
 }
 
@@ -213,7 +221,7 @@ FloatTexture TextureBuilder::build_float(const TextureEntity& t) {
   if (t.type == "bilerp")
     return make_float_texture(BilerpTexture<FloatTexture>{make_mapping_2d(t), p.get_float("v00", 0.0f), p.get_float("v01", 1.0f),
                                                           p.get_float("v10", 0.0f), p.get_float("v11", 1.0f)});
-  if (t.type == "imagemap") return make_float_texture(FloatImageTexture{make_image_lookup(t, *images_)});
+  if (t.type == "imagemap") return make_float_texture(FloatImageTexture{make_image_lookup(t, *images_, warn_)});
   if (t.type == "fbm")
     return make_float_texture(FbmTexture{make_mapping_3d(t), p.get_float("roughness", 0.5f), p.get_int("octaves", 8)});
   if (t.type == "wrinkled")
@@ -254,7 +262,7 @@ SpectrumTexture TextureBuilder::build_spectrum(const TextureEntity& t, SpectrumK
                                                                 tex("v10", 0.0f), tex("v11", 1.0f)});
   if (t.type == "imagemap") {
     if (names_spectral_exr(t)) return make_spectrum_texture(make_spectral_image_texture(t, *spectral_images_, kind));
-    return make_spectrum_texture(SpectrumImageTexture{make_image_lookup(t, *images_), kind});
+    return make_spectrum_texture(SpectrumImageTexture{make_image_lookup(t, *images_, warn_), kind});
   }
   if (t.type == "marble")
     return make_spectrum_texture(MarbleTexture{make_mapping_3d(t), p.get_float("roughness", 0.5f), p.get_int("octaves", 8),
@@ -268,7 +276,9 @@ std::shared_ptr<const TextureImage> TextureBuilder::normal_map(const ParameterLi
   const FileLocation& where = params.find(name)->where;
   std::shared_ptr<const TextureImage> image;
   try {
-    image = images_->get(path, ColorEncoding{});
+    // Linear, as pbrt-v4 asks for normal maps (its stb_image formats, JPEG, TGA, …, decode as
+    // sRGB regardless: prism does not follow that).
+    image = images_->get(path, ColorEncoding{ColorEncoding::Kind::linear, 1.0f});
   } catch (const InputError& e) {
     throw InputError(where, e.what());
   }

@@ -10,6 +10,12 @@ struct PrismImageInfo {
   int alpha_channel;   // −1 when the file names none
   int integer_texels;  // 8- or 16-bit texels, to be decoded by the texture's encoding
   int probe_only;      // in: read the header only (for the memory check before reading)
+  // What chooses the default encoding (texture/image_texture.cpp): OpenImageIO's name of the
+  // format it read ("png", "targa", "tiff", …), and the colour space and gamma the file declares
+  // ("oiio:ColorSpace", "oiio:Gamma"; empty and 0 when it declares none).
+  char format[32];
+  char color_space[64];
+  float gamma;
 };
 
 // Reads the image at `path` as float texels (channels interleaved, row 0 at the top) into

@@ -3,8 +3,10 @@
 #include <dlfcn.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fmt/format.h>
+#include <sstream>
 
 #include "texture/image_reader_module.h"
 #include "util/memory.h"
@@ -14,13 +16,15 @@ namespace prism {
 std::optional<ColorEncoding> ColorEncoding::parse(const std::string& text) {
   if (text == "linear") return ColorEncoding{Kind::linear, 1.0f};
   if (text == "sRGB") return ColorEncoding{Kind::srgb, 1.0f};
-  if (text.rfind("gamma ", 0) == 0) {
-    try {
-      std::size_t used = 0;
-      const float g = std::stof(text.substr(6), &used);
-      if (used == text.size() - 6 && g > 0.0f && std::isfinite(g)) return ColorEncoding{Kind::gamma, g};
-    } catch (const std::exception&) {
-    }
+  // "gamma" and a number, apart by white space as pbrt-v4 splits them.
+  std::istringstream words(text);
+  std::string word, number, rest;
+  if (!(words >> word >> number) || word != "gamma" || (words >> rest)) return std::nullopt;
+  try {
+    std::size_t used = 0;
+    const float g = std::stof(number, &used);
+    if (used == number.size() && g > 0.0f && std::isfinite(g)) return ColorEncoding{Kind::gamma, g};
+  } catch (const std::exception&) {
   }
   return std::nullopt;
 }
@@ -44,8 +48,9 @@ std::string ColorEncoding::name() const {
   return "linear";
 }
 
-TextureImage::TextureImage(int width, int height, int channels, std::vector<float> texels)
-    : width_(width), height_(height), channels_(channels), texels_(std::move(texels)) {}
+TextureImage::TextureImage(int width, int height, int channels, std::vector<float> texels, bool srgb_only_in_pbrt_v4)
+    : width_(width), height_(height), channels_(channels), texels_(std::move(texels)),
+      srgb_only_in_pbrt_v4_(srgb_only_in_pbrt_v4) {}
 
 std::ptrdiff_t TextureImage::offset(int x, int y, WrapMode wrap) const {
   if (!wrap_texel(x, y, width_, height_, wrap)) return -1;
@@ -107,9 +112,39 @@ const ImageReader& image_reader() {
   return reader;
 }
 
+std::string lowercase(std::string text) {
+  std::transform(text.begin(), text.end(), text.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return text;
+}
+
+// The reader pbrt-v4's Image::Read gives a file (by its extension): lodepng for PNG, its own
+// readers for EXR, PFM and HDR (floats), and stb_image for anything else, which decodes JPEG,
+// TGA, BMP, GIF, PSD and PNM (pbrt-v4 builds it without PNG and PIC), by content, to 8 bits.
+enum class PbrtV4Reader { png, stb, none };
+
+PbrtV4Reader pbrt_v4_reader(const std::filesystem::path& path, const std::string& format) {
+  const std::string extension = lowercase(path.extension().string());
+  if (extension == ".png") return PbrtV4Reader::png;
+  if (extension == ".exr" || extension == ".pfm" || extension == ".hdr") return PbrtV4Reader::none;  // floats: nothing to decode
+  for (const char* stb : {"jpeg", "targa", "bmp", "gif", "psd", "pnm"})
+    if (format == stb) return PbrtV4Reader::stb;
+  return PbrtV4Reader::none;
+}
+
+// The encoding a file's OpenImageIO colour space names, when it is one of prism's.
+std::optional<ColorEncoding> declared_encoding(const std::string& color_space, float gamma) {
+  const std::string space = lowercase(color_space);
+  if (space == "linear" || space == "scene_linear" || space == "lin_srgb" || space == "lin_rec709")
+    return ColorEncoding{ColorEncoding::Kind::linear, 1.0f};
+  if (space == "srgb" || space == "srgb_texture") return ColorEncoding{ColorEncoding::Kind::srgb, 1.0f};
+  if (space.rfind("gamma", 0) == 0 && gamma > 0.0f && std::isfinite(gamma))  // OpenImageIO's "Gamma2.2", …
+    return gamma == 1.0f ? ColorEncoding{ColorEncoding::Kind::linear, 1.0f} : ColorEncoding{ColorEncoding::Kind::gamma, gamma};
+  return std::nullopt;
+}
+
 }  // namespace
 
-TextureImage read_image(const std::filesystem::path& path, const ColorEncoding& encoding) {
+TextureImage read_image(const std::filesystem::path& path, const std::optional<ColorEncoding>& requested) {
   const std::string file = path.string();
   if (!std::filesystem::exists(path)) throw InputError(fmt::format("{}: no such image file", file));
   const ImageReader& reader = image_reader();
@@ -131,10 +166,21 @@ TextureImage read_image(const std::filesystem::path& path, const ColorEncoding& 
   const std::vector<float> data(raw, raw + texels);
   reader.free(raw);
   const bool integer_texels = info.integer_texels != 0;
+  // Without a requested encoding, pbrt-v4's for the file type: sRGB from its PNG and stb_image
+  // readers, which ignore what files say of their colour space. Formats pbrt-v4 cannot read have
+  // no pbrt-v4 rendering to match: the colour space they declare is heeded.
+  const PbrtV4Reader pbrt_reader = pbrt_v4_reader(path, info.format);
+  ColorEncoding encoding{ColorEncoding::Kind::srgb, 1.0f};
+  if (requested) encoding = *requested;
+  else if (pbrt_reader == PbrtV4Reader::none) encoding = declared_encoding(info.color_space, info.gamma).value_or(encoding);
+  // A PNG's alpha too, as pbrt-v4's images have one encoding for all their channels; other alpha
+  // channels are linear.
+  const int encoded_channels = pbrt_reader == PbrtV4Reader::png ? 4 : 3;
   // Keep grey, RGB, or RGBA whose alpha matters (pbrt-v4 drops an alpha that is 1 everywhere).
   int channels = file_channels == 1 ? 1 : 3;
   if (file_channels >= 4) {
-    const int alpha = info.alpha_channel >= 0 ? info.alpha_channel : 3;
+    // OpenImageIO 2.4 gives GIFs alpha channel 4 of 4: out of range means the fourth.
+    const int alpha = info.alpha_channel >= 0 && info.alpha_channel < file_channels ? info.alpha_channel : 3;
     for (std::size_t i = 0; i < std::size_t(width) * std::size_t(height); ++i)
       if (data[i * std::size_t(file_channels) + std::size_t(alpha)] != 1.0f) {
         channels = 4;
@@ -145,16 +191,16 @@ TextureImage read_image(const std::filesystem::path& path, const ColorEncoding& 
   for (std::size_t i = 0; i < std::size_t(width) * std::size_t(height); ++i)
     for (int c = 0; c < channels; ++c) {
       float v = data[i * std::size_t(file_channels) + std::size_t(c)];
-      // Colour channels of integer images are encoded; alpha is always linear.
-      if (integer_texels && c < 3) v = encoding.to_linear(std::clamp(v, 0.0f, 1.0f));
+      if (integer_texels && c < encoded_channels) v = encoding.to_linear(std::clamp(v, 0.0f, 1.0f));
       if (!std::isfinite(v)) v = 0.0f;
       kept[i * std::size_t(channels) + std::size_t(c)] = v;
     }
-  return TextureImage(width, height, channels, std::move(kept));
+  return TextureImage(width, height, channels, std::move(kept), integer_texels && pbrt_reader == PbrtV4Reader::stb);
 }
 
-std::shared_ptr<const TextureImage> ImageCache::get(const std::filesystem::path& path, const ColorEncoding& encoding) {
-  auto& slot = images_[{path.lexically_normal().string(), encoding.name()}];
+std::shared_ptr<const TextureImage> ImageCache::get(const std::filesystem::path& path,
+                                                    const std::optional<ColorEncoding>& encoding) {
+  auto& slot = images_[{path.lexically_normal().string(), encoding ? encoding->name() : ""}];
   if (!slot) slot = std::make_shared<const TextureImage>(read_image(path, encoding));
   return slot;
 }

@@ -1,8 +1,9 @@
 #pragma once
 // Image textures ("imagemap"), as pbrt-v4's: images read through OpenImageIO (PNG, JPEG, TGA,
 // TIFF, EXR, PFM, HDR, …), 8- and 16-bit texels decoded by the texture's "encoding" (sRGB,
-// linear or "gamma γ"; pbrt-v4's default: sRGB for PNG, linear otherwise), looked up at
-// (s, 1 − t) with the "wrap" mode, bilinearly (or the nearest texel for "filter" "point").
+// linear or "gamma γ"; without one, sRGB, as pbrt-v4 effectively decodes every 8- and 16-bit
+// format it reads: see read_image), float texels used as stored, looked up at (s, 1 − t) with
+// the "wrap" mode, bilinearly (or the nearest texel for "filter" "point").
 //
 // prism point-samples textures (texture.h): with no ray footprint, pbrt-v4's bilinear,
 // trilinear and EWA filters all reduce to a bilinear lookup in the full-resolution image, which
@@ -12,6 +13,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,7 +48,7 @@ inline bool wrap_texel(int& x, int& y, int width, int height, WrapMode wrap) {
 struct ColorEncoding {
   enum class Kind { linear, srgb, gamma } kind = Kind::linear;
   float gamma = 1.0f;
-  // "linear", "sRGB" or "gamma G"; nullopt otherwise.
+  // "linear", "sRGB" or "gamma G" (G > 0, after any white space); nullopt otherwise.
   static std::optional<ColorEncoding> parse(const std::string& text);
   float to_linear(float encoded) const;  // encoded in [0, 1]
   std::string name() const;
@@ -56,10 +58,13 @@ struct ColorEncoding {
 // everywhere is dropped), or 4 (RGB and a meaningful alpha), row 0 at the top.
 class TextureImage {
  public:
-  TextureImage(int width, int height, int channels, std::vector<float> texels);
+  TextureImage(int width, int height, int channels, std::vector<float> texels, bool srgb_only_in_pbrt_v4 = false);
   int width() const { return width_; }
   int height() const { return height_; }
   int channels() const { return channels_; }
+  // pbrt-v4 reads the file with stb_image (JPEG, TGA, BMP, GIF, PSD, PNM), whose texels it
+  // decodes as sRGB whatever encoding it is asked for (read_image).
+  bool srgb_only_in_pbrt_v4() const { return srgb_only_in_pbrt_v4_; }
   float texel(int x, int y, int channel, WrapMode wrap) const;
   // Bilinear interpolation at continuous coordinates st ∈ [0, 1]² (texel centres at (i + ½)/n).
   float bilerp(Point2 st, int channel, WrapMode wrap) const;
@@ -73,15 +78,23 @@ class TextureImage {
   std::ptrdiff_t offset(int x, int y, WrapMode wrap) const;
   int width_, height_, channels_;
   std::vector<float> texels_;
+  bool srgb_only_in_pbrt_v4_;
 };
 
-// Reads `path` (InputError naming it when it is missing, unreadable or truncated).
-TextureImage read_image(const std::filesystem::path& path, const ColorEncoding& encoding);
+// Reads `path` (InputError naming it when it is missing, unreadable or truncated). Float texels
+// (EXR, PFM, HDR, float TIFF) are kept as stored, whatever the encoding. 8- and 16-bit texels
+// are decoded by `encoding`, or without one as pbrt-v4 decodes the file type: sRGB for PNG
+// (lodepng, whose default it is) and for JPEG, TGA, BMP, GIF, PSD and PNM (stb_image, which
+// pbrt-v4 gives sRGB whatever it was asked); for the formats pbrt-v4 does not read (TIFF,
+// WebP, …) by the colour space the file declares when it is linear, sRGB or a gamma, and sRGB
+// otherwise. Colour channels are decoded; so is a PNG's alpha, as pbrt-v4 decodes all channels of
+// a PNG with its one encoding; other alpha channels are linear.
+TextureImage read_image(const std::filesystem::path& path, const std::optional<ColorEncoding>& encoding);
 
-// Each file read once per encoding, however many textures use it.
+// Each file read once per encoding (or once with its default), however many textures use it.
 class ImageCache {
  public:
-  std::shared_ptr<const TextureImage> get(const std::filesystem::path& path, const ColorEncoding& encoding);
+  std::shared_ptr<const TextureImage> get(const std::filesystem::path& path, const std::optional<ColorEncoding>& encoding);
 
  private:
   std::map<std::pair<std::string, std::string>, std::shared_ptr<const TextureImage>> images_;

@@ -12,10 +12,11 @@
 
 namespace {
 
-void set_error(char* error, std::size_t size, const std::string& message) {
+// Copies `text` into the buffer `to` of `size` bytes, cut to fit and terminated.
+void copy_text(char* to, std::size_t size, const std::string& text) {
   if (size == 0) return;
-  std::strncpy(error, message.c_str(), size - 1);
-  error[size - 1] = '\0';
+  std::strncpy(to, text.c_str(), size - 1);
+  to[size - 1] = '\0';
 }
 
 }  // namespace
@@ -25,7 +26,7 @@ extern "C" int prism_read_image(const char* path, PrismImageInfo* info, float** 
   *texels = nullptr;
   auto in = OIIO::ImageInput::open(path);
   if (!in) {
-    set_error(error, error_size, OIIO::geterror());
+    copy_text(error, error_size, OIIO::geterror());
     return 0;
   }
   const OIIO::ImageSpec& spec = in->spec();
@@ -34,19 +35,22 @@ extern "C" int prism_read_image(const char* path, PrismImageInfo* info, float** 
   const auto base = spec.format.basetype;
   info->integer_texels = base == OIIO::TypeDesc::UINT8 || base == OIIO::TypeDesc::UINT16 ||
                          base == OIIO::TypeDesc::INT8 || base == OIIO::TypeDesc::INT16;
+  copy_text(info->format, sizeof info->format, in->format_name());
+  copy_text(info->color_space, sizeof info->color_space, spec.get_string_attribute("oiio:ColorSpace"));
+  info->gamma = spec.get_float_attribute("oiio:Gamma", 0.0f);
   if (info->width <= 0 || info->height <= 0 || info->channels <= 0) {
-    set_error(error, error_size, "the image has no pixels");
+    copy_text(error, error_size, "the image has no pixels");
     return 0;
   }
   const std::size_t count = std::size_t(info->width) * std::size_t(info->height) * std::size_t(info->channels);
   if (info->probe_only) return 1;
   float* data = new (std::nothrow) float[count];
   if (!data) {
-    set_error(error, error_size, "not enough memory for the image");
+    copy_text(error, error_size, "not enough memory for the image");
     return 0;
   }
   if (!in->read_image(0, 0, 0, info->channels, OIIO::TypeDesc::FLOAT, data)) {
-    set_error(error, error_size, in->geterror());
+    copy_text(error, error_size, in->geterror());
     delete[] data;
     return 0;
   }
