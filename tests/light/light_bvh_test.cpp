@@ -38,7 +38,9 @@ std::unique_ptr<Lights> mixed_lights() {
   l->lights.push_back(make_area_light(Spectrum::constant(2.0f), false, quad0, l->scene));
   l->lights.push_back(make_area_light(Spectrum::constant(1.0f), false, quad1, l->scene));
   l->lights.push_back(make_area_light(Spectrum::constant(5.0f), false, sphere, l->scene));
-  l->lights.push_back(UniformInfiniteLight{Spectrum::constant(0.1f)});
+  UniformInfiniteLight sky;
+  sky.radiance = Spectrum::constant(0.1f);
+  l->lights.push_back(sky);
   return l;
 }
 
