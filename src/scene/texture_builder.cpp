@@ -56,8 +56,11 @@ struct TextureBuilder::Building {
 };
 
 TextureBuilder::TextureBuilder(const SceneDescription& description, bool rgb_mode, Warn warn)
-    : description_(description), rgb_mode_(rgb_mode), warn_(std::move(warn)), images_(std::make_unique<ImageCache>()),
-      spectral_images_(std::make_unique<SpectralImageCache>()) {
+    : description_(description), rgb_mode_(rgb_mode), warn_(std::move(warn)),
+      warn_once_([this](const std::string& message) {
+        if (warned_.insert(message).second) warn_(message);
+      }),
+      images_(std::make_unique<ImageCache>()), spectral_images_(std::make_unique<SpectralImageCache>()) {
   for (std::size_t i = 0; i < description.textures.size(); ++i) {
     const TextureEntity& t = description.textures[i];
     auto& index = t.value_type == "float" ? float_index_ : spectrum_index_;
@@ -157,7 +160,7 @@ ImageLookup make_image_lookup(const TextureEntity& t, ImageCache& images, const 
                      fmt::format("{}: a spectral OpenEXR is only read by a \"spectrum\" imagemap", path.string()));
   // pbrt-v4 writes its default as "sRGB" for PNG and "linear" otherwise, but its readers of the
   // other 8-bit formats decode as sRGB whatever they are given: without "encoding", read_image
-  // does what pbrt-v4 does for the file type.
+  // does what pbrt-v4 does for the file type, and with one it ignores it where pbrt-v4 does.
   std::optional<ColorEncoding> encoding;
   const std::string encoding_name = p.get_string("encoding", "");
   if (p.has("encoding")) {
@@ -171,10 +174,11 @@ ImageLookup make_image_lookup(const TextureEntity& t, ImageCache& images, const 
   } catch (const InputError& e) {
     throw InputError(p.find("filename")->where, e.what());
   }
-  if (encoding && encoding->kind != ColorEncoding::Kind::srgb && lookup.image->srgb_only_in_pbrt_v4())
-    warn(fmt::format("{}: imagemap \"encoding\" \"{}\" is applied to {}, which pbrt-v4 decodes as sRGB whatever "
-                     "the encoding (of texture \"{}\")",
-                     p.find("encoding")->where.to_string(), encoding_name, path.filename().string(), t.name));
+  const std::string& srgb_only = lookup.image->srgb_only_format();
+  if (encoding && encoding->kind != ColorEncoding::Kind::srgb && !srgb_only.empty())
+    warn(fmt::format("{}: imagemap \"encoding\" \"{}\" is ignored for {} files, as in pbrt-v4: {} is decoded as sRGB "
+                     "(of texture \"{}\")",
+                     p.find("encoding")->where.to_string(), encoding_name, srgb_only, path.filename().string(), t.name));
   return lookup;
 }
 
@@ -221,7 +225,7 @@ FloatTexture TextureBuilder::build_float(const TextureEntity& t) {
   if (t.type == "bilerp")
     return make_float_texture(BilerpTexture<FloatTexture>{make_mapping_2d(t), p.get_float("v00", 0.0f), p.get_float("v01", 1.0f),
                                                           p.get_float("v10", 0.0f), p.get_float("v11", 1.0f)});
-  if (t.type == "imagemap") return make_float_texture(FloatImageTexture{make_image_lookup(t, *images_, warn_)});
+  if (t.type == "imagemap") return make_float_texture(FloatImageTexture{make_image_lookup(t, *images_, warn_once_)});
   if (t.type == "fbm")
     return make_float_texture(FbmTexture{make_mapping_3d(t), p.get_float("roughness", 0.5f), p.get_int("octaves", 8)});
   if (t.type == "wrinkled")
@@ -262,7 +266,7 @@ SpectrumTexture TextureBuilder::build_spectrum(const TextureEntity& t, SpectrumK
                                                                 tex("v10", 0.0f), tex("v11", 1.0f)});
   if (t.type == "imagemap") {
     if (names_spectral_exr(t)) return make_spectrum_texture(make_spectral_image_texture(t, *spectral_images_, kind));
-    return make_spectrum_texture(SpectrumImageTexture{make_image_lookup(t, *images_, warn_), kind});
+    return make_spectrum_texture(SpectrumImageTexture{make_image_lookup(t, *images_, warn_once_), kind});
   }
   if (t.type == "marble")
     return make_spectrum_texture(MarbleTexture{make_mapping_3d(t), p.get_float("roughness", 0.5f), p.get_int("octaves", 8),
@@ -276,8 +280,8 @@ std::shared_ptr<const TextureImage> TextureBuilder::normal_map(const ParameterLi
   const FileLocation& where = params.find(name)->where;
   std::shared_ptr<const TextureImage> image;
   try {
-    // Linear, as pbrt-v4 asks for normal maps (its stb_image formats, JPEG, TGA, …, decode as
-    // sRGB regardless: prism does not follow that).
+    // Linear, as pbrt-v4 asks for normal maps; read_image decodes JPEG, TGA and its other
+    // stb_image formats as sRGB regardless, as pbrt-v4 does.
     image = images_->get(path, ColorEncoding{ColorEncoding::Kind::linear, 1.0f});
   } catch (const InputError& e) {
     throw InputError(where, e.what());

@@ -13,6 +13,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -36,7 +37,8 @@ class TextureBuilder {
   FloatTexture float_parameter(const ParameterList& params, const std::string& name, float fallback);
   SpectrumTexture spectrum_parameter(const ParameterList& params, const std::string& name, SpectrumKind kind,
                                      const Spectrum& fallback);
-  // The image a "string" parameter names, read linearly as pbrt-v4 reads normal maps; null when
+  // The image a "string" parameter names, read linearly as pbrt-v4 asks for normal maps (so
+  // sRGB for JPEG, TGA and its other stb_image formats, as pbrt-v4 gets them); null when
   // absent. An image without three colour channels is an error.
   std::shared_ptr<const TextureImage> normal_map(const ParameterList& params, const std::string& name);
   // Builds the textures nobody used (see above).
@@ -53,6 +55,9 @@ class TextureBuilder {
   const SceneDescription& description_;
   bool rgb_mode_;
   Warn warn_;
+  // warn_, once per message: a spectrum texture is built once per kind that uses it.
+  Warn warn_once_;
+  std::set<std::string> warned_;
   std::map<std::string, std::size_t> float_index_, spectrum_index_;  // name → index in description_.textures
   std::map<std::size_t, FloatTexture> floats_;
   std::map<std::pair<std::size_t, SpectrumKind>, SpectrumTexture> spectra_;

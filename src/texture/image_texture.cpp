@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstring>
 #include <fmt/format.h>
+#include <fstream>
 #include <sstream>
 
 #include "texture/image_reader_module.h"
@@ -48,9 +50,9 @@ std::string ColorEncoding::name() const {
   return "linear";
 }
 
-TextureImage::TextureImage(int width, int height, int channels, std::vector<float> texels, bool srgb_only_in_pbrt_v4)
+TextureImage::TextureImage(int width, int height, int channels, std::vector<float> texels, std::string srgb_only_format)
     : width_(width), height_(height), channels_(channels), texels_(std::move(texels)),
-      srgb_only_in_pbrt_v4_(srgb_only_in_pbrt_v4) {}
+      srgb_only_format_(std::move(srgb_only_format)) {}
 
 std::ptrdiff_t TextureImage::offset(int x, int y, WrapMode wrap) const {
   if (!wrap_texel(x, y, width_, height_, wrap)) return -1;
@@ -131,6 +133,26 @@ PbrtV4Reader pbrt_v4_reader(const std::filesystem::path& path, const std::string
   return PbrtV4Reader::none;
 }
 
+// The usual name of a file type stb_image reads, from OpenImageIO's.
+std::string stb_format_name(const std::string& format) {
+  if (format == "targa") return "TGA";
+  std::string name = format;
+  std::transform(name.begin(), name.end(), name.begin(), [](unsigned char c) { return char(std::toupper(c)); });
+  return name;
+}
+
+// The colour type in a PNG file's header (2 RGB, 3 palette, 4 grey and alpha, 6 RGBA, …), or −1
+// when the file does not start as a PNG. pbrt-v4 keeps a PNG's alpha only when it is stored as
+// RGBA; OpenImageIO also gives an alpha channel to palettes and colours with a transparent entry.
+int png_color_type(const std::filesystem::path& path) {
+  static const unsigned char signature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  unsigned char head[26];
+  std::ifstream in(path, std::ios::binary);
+  if (!in.read(reinterpret_cast<char*>(head), sizeof head)) return -1;
+  if (std::memcmp(head, signature, sizeof signature) != 0 || std::memcmp(head + 12, "IHDR", 4) != 0) return -1;
+  return head[25];
+}
+
 // The encoding a file's OpenImageIO colour space names, when it is one of prism's.
 std::optional<ColorEncoding> declared_encoding(const std::string& color_space, float gamma) {
   const std::string space = lowercase(color_space);
@@ -155,8 +177,6 @@ TextureImage read_image(const std::filesystem::path& path, const std::optional<C
   if (!reader.read(file.c_str(), &info, &raw, error, sizeof error))
     throw InputError(fmt::format("{}: cannot read the image: {}", file, error));
   const int width = info.width, height = info.height, file_channels = info.channels;
-  if (file_channels == 2)
-    throw InputError(fmt::format("{}: expected a grey, RGB or RGBA image, found {} channels", file, file_channels));
   const std::size_t texels = std::size_t(width) * std::size_t(height) * std::size_t(file_channels);
   check_fits_in_memory(texels * sizeof(float), fmt::format("the image {} ({}×{})", file, width, height));
   info.probe_only = 0;
@@ -166,19 +186,25 @@ TextureImage read_image(const std::filesystem::path& path, const std::optional<C
   const std::vector<float> data(raw, raw + texels);
   reader.free(raw);
   const bool integer_texels = info.integer_texels != 0;
-  // Without a requested encoding, pbrt-v4's for the file type: sRGB from its PNG and stb_image
-  // readers, which ignore what files say of their colour space. Formats pbrt-v4 cannot read have
-  // no pbrt-v4 rendering to match: the colour space they declare is heeded.
+  // pbrt-v4's stb_image path decodes as sRGB whatever encoding it is given. Otherwise the
+  // requested encoding, or pbrt-v4's for the file type: sRGB from its PNG reader, which ignores
+  // what files say of their colour space. Formats pbrt-v4 cannot read have no pbrt-v4 rendering
+  // to match: the colour space they declare is heeded.
   const PbrtV4Reader pbrt_reader = pbrt_v4_reader(path, info.format);
   ColorEncoding encoding{ColorEncoding::Kind::srgb, 1.0f};
-  if (requested) encoding = *requested;
-  else if (pbrt_reader == PbrtV4Reader::none) encoding = declared_encoding(info.color_space, info.gamma).value_or(encoding);
+  if (requested && pbrt_reader != PbrtV4Reader::stb) encoding = *requested;
+  else if (!requested && pbrt_reader == PbrtV4Reader::none)
+    encoding = declared_encoding(info.color_space, info.gamma).value_or(encoding);
   // A PNG's alpha too, as pbrt-v4's images have one encoding for all their channels; other alpha
   // channels are linear.
   const int encoded_channels = pbrt_reader == PbrtV4Reader::png ? 4 : 3;
   // Keep grey, RGB, or RGBA whose alpha matters (pbrt-v4 drops an alpha that is 1 everywhere).
-  int channels = file_channels == 1 ? 1 : 3;
-  if (file_channels >= 4) {
+  // Grey and alpha is grey, and stb_image's formats and PNGs not stored as RGBA lose their
+  // alpha, as in pbrt-v4's readers.
+  int channels = file_channels <= 2 ? 1 : 3;
+  const bool alpha_kept = pbrt_reader == PbrtV4Reader::none ||
+                          (pbrt_reader == PbrtV4Reader::png && png_color_type(path) == 6);
+  if (file_channels >= 4 && alpha_kept) {
     // OpenImageIO 2.4 gives GIFs alpha channel 4 of 4: out of range means the fourth.
     const int alpha = info.alpha_channel >= 0 && info.alpha_channel < file_channels ? info.alpha_channel : 3;
     for (std::size_t i = 0; i < std::size_t(width) * std::size_t(height); ++i)
@@ -195,7 +221,8 @@ TextureImage read_image(const std::filesystem::path& path, const std::optional<C
       if (!std::isfinite(v)) v = 0.0f;
       kept[i * std::size_t(channels) + std::size_t(c)] = v;
     }
-  return TextureImage(width, height, channels, std::move(kept), integer_texels && pbrt_reader == PbrtV4Reader::stb);
+  return TextureImage(width, height, channels, std::move(kept),
+                      integer_texels && pbrt_reader == PbrtV4Reader::stb ? stb_format_name(info.format) : "");
 }
 
 std::shared_ptr<const TextureImage> ImageCache::get(const std::filesystem::path& path,

@@ -2,8 +2,9 @@
 // Image textures ("imagemap"), as pbrt-v4's: images read through OpenImageIO (PNG, JPEG, TGA,
 // TIFF, EXR, PFM, HDR, …), 8- and 16-bit texels decoded by the texture's "encoding" (sRGB,
 // linear or "gamma γ"; without one, sRGB, as pbrt-v4 effectively decodes every 8- and 16-bit
-// format it reads: see read_image), float texels used as stored, looked up at (s, 1 − t) with
-// the "wrap" mode, bilinearly (or the nearest texel for "filter" "point").
+// format it reads; JPEG, TGA and the other formats pbrt-v4 reads through stb_image are sRGB
+// whatever the encoding: see read_image), float texels used as stored, looked up at (s, 1 − t)
+// with the "wrap" mode, bilinearly (or the nearest texel for "filter" "point").
 //
 // prism point-samples textures (texture.h): with no ray footprint, pbrt-v4's bilinear,
 // trilinear and EWA filters all reduce to a bilinear lookup in the full-resolution image, which
@@ -58,13 +59,13 @@ struct ColorEncoding {
 // everywhere is dropped), or 4 (RGB and a meaningful alpha), row 0 at the top.
 class TextureImage {
  public:
-  TextureImage(int width, int height, int channels, std::vector<float> texels, bool srgb_only_in_pbrt_v4 = false);
+  TextureImage(int width, int height, int channels, std::vector<float> texels, std::string srgb_only_format = "");
   int width() const { return width_; }
   int height() const { return height_; }
   int channels() const { return channels_; }
-  // pbrt-v4 reads the file with stb_image (JPEG, TGA, BMP, GIF, PSD, PNM), whose texels it
-  // decodes as sRGB whatever encoding it is asked for (read_image).
-  bool srgb_only_in_pbrt_v4() const { return srgb_only_in_pbrt_v4_; }
+  // The file type ("TGA", "JPEG", …) when pbrt-v4 reads the file with stb_image, which decodes
+  // its 8-bit texels as sRGB whatever encoding is asked for, and so does read_image; else empty.
+  const std::string& srgb_only_format() const { return srgb_only_format_; }
   float texel(int x, int y, int channel, WrapMode wrap) const;
   // Bilinear interpolation at continuous coordinates st ∈ [0, 1]² (texel centres at (i + ½)/n).
   float bilerp(Point2 st, int channel, WrapMode wrap) const;
@@ -78,17 +79,20 @@ class TextureImage {
   std::ptrdiff_t offset(int x, int y, WrapMode wrap) const;
   int width_, height_, channels_;
   std::vector<float> texels_;
-  bool srgb_only_in_pbrt_v4_;
+  std::string srgb_only_format_;
 };
 
-// Reads `path` (InputError naming it when it is missing, unreadable or truncated). Float texels
-// (EXR, PFM, HDR, float TIFF) are kept as stored, whatever the encoding. 8- and 16-bit texels
-// are decoded by `encoding`, or without one as pbrt-v4 decodes the file type: sRGB for PNG
-// (lodepng, whose default it is) and for JPEG, TGA, BMP, GIF, PSD and PNM (stb_image, which
-// pbrt-v4 gives sRGB whatever it was asked); for the formats pbrt-v4 does not read (TIFF,
-// WebP, …) by the colour space the file declares when it is linear, sRGB or a gamma, and sRGB
-// otherwise. Colour channels are decoded; so is a PNG's alpha, as pbrt-v4 decodes all channels of
-// a PNG with its one encoding; other alpha channels are linear.
+// Reads `path` (InputError naming it when it is missing, unreadable or truncated) as pbrt-v4's
+// Image::Read reads the file type. Float texels (EXR, PFM, HDR, float TIFF) are kept as stored,
+// whatever the encoding. 8- and 16-bit texels are decoded as sRGB for JPEG, TGA, BMP, GIF, PSD and
+// PNM whatever `encoding` says (pbrt-v4's stb_image path ignores it); otherwise by `encoding`,
+// or without one sRGB for PNG (pbrt-v4's default there) and, for the formats pbrt-v4 does not
+// read (TIFF, WebP, …), the colour space the file declares when it is linear, sRGB or a gamma,
+// else sRGB. Colour channels are decoded; so is a PNG's alpha, as pbrt-v4 decodes all channels
+// of a PNG with its one encoding; other alpha channels are linear. Colours are as stored, not
+// multiplied by alpha. Alpha is dropped where pbrt-v4 drops it: from grey-and-alpha images (read
+// as grey), from the stb_image formats, and from PNGs not stored as RGBA (a palette or RGB with
+// a transparent colour, which OpenImageIO expands to RGBA).
 TextureImage read_image(const std::filesystem::path& path, const std::optional<ColorEncoding>& encoding);
 
 // Each file read once per encoding (or once with its default), however many textures use it.

@@ -24,7 +24,11 @@ void copy_text(char* to, std::size_t size, const std::string& text) {
 extern "C" int prism_read_image(const char* path, PrismImageInfo* info, float** texels, char* error,
                                 std::size_t error_size) {
   *texels = nullptr;
-  auto in = OIIO::ImageInput::open(path);
+  // Colours as the file stores them: by default OpenImageIO multiplies the colours of files whose
+  // alpha is unassociated (PNG, TGA, …) by their alpha, and pbrt-v4 reads them as stored.
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  auto in = OIIO::ImageInput::open(path, &config);
   if (!in) {
     copy_text(error, error_size, OIIO::geterror());
     return 0;
