@@ -1026,8 +1026,14 @@ PixelFilter build_filter(const EntityBase& e, const Warn& warn) {
 }
 
 std::unique_ptr<const Camera> build_camera(const SceneDescription& d, const FilmSettings& film, const Warn& warn) {
-  if (!d.camera) throw InputError(FileLocation{d.base_folder.string()}, "the scene has no Camera");
-  const CameraEntity& c = *d.camera;
+  // Without a Camera directive pbrt-v4 renders with its default camera: perspective, fov 90°, at
+  // the origin of world space looking along +z.
+  CameraEntity default_camera;
+  if (!d.camera) {
+    default_camera.type = "perspective";
+    warn("the scene has no Camera: pbrt-v4's default, a perspective camera at the origin looking along +z (fov 90°)");
+  }
+  const CameraEntity& c = d.camera ? *d.camera : default_camera;
   const ParameterList& p = c.params;
   if (!c.camera_from_world.is_invertible()) throw InputError(c.where, "Camera: the camera transform is singular");
   const float open = p.get_float("shutteropen", 0.0f), close = p.get_float("shutterclose", 1.0f);

@@ -298,6 +298,39 @@ TEST(SceneBuilder, RelativePathsResolveAgainstTheMainFileFolderFirst) {
 namespace prism {
 namespace {
 
+// Without a Camera, pbrt-v4's default: perspective, fov 90, at the origin looking along +z (a
+// sphere ahead on +z fills the centre of the image, one behind is not seen).
+TEST(SceneBuilder, NoCameraIsPbrtV4sDefaultCamera) {
+  const SceneDescription d = parse_scene_string(
+      "Film \"rgb\" \"integer xresolution\" 8 \"integer yresolution\" 8 WorldBegin LightSource \"point\" "
+      "Translate 0 0 5 Shape \"sphere\" \"float radius\" 1",
+      "nocamera.pbrt");
+  std::vector<std::string> warnings;
+  const auto scene = build_render_scene(d, [&](const std::string& w) { warnings.push_back(w); });
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("no Camera"), std::string::npos);
+  Ray ray;
+  scene->camera->generate_ray_weighted(4.0f, 4.0f, {0.5f, 0.5f}, ray);
+  EXPECT_NEAR(normalize(ray.direction).z, 1.0f, 1e-3f);
+  EXPECT_TRUE(scene->geometry.intersect(ray));
+}
+
+// The Integrator's "lightsampler" chooses next-event estimation's light sampler (pbrt-v4's
+// names; bvh by default); another name is an error at its line.
+TEST(SceneBuilder, LightSamplerAsPbrtV4NamesIt) {
+  const auto kind = [](const std::string& integrator) {
+    const SceneDescription d = parse_scene_string("LookAt 0 0 5  0 0 0  0 1 0 Camera \"perspective\" " + integrator +
+                                                      " WorldBegin LightSource \"point\" Shape \"sphere\"",
+                                                  "lights.pbrt");
+    return build_render_scene(d, [](const std::string&) {})->direct_light_sampler->kind();
+  };
+  EXPECT_EQ(kind(""), LightSamplerKind::bvh);
+  EXPECT_EQ(kind("Integrator \"path\" \"string lightsampler\" \"power\""), LightSamplerKind::power);
+  EXPECT_EQ(kind("Integrator \"sppm\" \"string lightsampler\" \"uniform\""), LightSamplerKind::uniform);
+  EXPECT_NE(error_of("Integrator \"path\"\n \"string lightsampler\" \"exhaustive\"", kSphere)
+                .find("bad.pbrt:4"), std::string::npos);
+}
+
 // pbrt-v4's Sampler types: the Sobol family and independent and stratified are built, halton and
 // pmj02bn fall back to Sobol points with one warning, others are an error; stratified's sample
 // count is xsamples × ysamples, as in pbrt-v4.
