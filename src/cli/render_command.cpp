@@ -143,7 +143,7 @@ Checkpoint read_resumed(const std::string& path, const Cluster& cluster) {
 
 Command add_render_command(CLI::App& app) {
   struct Options {
-    std::string scene, stats, mode, wavelengths, wavelength_sampling, roulette;
+    std::string scene, stats, mode, wavelengths, wavelength_sampling, roulette, layered = "pbrt";
     std::string checkpoint, resume, progress = "bar";
     double checkpoint_every = 60.0;
     std::vector<int> pass_range;
@@ -170,6 +170,10 @@ Command add_render_command(CLI::App& app) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--mode", o->mode, "Transport in spectral or rgb components (overrides the Integrator's mode)")
       ->check(CLI::IsMember({"spectral", "rgb"}));
+  cmd->add_option("--layered", o->layered,
+                  "Layered materials' evaluation: pbrt (pbrt-v4's, the default: its images' brightness) or consistent "
+                  "(prism's, whose f agrees with its sampling; docs/materials.md)")
+      ->check(CLI::IsMember({"pbrt", "consistent"}));
   cmd->add_option("--stats", o->stats, "Write statistics as JSON to this file");
   cmd->add_option("--resolution", o->resolution, "Film resolution, WIDTH HEIGHT")->expected(2)->type_name("W H");
   // The photon integrators' wavelength models (the Integrator parameters of the same names).
@@ -205,7 +209,7 @@ Command add_render_command(CLI::App& app) {
             const auto warn = [&](const std::string& w) {
               if (!o->quiet && root) fmt::print(stderr, "prism: warning: {}\n", w);
             };
-            SceneOverrides scene_overrides{transport_of(description, o->mode), 0, 0};
+            SceneOverrides scene_overrides{transport_of(description, o->mode), 0, 0, o->layered == "pbrt"};
             if (o->resolution.size() == 2) {
               if (o->resolution[0] <= 0 || o->resolution[1] <= 0) throw InputError("--resolution: expected two positive numbers");
               scene_overrides.width = o->resolution[0], scene_overrides.height = o->resolution[1];

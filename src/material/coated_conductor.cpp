@@ -20,7 +20,7 @@ CoatedConductorBxdf<W> CoatedConductorMaterial::bxdf(const TextureContext& textu
   SpectrumOf<W> a = albedo.evaluate(texture, wavelengths);
   for (int i = 0; i < W::size; ++i) a[i] = std::clamp(a[i], 0.0f, 1.0f);
   return {top, base, std::max(thickness.evaluate(texture), 1e-7f), a, g.evaluate(texture), std::max(max_depth, 1),
-          std::max(n_samples, 1)};
+          std::max(n_samples, 1), pbrt_exit_weights};
 }
 
 #define PRISM_COATED_CONDUCTOR(W)                                                \

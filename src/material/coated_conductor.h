@@ -27,6 +27,7 @@ struct CoatedConductorMaterial {
   SpectrumTexture albedo = Spectrum::constant(0.0f);
   int max_depth = 10;
   int n_samples = 1;
+  bool pbrt_exit_weights = false;  // f() as pbrt-v4 evaluates it (layered.h)
   // The conductor, as ConductorMaterial (its reflectance: artist mode).
   ConductorMaterial conductor{named_spectrum("metal-Cu-eta"), named_spectrum("metal-Cu-k"), Roughness{}};
 

@@ -26,6 +26,7 @@ struct CoatedDiffuseMaterial {
   FloatTexture g = 0.0f;
   int max_depth = 10;
   int n_samples = 1;
+  bool pbrt_exit_weights = false;  // f() as pbrt-v4 evaluates it (layered.h)
 
   bool dispersive() const { return DielectricMaterial{eta}.dispersive(); }
   bool textured() const {

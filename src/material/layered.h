@@ -33,6 +33,18 @@
 // 0): light that leaves a medium scattering event by the base's mirror and then the top is
 // missed by f() and pdf() (as by pbrt-v4's estimator), though sample() produces it.
 //
+// pbrt-v4 compatibility (pbrt_exit_weights): with a rough top over a rough base, pbrt-v4's f()
+// estimator weighs the way out along the vertex's own sampled direction with the top's density
+// of wi given that direction (its arguments the other way round from the density with which the
+// other way out produces it), over transmission-only densities, so the two weights do not sum to
+// one and f() comes out above the walk sample() follows: ∫ f cos is 8–9 % above the albedo for
+// coateddiffuse roughness 0.3, 5–7 % for 0.1, 5 % for a coat of 0.1 over a conductor of 0.3, up
+// to 18 % for a coat of 0.02 over a conductor of 0.002; nothing with either layer smooth.
+// pbrt-v4's images follow f() wherever they evaluate the BSDF (next-event estimation, delta
+// lights above all) and sample() elsewhere. prism reproduces that by default, so that pbrt-v4
+// scenes look as their authors saw them, and renders with its consistent estimator under
+// `prism render --layered consistent`.
+//
 // Dispersion: the walk's directions depend on the top's η, so with a dispersive η sample()
 // keeps the hero wavelength alone (as the dielectric does; see dielectric.h for why there), and
 // f() runs one walk per wavelength at that wavelength's η.
@@ -53,6 +65,9 @@ struct LayeredBxdf {
   float g = 0.0f;
   int max_depth = 10;
   int n_samples = 1;
+  // pbrt-v4's evaluation (see below): f() weighs its two ways out of the slab as pbrt-v4's
+  // LayeredBxDF::f does; sample() and pdf() are unchanged.
+  bool pbrt_exit_weights = false;
 
   bool has_medium() const { return !albedo.is_black(); }
   bool bottom_specular() const { return bottom.flags() == BxdfFlags::specular; }

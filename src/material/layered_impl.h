@@ -107,11 +107,20 @@ auto LayeredBxdf<W, Top, Bottom>::estimate(const Vector3& wo, const Vector3& wi,
     }
     // The ways out from a vertex at height z whose directions have (non-delta) density
     // vertex_pdf and value vertex_f(w) (base: f·|cos|; medium: albedo·phase), by w_exit.
+    // pbrt-v4's weights (pbrt_exit_weights) use the top's densities of transmission alone: the
+    // density over the probability 1 − F(w·wm) of transmitting through the half vector of a, b.
+    const auto transmitted = [&](const Vector3& a, const Vector3& b) {
+      Vector3 wm = normalize(a + (a.z > 0.0f ? eta : 1.0f / eta) * b);
+      if (wm.z < 0.0f) wm = -wm;
+      return std::max(1.0f - fresnel_dielectric(dot(a, wm), eta), 1e-6f);
+    };
+    const bool pbrt_weights = pbrt_exit_weights && t.rough;
     const auto leave_by_exit = [&](float z, float vertex_pdf, const Values& vertex_f, const Values& beta) {
       if (!has_exit) return;
       const float tr = transmittance(thickness - z, w_exit);
       const float wt = t.rough ? layered::power_heuristic(exit_pdf, vertex_pdf) : 1.0f;
-      f += beta * vertex_f * exit_f_over_pdf * (tr * wt);
+      const float wt_f = pbrt_weights ? layered::power_heuristic(exit_pdf / transmitted(wi, -w_exit), vertex_pdf) : wt;
+      f += beta * vertex_f * exit_f_over_pdf * (tr * wt_f);
       if (t.rough) {
         pdf += double(vertex_pdf) * (medium ? tr : 1.0f) * t.pdf(-w_exit, wi) / exit_pdf * wt;
       } else {
@@ -124,7 +133,10 @@ auto LayeredBxdf<W, Top, Bottom>::estimate(const Vector3& wo, const Vector3& wi,
       if (!t.rough || !(w.z > 0.0f)) return;  // a smooth top's way out is w_exit's alone
       const float tr = transmittance(thickness - z, w);
       const float wt = specular ? 1.0f : layered::power_heuristic(vertex_pdf, t.pdf(wi, -w));
-      f += beta * t.f(-w, wi, mode) * (tr * wt);
+      const float wt_f = pbrt_weights && !specular
+                             ? layered::power_heuristic(vertex_pdf, t.pdf(-w, wi) / transmitted(-w, wi))
+                             : wt;
+      f += beta * t.f(-w, wi, mode) * (tr * wt_f);
       pdf += double(medium ? tr : 1.0f) * t.pdf(-w, wi) * wt;
     };
 

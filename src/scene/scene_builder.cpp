@@ -186,7 +186,7 @@ HairMaterial make_hair(const MaterialEntity& m, TextureBuilder& textures, bool r
   return hair;
 }
 
-Material make_material(const MaterialEntity& m, TextureBuilder& textures, bool rgb, const Warn& warn) {
+Material make_material(const MaterialEntity& m, TextureBuilder& textures, bool rgb, bool pbrt_layered, const Warn& warn) {
   const ParameterList& p = m.params;
   const auto reflectance = [&](const char* name, float fallback) {
     return textures.spectrum_parameter(p, name, SpectrumKind::reflectance, Spectrum::constant(fallback));
@@ -204,6 +204,7 @@ Material make_material(const MaterialEntity& m, TextureBuilder& textures, bool r
     c.g = textures.float_parameter(p, "g", 0.0f);
     c.max_depth = p.get_int("maxdepth", c.max_depth);
     c.n_samples = p.get_int("nsamples", c.n_samples);
+    c.pbrt_exit_weights = pbrt_layered;
     return c;
   }
   if (m.type == "coatedconductor") {
@@ -216,6 +217,7 @@ Material make_material(const MaterialEntity& m, TextureBuilder& textures, bool r
     c.max_depth = p.get_int("maxdepth", c.max_depth);
     c.n_samples = p.get_int("nsamples", c.n_samples);
     c.conductor = make_conductor(p, textures, "conductor.");
+    c.pbrt_exit_weights = pbrt_layered;
     return c;
   }
   if (m.type == "diffusetransmission")
@@ -249,7 +251,8 @@ bool is_interface(const MaterialEntity& m) { return m.type == "interface" || m.t
 
 // Every material statement's reference (RenderScene::material_of_geometry), its material and
 // mixes built; "interface" is −1.
-std::vector<int> build_materials(RenderScene& scene, const SceneDescription& d, TextureBuilder& textures, const Warn& warn) {
+std::vector<int> build_materials(RenderScene& scene, const SceneDescription& d, TextureBuilder& textures, bool pbrt_layered,
+                                 const Warn& warn) {
   std::vector<int> reference(d.materials.size(), -1);
   std::map<std::string, std::size_t> named;
   std::vector<std::size_t> mixes;
@@ -263,7 +266,7 @@ std::vector<int> build_materials(RenderScene& scene, const SceneDescription& d, 
       continue;
     }
     reference[i] = int(scene.materials.size());
-    scene.materials.push_back(make_material(m, textures, scene.rgb(), warn));
+    scene.materials.push_back(make_material(m, textures, scene.rgb(), pbrt_layered, warn));
     scene.normal_perturbations.push_back(make_normal_perturbation(m, textures));
   }
   for (const std::size_t i : mixes) {
@@ -1138,7 +1141,7 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& d, const
 
   // Materials, shapes (with their area lights), instances, lights.
   TextureBuilder textures(d, rgb, warn);
-  const std::vector<int> material_index = build_materials(*scene, d, textures, warn);
+  const std::vector<int> material_index = build_materials(*scene, d, textures, overrides.pbrt_layered_evaluation, warn);
   if (scene->materials.size() > 65535)  // eye chains store material indices in 16 bits
     throw InputError(d.materials.back().where, "more than 65535 materials");
   scene->geometry.set_transform_times(d.transform_times[0], d.transform_times[1]);

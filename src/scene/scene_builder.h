@@ -17,6 +17,8 @@ namespace prism {
 struct SceneOverrides {
   Transport transport = Transport::spectral;
   int width = 0, height = 0;
+  // Layered materials' f() as pbrt-v4 evaluates it (material/layered.h), or prism's consistent one.
+  bool pbrt_layered_evaluation = true;
 };
 
 // warn receives "file:line: message" lines (the description's own warnings first).
@@ -26,7 +28,7 @@ std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& descript
 inline std::unique_ptr<RenderScene> build_render_scene(const SceneDescription& description,
                                                        const std::function<void(const std::string&)>& warn,
                                                        Transport transport = Transport::spectral) {
-  return build_render_scene(description, warn, SceneOverrides{transport, 0, 0});
+  return build_render_scene(description, warn, SceneOverrides{transport, 0, 0, true});
 }
 
 }  // namespace prism

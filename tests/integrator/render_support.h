@@ -42,10 +42,11 @@ struct SceneAndIntegrator {
 
 // Warnings fail the test unless warn is given.
 inline SceneAndIntegrator build_with_integrator(const SceneDescription& description, const std::string& mode = "",
-                                                const IntegratorOverrides& overrides = {}, Warn warn = {}) {
+                                                const IntegratorOverrides& overrides = {}, Warn warn = {},
+                                                bool pbrt_layered_evaluation = true) {
   if (!warn) warn = [](const std::string& w) { ADD_FAILURE() << w; };
   SceneAndIntegrator s;
-  s.scene = build_render_scene(description, warn, transport_of(description, mode));
+  s.scene = build_render_scene(description, warn, SceneOverrides{transport_of(description, mode), 0, 0, pbrt_layered_evaluation});
   s.integrator = create_integrator(description, *s.scene, warn, overrides);
   return s;
 }

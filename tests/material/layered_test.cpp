@@ -134,6 +134,46 @@ TEST_P(LayeredSampling, SampleWeightsMatchF) {
 
 INSTANTIATE_TEST_SUITE_P(Layered, LayeredSampling, ::testing::Range(0, 7));
 
+// pbrt-v4's evaluation (pbrt_exit_weights): with a rough coat over a rough base its f() weighs
+// the two ways out of the slab so that they overlap, and ∫ f·|cos| exceeds the albedo sample()
+// reaches — by 8–10 % for coateddiffuse roughness α 0.55 (pbrt-v4's roughness 0.3, remapped) at
+// normal incidence, as measured against a re-implementation of pbrt-v4's estimator. With the
+// coat smooth the weights are not used, and both evaluations agree; sample() is the same either way.
+TEST(LayeredPbrtEvaluation, RoughOverRoughIsBrighterThanTheWalk) {
+  const auto albedo_ratio = [](Material m) {
+    const Vector3 wo = spherical(0.05, 0.3);
+    auto w = visible_wavelengths();
+    std::mt19937 rng(77);
+    std::uniform_real_distribution<float> u(0.0f, 1.0f);
+    Estimate by_sample, by_f;
+    for (int j = 0; j < 60000; ++j) {
+      const auto s = sample(m, wo, u(rng), {u(rng), u(rng)}, w, TransportMode::radiance);
+      by_sample.add(s ? s->f[2] * std::abs(s->wi.z) / s->pdf : 0.0);
+      const float r = std::sqrt(u(rng)), phi = 2.0f * float(kPi) * u(rng);
+      const Vector3 wi{r * std::cos(phi), r * std::sin(phi), std::sqrt(std::max(0.0f, 1.0f - r * r))};
+      by_f.add(evaluate(m, wo, wi, w, TransportMode::radiance)[2] * kPi);
+    }
+    const double ratio = by_f.mean() / by_sample.mean();
+    const double se = ratio * std::hypot(by_f.standard_error() / by_f.mean(), by_sample.standard_error() / by_sample.mean());
+    return std::pair{ratio, se};
+  };
+  CoatedDiffuseMaterial rough = coated(0.5f, std::sqrt(0.3f), 0.0f, 0.0f, 0.01f, 1);
+  const auto [consistent, se_consistent] = albedo_ratio(rough);
+  EXPECT_NEAR(consistent, 1.0, 4.5 * se_consistent);
+  rough.pbrt_exit_weights = true;
+  const auto [pbrt, se_pbrt] = albedo_ratio(rough);
+  EXPECT_GT(pbrt, 1.06 + 4.5 * se_pbrt);
+  EXPECT_LT(pbrt, 1.12 - 4.5 * se_pbrt);
+  CoatedDiffuseMaterial smooth = coated(0.5f, 0.0f, 0.0f, 0.0f, 0.01f, 1);
+  smooth.pbrt_exit_weights = true;
+  const Vector3 wo = spherical(0.4, 0.3), wi = spherical(0.7, 2.0);
+  auto w = visible_wavelengths();
+  CoatedDiffuseMaterial smooth_consistent = smooth;
+  smooth_consistent.pbrt_exit_weights = false;
+  EXPECT_EQ(evaluate(smooth, wo, wi, w, TransportMode::radiance)[2],
+            evaluate(smooth_consistent, wo, wi, w, TransportMode::radiance)[2]);
+}
+
 // White furnace: a white base under a lossless smooth coat with no medium and a vanishing slab
 // reflects everything (up to the walk's max_depth, here far away); a rough coat (single
 // scattering microfacets, met again at every round trip, often at grazing angles inside) loses
