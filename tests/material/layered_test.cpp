@@ -136,7 +136,7 @@ INSTANTIATE_TEST_SUITE_P(Layered, LayeredSampling, ::testing::Range(0, 7));
 
 // pbrt-v4's evaluation (pbrt_exit_weights): with a rough coat over a rough base its f() weighs
 // the two ways out of the slab so that they overlap, and ∫ f·|cos| exceeds the albedo sample()
-// reaches — by 8–10 % for coateddiffuse roughness α 0.55 (pbrt-v4's roughness 0.3, remapped) at
+// reaches — by 9 % for coateddiffuse roughness α 0.55 (pbrt-v4's roughness 0.3, remapped) at
 // normal incidence, as measured against a re-implementation of pbrt-v4's estimator. With the
 // coat smooth the weights are not used, and both evaluations agree; sample() is the same either way.
 TEST(LayeredPbrtEvaluation, RoughOverRoughIsBrighterThanTheWalk) {
@@ -146,7 +146,7 @@ TEST(LayeredPbrtEvaluation, RoughOverRoughIsBrighterThanTheWalk) {
     std::mt19937 rng(77);
     std::uniform_real_distribution<float> u(0.0f, 1.0f);
     Estimate by_sample, by_f;
-    for (int j = 0; j < 60000; ++j) {
+    for (int j = 0; j < 150000; ++j) {
       const auto s = sample(m, wo, u(rng), {u(rng), u(rng)}, w, TransportMode::radiance);
       by_sample.add(s ? s->f[2] * std::abs(s->wi.z) / s->pdf : 0.0);
       const float r = std::sqrt(u(rng)), phi = 2.0f * float(kPi) * u(rng);
@@ -162,8 +162,9 @@ TEST(LayeredPbrtEvaluation, RoughOverRoughIsBrighterThanTheWalk) {
   EXPECT_NEAR(consistent, 1.0, 4.5 * se_consistent);
   rough.pbrt_exit_weights = true;
   const auto [pbrt, se_pbrt] = albedo_ratio(rough);
-  EXPECT_GT(pbrt, 1.06 + 4.5 * se_pbrt);
-  EXPECT_LT(pbrt, 1.12 - 4.5 * se_pbrt);
+  // 1.094: the ratio by a 384² quadrature of a re-implementation of pbrt-v4's estimator at
+  // normal incidence (its own error about 0.3 %).
+  EXPECT_NEAR(pbrt, 1.094, 4.5 * se_pbrt + 0.005);
   CoatedDiffuseMaterial smooth = coated(0.5f, 0.0f, 0.0f, 0.0f, 0.01f, 1);
   smooth.pbrt_exit_weights = true;
   const Vector3 wo = spherical(0.4, 0.3), wi = spherical(0.7, 2.0);
