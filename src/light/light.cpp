@@ -255,15 +255,24 @@ LightEmission sample_le(const Light& light, std::array<float, 2> u_position, std
   return {ray, pi / (a.pdf_area * side_pdf), a.uv};
 }
 
-LightSampler::LightSampler(const std::vector<Light>& lights, bool rgb_mode) {
-  double total = 0.0;
+namespace {
+std::vector<double> light_powers(const std::vector<Light>& lights, bool rgb_mode) {
   std::vector<double> power;
-  for (const Light& l : lights) power.push_back(std::max(0.0f, light_power(l, rgb_mode))), total += power.back();
+  for (const Light& l : lights) power.push_back(std::max(0.0f, light_power(l, rgb_mode)));
+  return power;
+}
+}  // namespace
+
+LightSampler::LightSampler(const std::vector<Light>& lights, bool rgb_mode) : LightSampler(light_powers(lights, rgb_mode)) {}
+
+LightSampler::LightSampler(const std::vector<double>& weights) {
+  double total = 0.0;
+  for (double w : weights) total += w;
   double running = 0.0;
-  for (double p : power) {
-    probability_.push_back(total > 0.0 ? float(p / total) : 1.0f / float(lights.size()));
-    running += total > 0.0 ? p / total : 1.0 / double(lights.size());
-    cdf_.push_back(float(running));
+  for (double w : weights) {
+    const double p = total > 0.0 ? w / total : 1.0 / double(weights.size());
+    probability_.push_back(float(p));
+    cdf_.push_back(float(running += p));
   }
 }
 

@@ -389,6 +389,8 @@ SpectrumOf<W> emitted_spectrum(const Light& light, const LightEmission& e, const
 class LightSampler {
  public:
   explicit LightSampler(const std::vector<Light>& lights, bool rgb_mode = false);
+  // In proportion to the weights (uniformly when none is positive).
+  explicit LightSampler(const std::vector<double>& weights);
   // The chosen light's index and its probability; nullopt when there are no lights.
   std::optional<std::pair<std::size_t, float>> sample(float u) const;
   float probability(std::size_t index) const { return probability_[index]; }

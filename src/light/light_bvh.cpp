@@ -197,22 +197,18 @@ DirectLightSampler::DirectLightSampler(const std::vector<Light>& lights, LightSa
     trail_.assign(lights.size(), kNotInTree);
     std::vector<std::pair<std::size_t, LightBounds>> items;
     for (std::size_t i = 0; i < lights.size(); ++i) {
-      if (is_infinite_light(lights[i]) || std::holds_alternative<DistantLight>(lights[i])) unbounded_.push_back(i);
-      else if (const auto b = light_bounds(lights[i], rgb_mode)) items.emplace_back(i, *b);
+      if (is_infinite_light(lights[i]) || std::holds_alternative<DistantLight>(lights[i])) {
+        unbounded_.push_back(i);
+        trail_[i] = kUnbounded;
+      } else if (const auto b = light_bounds(lights[i], rgb_mode)) {
+        items.emplace_back(i, *b);
+      }
     }
     if (!items.empty()) build(items, 0, items.size(), 0, 0);
     return;
   }
-  double total = 0.0;
-  std::vector<double> weight;
-  for (const Light& l : lights)
-    weight.push_back(kind == LightSamplerKind::uniform ? 1.0 : std::max(0.0, double(light_power(l, rgb_mode)))), total += weight.back();
-  double running = 0.0;
-  for (double w : weight) {
-    const double p = total > 0.0 ? w / total : 1.0 / double(lights.size());
-    probability_.push_back(float(p));
-    cdf_.push_back(float(running += p));
-  }
+  if (kind == LightSamplerKind::power) by_weight_.emplace(lights, rgb_mode);
+  else by_weight_.emplace(std::vector<double>(lights.size(), 1.0));
 }
 
 std::uint32_t DirectLightSampler::build(std::vector<std::pair<std::size_t, LightBounds>>& items, std::size_t begin,
@@ -243,13 +239,7 @@ float DirectLightSampler::unbounded_probability() const {
 }
 
 std::optional<std::pair<std::size_t, float>> DirectLightSampler::sample(float u, const Point3& p, const Normal3& n) const {
-  if (kind_ != LightSamplerKind::bvh) {
-    if (cdf_.empty()) return std::nullopt;
-    std::size_t i = std::size_t(std::upper_bound(cdf_.begin(), cdf_.end(), u) - cdf_.begin());
-    i = std::min(i, cdf_.size() - 1);
-    while (probability_[i] == 0.0f && i > 0) --i;
-    return std::make_pair(i, probability_[i]);
-  }
+  if (by_weight_) return by_weight_->sample(u);
   const float p_unbounded = unbounded_probability();
   if (u < p_unbounded) {
     const std::size_t i = std::min(std::size_t(u / p_unbounded * float(unbounded_.size())), unbounded_.size() - 1);
@@ -277,12 +267,10 @@ std::optional<std::pair<std::size_t, float>> DirectLightSampler::sample(float u,
 }
 
 float DirectLightSampler::probability(std::size_t index, const Point3& p, const Normal3& n) const {
-  if (kind_ != LightSamplerKind::bvh) return probability_[index];
+  if (by_weight_) return by_weight_->probability(index);
   std::uint64_t trail = trail_[index];
-  if (trail == kNotInTree) {
-    const bool unbounded = std::find(unbounded_.begin(), unbounded_.end(), index) != unbounded_.end();
-    return unbounded ? unbounded_probability() / float(unbounded_.size()) : 0.0f;
-  }
+  if (trail == kUnbounded) return unbounded_probability() / float(unbounded_.size());
+  if (trail == kNotInTree) return 0.0f;
   float pmf = 1.0f - unbounded_probability();
   std::uint32_t i = 0;
   while (!nodes_[i].leaf) {

@@ -76,11 +76,12 @@ class DirectLightSampler {
   float unbounded_probability() const;
 
   LightSamplerKind kind_;
-  std::vector<float> cdf_, probability_;  // power and uniform
-  std::vector<std::size_t> unbounded_;    // bvh: the lights without bounds
-  std::vector<Node> nodes_;               // bvh: depth first, the root first
-  // bvh: per light, the path from the root (bit d: second child at depth d), or kNotInTree.
-  static constexpr std::uint64_t kNotInTree = ~std::uint64_t(0);
+  std::optional<LightSampler> by_weight_;  // power and uniform
+  std::vector<std::size_t> unbounded_;     // bvh: the lights without bounds
+  std::vector<Node> nodes_;                // bvh: depth first, the root first
+  // bvh: per light, the path from the root (bit d: second child at depth d), or kNotInTree, or
+  // kUnbounded for the lights chosen apart.
+  static constexpr std::uint64_t kNotInTree = ~std::uint64_t(0), kUnbounded = ~std::uint64_t(0) - 1;
   std::vector<std::uint64_t> trail_;
 };
 
